@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.18)
+project(lapdeform VERSION 0.1.0
+  DESCRIPTION "Large mesh deformation with Laplacian coordinates"
+  LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LAPDEFORM_BUILD_APPS  "Build the lapdeform driver" ON)
+option(LAPDEFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
+
+# Warnings for the project's own targets only (never for dependencies' headers).
+add_library(lapdeform_warnings INTERFACE)
+target_compile_options(lapdeform_warnings INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${LAPDEFORM_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMesh REQUIRED)   # Debian's package ships no version file
+
+add_subdirectory(lib)
+if(LAPDEFORM_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(LAPDEFORM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(LAPDEFORM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  else()
+    message(STATUS "Google Benchmark not found: bench/ is skipped")
+  endif()
+endif()

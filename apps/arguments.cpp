@@ -1,0 +1,110 @@
+#include "arguments.h"
+
+#include <lapdeform/errors.h>
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+namespace lapdeform::cli {
+
+namespace {
+
+[[noreturn]] void fail(std::string_view option, std::string_view text, const std::string& what)
+{
+    throw InvalidInput(std::string(option) + " '" + std::string(text) + "': " + what);
+}
+
+double parse_number(std::string_view option, std::string_view whole, std::string_view token)
+{
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (token.empty() || error != std::errc() || end != token.data() + token.size())
+        fail(option, whole, "'" + std::string(token) + "' is not a number");
+    if (!std::isfinite(value))
+        fail(option, whole, "'" + std::string(token) + "' is not finite");
+    return value;
+}
+
+std::vector<double> parse_list(std::string_view option, std::string_view whole, std::string_view text)
+{
+    std::vector<double> values;
+    std::size_t start = 0;
+    while (true)
+    {
+        const std::size_t comma = text.find(',', start);
+        values.push_back(parse_number(option, whole, text.substr(start, comma - start)));
+        if (comma == std::string_view::npos)
+            return values;
+        start = comma + 1;
+    }
+}
+
+}  // namespace
+
+Vec3 parse_vec3(std::string_view option, std::string_view text)
+{
+    const auto v = parse_list(option, text, text);
+    if (v.size() != 3)
+        fail(option, text, "expected three comma-separated numbers X,Y,Z");
+    return {v[0], v[1], v[2]};
+}
+
+Rotation parse_rotation(std::string_view option, std::string_view text)
+{
+    const std::size_t colon = text.rfind(':');
+    if (colon == std::string_view::npos)
+        fail(option, text, "expected AXIS:DEGREES, AXIS one of x, y, z or AX,AY,AZ");
+    const std::string_view axis = text.substr(0, colon);
+    Rotation r;
+    if (axis == "x" || axis == "X")
+        r.axis = Vec3::UnitX();
+    else if (axis == "y" || axis == "Y")
+        r.axis = Vec3::UnitY();
+    else if (axis == "z" || axis == "Z")
+        r.axis = Vec3::UnitZ();
+    else
+    {
+        const auto v = parse_list(option, text, axis);
+        if (v.size() != 3)
+            fail(option, text, "the axis is x, y, z or three numbers AX,AY,AZ");
+        r.axis = Vec3(v[0], v[1], v[2]);
+        if (!(r.axis.norm() > 0.0))
+            fail(option, text, "the axis is the zero vector");
+    }
+    r.degrees = parse_number(option, text, text.substr(colon + 1));
+    return r;
+}
+
+Falloff parse_falloff(std::string_view option, std::string_view text)
+{
+    const std::size_t colon = text.find(':');
+    Falloff f;
+    f.kind = parse_enum<FalloffKind>(option, text.substr(0, colon));
+    if (colon != std::string_view::npos)
+    {
+        if (f.kind != FalloffKind::Sigmoid)
+            fail(option, text, "only sigmoid takes constants (sigmoid:A,B)");
+        const auto v = parse_list(option, text, text.substr(colon + 1));
+        if (v.size() != 2)
+            fail(option, text, "expected sigmoid:A,B");
+        f.sigmoid_slope = v[0];
+        f.sigmoid_offset = v[1];
+    }
+    return f;
+}
+
+std::string falloff_name(const Falloff& f)
+{
+    std::string n(to_string(f.kind));
+    if (f.kind == FalloffKind::Sigmoid)
+    {
+        std::ostringstream constants;
+        constants << ':' << f.sigmoid_slope << ',' << f.sigmoid_offset;
+        n += constants.str();
+    }
+    return n;
+}
+
+}  // namespace lapdeform::cli

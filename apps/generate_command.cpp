@@ -1,0 +1,67 @@
+// `lapdeform generate`: the procedural meshes that meshes/ ships, reproducible bit for bit.
+
+#include "commands.h"
+#include "output.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
+
+#include <iostream>
+#include <memory>
+
+namespace lapdeform::cli {
+
+namespace {
+
+struct GenerateArguments
+{
+    std::string shape;
+    std::string output;
+    double length = 10.0;
+    double width = 1.0;
+    int segments = 40;
+    int segments_across = 5;
+    int subdivisions = 3;
+};
+
+void run(const GenerateArguments& a)
+{
+    Shape shape;
+    if (a.shape == "creature")
+        shape = make_creature();
+    else if (a.shape == "bar")
+        shape = make_bar(a.length, a.width, a.segments, a.segments_across);
+    else
+        shape.mesh = make_icosphere(a.subdivisions);
+    write_mesh(a.output, shape.mesh, shape.groups);
+    std::cerr << "generate " << a.shape << ": " << shape.mesh.n_vertices() << " vertices, "
+              << shape.mesh.n_faces() << " faces, " << shape.groups.names.size() << " groups -> "
+              << a.output << '\n';
+}
+
+}  // namespace
+
+void add_generate_command(CLI::App& app)
+{
+    auto args = std::make_shared<GenerateArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "generate", "Write a procedural mesh: the grouped creature, the bending bar, an icosphere.");
+    cmd->add_option("shape", args->shape, "creature|bar|icosphere")
+        ->required()
+        ->check(CLI::IsMember({"creature", "bar", "icosphere"}));
+    cmd->add_option("-o,--output", args->output, "Output mesh (.obj keeps the groups)")->required();
+    cmd->add_option("--length", args->length, "bar: length along +x")->capture_default_str();
+    cmd->add_option("--width", args->width, "bar: side of the square cross-section")
+        ->capture_default_str();
+    cmd->add_option("--segments", args->segments, "bar: vertex rings along the length")
+        ->capture_default_str();
+    cmd->add_option("--segments-across", args->segments_across,
+                    "bar: vertices along each side of the cross-section")
+        ->capture_default_str();
+    cmd->add_option("--subdivisions", args->subdivisions, "icosphere: subdivision steps")
+        ->capture_default_str();
+    cmd->callback([args] { run(*args); });
+}
+
+}  // namespace lapdeform::cli

@@ -1,0 +1,46 @@
+// lapdeform: the command-line driver of the lapdeform library.
+
+#include "commands.h"
+
+#include <lapdeform/errors.h>
+
+#include <iostream>
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"lapdeform: large mesh deformation with Laplacian coordinates "
+                 "(Zhou et al., SIGGRAPH 2005)",
+                 "lapdeform"};
+    app.require_subcommand(1);
+    lapdeform::cli::add_deform_command(app);
+    lapdeform::cli::add_generate_command(app);
+    try
+    {
+        app.parse(argc, argv);
+    }
+    catch (const CLI::CallForHelp& e)
+    {
+        return app.exit(e);
+    }
+    catch (const CLI::CallForAllHelp& e)
+    {
+        return app.exit(e);
+    }
+    catch (const CLI::ParseError& e)
+    {
+        // One line, as for every other error (CLI11's default adds a second one).
+        std::cerr << "lapdeform: " << e.what() << " (see lapdeform --help)\n";
+        return 2;
+    }
+    catch (const lapdeform::Error& e)
+    {
+        std::cerr << "lapdeform: " << e.what() << '\n';
+        return 1;
+    }
+    catch (const std::exception& e)
+    {
+        std::cerr << "lapdeform: internal error: " << e.what() << '\n';
+        return 3;
+    }
+    return 0;
+}

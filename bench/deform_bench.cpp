@@ -1,0 +1,112 @@
+// Setup and per-pose times of the report's head edit, with the report's system and with the
+// paper's defaults, on the report's tiger (from LAPDEFORM_MESHES) and the generated creature.
+//
+//   build/bench/lapdeform_bench --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
+//
+// Setup is assembly + analysis + factorisation (Deformer construction and set_constraints);
+// a pose is one `deform` call: T_i, the right-hand side and the back-substitution.
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/selection.h>
+#include <lapdeform/shapes.h>
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+
+namespace {
+
+using namespace lapdeform;
+
+struct Scene
+{
+    Mesh mesh;
+    VertexIndices handle;
+};
+
+std::optional<Scene> tiger()
+{
+    const char* dir = std::getenv("LAPDEFORM_MESHES");
+    if (!dir)
+        return std::nullopt;
+    const std::filesystem::path path = std::filesystem::path(dir) / "tiger.obj";
+    if (!std::filesystem::exists(path))
+        return std::nullopt;
+    MeshFile file = read_mesh(path);
+    VertexIndices head = select_vertices("group:object11", file.mesh, file.groups);
+    return Scene{std::move(file.mesh), std::move(head)};
+}
+
+Scene creature()
+{
+    Shape shape = make_creature();
+    VertexIndices head = select_vertices("group:head", shape.mesh, shape.groups);
+    return Scene{std::move(shape.mesh), std::move(head)};
+}
+
+const HandleTransform kRaise = HandleTransform::rotation({1, 0, 0}, -15);
+
+DeformationOptions options_for(bool report)
+{
+    return report ? DeformationOptions::report() : DeformationOptions{};
+}
+
+void setup(benchmark::State& state, const Scene& scene, bool report)
+{
+    for (auto _ : state)
+    {
+        Deformer deformer(scene.mesh, options_for(report));
+        deformer.set_constraints(scene.handle);
+        benchmark::DoNotOptimize(deformer);
+    }
+    state.counters["vertices"] = static_cast<double>(scene.mesh.n_vertices());
+}
+
+void pose(benchmark::State& state, const Scene& scene, bool report)
+{
+    Deformer deformer(scene.mesh, options_for(report));
+    deformer.set_constraints(scene.handle);
+    for (auto _ : state)
+    {
+        Positions x = deformer.deform(kRaise);
+        benchmark::DoNotOptimize(x.data());
+    }
+    state.counters["vertices"] = static_cast<double>(scene.mesh.n_vertices());
+}
+
+void register_scene(const std::string& name, const Scene& scene)
+{
+    for (bool report : {true, false})
+    {
+        const std::string system = report ? "report" : "paper";
+        benchmark::RegisterBenchmark(("setup/" + name + "/" + system).c_str(),
+                                     [&scene, report](benchmark::State& s) { setup(s, scene, report); })
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("pose/" + name + "/" + system).c_str(),
+                                     [&scene, report](benchmark::State& s) { pose(s, scene, report); })
+            ->Unit(benchmark::kMillisecond);
+    }
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    static const Scene generated = creature();
+    static const std::optional<Scene> report_tiger = tiger();
+    register_scene("creature", generated);
+    if (report_tiger)
+        register_scene("tiger", *report_tiger);
+    else
+        std::cerr << "tiger.obj not found: set LAPDEFORM_MESHES to the shared meshes directory\n";
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv))
+        return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

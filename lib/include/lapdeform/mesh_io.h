@@ -1,0 +1,109 @@
+#pragma once
+/// \file mesh_io.h
+/// Reading and writing triangle meshes with exact double-precision coordinates.
+///
+/// OBJ, OFF and PLY (ASCII and binary) are parsed by lapdeform itself, because OpenMesh 9's
+/// readers pass coordinates through `float`; the half-edge mesh is still built with OpenMesh's
+/// `add_face`. STL goes through OpenMesh's reader and writer (the format stores floats anyway).
+/// The file's vertex order is kept exactly: vertex *k* of the file is `VertexHandle(k)`.
+
+#include <lapdeform/types.h>
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lapdeform {
+
+/// Named face groups of an OBJ file. A `g NAME` or `o NAME` statement starts (or resumes)
+/// the group called NAME, the rest of the line trimmed; faces before any such statement, or
+/// after a bare `g` or `o`, belong to no group.
+struct FaceGroups
+{
+    std::vector<std::string> names;  ///< group names in order of first appearance
+    std::vector<int> of_face;        ///< #F index into `names` per mesh face, −1 for none;
+                                     ///< empty when the mesh has no groups
+
+    /// \return true when there is no group.
+    bool empty() const { return names.empty(); }
+
+    /// \return the sorted, unique vertices of the faces of group `name`.
+    /// \throw InvalidInput naming the groups that exist (the first 30 of them) when there is
+    ///        no group `name`, or when `of_face` does not have one entry per face of `mesh`.
+    VertexIndices vertices(const Mesh& mesh, std::string_view name) const;
+};
+
+/// What `read_mesh` does at a face that would make an edge or vertex non-manifold.
+enum class NonManifoldPolicy
+{
+    Split,   ///< give the face its own copies of its vertices, appended after the file's
+             ///< vertices and listed in `MeshFile::split_from` (OpenMesh's importer does the same)
+    Refuse,  ///< throw `InvalidInput`
+};
+
+/// Options of `read_mesh`.
+struct ReadOptions
+{
+    NonManifoldPolicy non_manifold = NonManifoldPolicy::Split;  ///< default: Split, with a notice
+};
+
+/// A mesh as read from a file, with what the reader had to do to it.
+struct MeshFile
+{
+    Mesh mesh;
+    FaceGroups groups;             ///< OBJ groups (empty for the other formats)
+    std::size_t file_vertices = 0; ///< vertices in the file; `mesh` may have more (see split_from)
+    std::vector<int> split_from;   ///< for mesh vertex `file_vertices + k`, the file vertex it copies
+    std::vector<std::string> notices;  ///< one line each: polygons triangulated, faces split or
+                                       ///< dropped, and how many
+};
+
+/// Reads a triangle mesh; the format is chosen by the extension (.obj, .off, .ply, .stl, any case).
+/// Polygons are triangulated as fans (with a notice); faces that repeat a vertex are dropped
+/// (with a notice). Vertices referenced by no face are kept.
+///
+/// What is read: OBJ `v` (a 4th value is ignored), `f` with `i`, `i/t`, `i//n` or `i/t/n` entries
+/// and negative (relative) indices, `g`/`o`; every other statement is skipped. OFF with any of
+/// the ST, C, N prefixes; each vertex is read from its own line, whatever follows x y z on it
+/// is ignored, and so is a face's colour. PLY ascii, binary_little_endian and
+/// binary_big_endian: x, y, z of a `vertex` element (any scalar type) and the
+/// `vertex_indices` (or `vertex_index`) list of a `face` element; other properties and
+/// elements are skipped. STL goes through OpenMesh's reader, which merges equal corner points
+/// into shared vertices and skips faces whose corners merge.
+///
+/// Messages start with the path, then say where: `line N` in a text file, `face K` or `vertex K`
+/// in a binary one, counting as the format counts vertices (from 1 in OBJ, from 0 otherwise).
+/// \throw IoError naming the file when it cannot be opened, is not of its format, is truncated,
+///        has a face index out of range, a face with fewer than 3 vertices, a coordinate that
+///        does not parse or is not finite, or has no face at all.
+/// \throw InvalidInput when `options.non_manifold` is Refuse and the mesh is not manifold.
+/// \note OpenMesh's process-wide `omerr()` stream is disabled while faces are added (it would
+///       print one line per non-manifold face); do not read meshes from several threads at once.
+MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options = {});
+
+/// Writes `mesh` by the extension of `path` (.obj, .off, .ply — binary little-endian with double
+/// coordinates — or .stl, binary, through OpenMesh), coordinates in shortest round-trip form, so
+/// reading the file back gives the same doubles and the same vertex order. OBJ output carries
+/// `groups` as `g NAME` statements (a bare `g` before ungrouped faces) when `groups.of_face` is
+/// not empty; the other formats ignore `groups`.
+/// The file is written to a temporary file in the same directory and renamed over `path`,
+/// so a failed write never leaves a partial file or replaces an existing one.
+/// \throw IoError naming the file on an unknown extension, a non-finite coordinate (it could
+///        not be read back) or any write failure.
+/// \throw InvalidInput when writing OBJ and `groups.of_face` is neither empty nor one valid
+///        entry per face, or a group name would not read back the same (empty, or with '#',
+///        a line break or white space at either end).
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups = {});
+
+/// Writes a file by calling `write` on a binary stream into a temporary file in the directory of
+/// `path`, then renaming it over `path`: `path` holds the old file or the whole new one, never a
+/// part of either.
+/// \throw IoError naming `path` when the temporary file cannot be created, written or renamed
+///        (it is then removed); what `write` throws passes through, also after removing it.
+void write_atomically(const std::filesystem::path& path,
+                      const std::function<void(std::ostream&)>& write);
+
+}  // namespace lapdeform

@@ -1,0 +1,100 @@
+#include <lapdeform/names.h>
+
+#include <array>
+#include <utility>
+
+namespace lapdeform {
+
+namespace {
+
+template <class Enum, std::size_t N>
+using Table = std::array<std::pair<Enum, std::string_view>, N>;
+
+constexpr Table<Weighting, 3> weighting_names{{{Weighting::Uniform, "uniform"},
+                                               {Weighting::Cotangent, "cotan"},
+                                               {Weighting::MeanValue, "mean-value"}}};
+constexpr Table<Normalization, 2> normalization_names{
+    {{Normalization::None, "none"}, {Normalization::Row, "row"}}};
+constexpr Table<DegenerateTriangles, 2> degenerate_names{
+    {{DegenerateTriangles::Skip, "skip"}, {DegenerateTriangles::Error, "error"}}};
+constexpr Table<DistanceKind, 2> distance_names{
+    {{DistanceKind::Hops, "hops"}, {DistanceKind::Geodesic, "geodesic"}}};
+constexpr Table<FalloffKind, 4> falloff_names{{{FalloffKind::Linear, "linear"},
+                                               {FalloffKind::Sigmoid, "sigmoid"},
+                                               {FalloffKind::Smoothstep, "smoothstep"},
+                                               {FalloffKind::None, "none"}}};
+constexpr Table<Interpolation, 2> interpolation_names{
+    {{Interpolation::MatrixBlend, "blend"}, {Interpolation::Slerp, "slerp"}}};
+constexpr Table<SolverKind, 2> solver_names{
+    {{SolverKind::Cholesky, "cholesky"}, {SolverKind::LU, "lu"}}};
+
+template <class Enum>
+constexpr auto& table();
+template <>
+constexpr auto& table<Weighting>() { return weighting_names; }
+template <>
+constexpr auto& table<Normalization>() { return normalization_names; }
+template <>
+constexpr auto& table<DegenerateTriangles>() { return degenerate_names; }
+template <>
+constexpr auto& table<DistanceKind>() { return distance_names; }
+template <>
+constexpr auto& table<FalloffKind>() { return falloff_names; }
+template <>
+constexpr auto& table<Interpolation>() { return interpolation_names; }
+template <>
+constexpr auto& table<SolverKind>() { return solver_names; }
+
+template <class Enum>
+std::string_view name_in_table(Enum value)
+{
+    for (const auto& [v, name] : table<Enum>())
+        if (v == value)
+            return name;
+    return "?";
+}
+
+}  // namespace
+
+std::string_view to_string(Weighting value) { return name_in_table(value); }
+std::string_view to_string(Normalization value) { return name_in_table(value); }
+std::string_view to_string(DegenerateTriangles value) { return name_in_table(value); }
+std::string_view to_string(DistanceKind value) { return name_in_table(value); }
+std::string_view to_string(FalloffKind value) { return name_in_table(value); }
+std::string_view to_string(Interpolation value) { return name_in_table(value); }
+std::string_view to_string(SolverKind value) { return name_in_table(value); }
+
+template <class Enum>
+std::optional<Enum> from_string(std::string_view name)
+{
+    for (const auto& [v, n] : table<Enum>())
+        if (n == name)
+            return v;
+    return std::nullopt;
+}
+
+template <class Enum>
+std::string names_of()
+{
+    std::string names;
+    for (const auto& entry : table<Enum>())
+        names += (names.empty() ? "" : "|") + std::string(entry.second);
+    return names;
+}
+
+template std::optional<Weighting> from_string<Weighting>(std::string_view);
+template std::optional<Normalization> from_string<Normalization>(std::string_view);
+template std::optional<DegenerateTriangles> from_string<DegenerateTriangles>(std::string_view);
+template std::optional<DistanceKind> from_string<DistanceKind>(std::string_view);
+template std::optional<FalloffKind> from_string<FalloffKind>(std::string_view);
+template std::optional<Interpolation> from_string<Interpolation>(std::string_view);
+template std::optional<SolverKind> from_string<SolverKind>(std::string_view);
+template std::string names_of<Weighting>();
+template std::string names_of<Normalization>();
+template std::string names_of<DegenerateTriangles>();
+template std::string names_of<DistanceKind>();
+template std::string names_of<FalloffKind>();
+template std::string names_of<Interpolation>();
+template std::string names_of<SolverKind>();
+
+}  // namespace lapdeform

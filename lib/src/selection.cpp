@@ -1,0 +1,183 @@
+#include <lapdeform/errors.h>
+#include <lapdeform/selection.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace lapdeform {
+
+namespace {
+
+[[noreturn]] void fail(std::string_view spec, const std::string& what)
+{
+    throw InvalidInput("selection '" + std::string(spec) + "': " + what);
+}
+
+// Parses exactly `count` finite comma-separated numbers.
+std::vector<double> parse_numbers(std::string_view spec, std::string_view text, std::size_t count)
+{
+    std::vector<double> values;
+    std::size_t start = 0;
+    while (true)
+    {
+        const std::size_t comma = text.find(',', start);
+        const std::string_view token =
+            text.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (token.empty() || error != std::errc() || end != token.data() + token.size())
+            fail(spec, "'" + std::string(token) + "' is not a number");
+        if (!std::isfinite(value))
+            fail(spec, "'" + std::string(token) + "' is not finite");
+        values.push_back(value);
+        if (comma == std::string_view::npos)
+            break;
+        start = comma + 1;
+    }
+    if (values.size() != count)
+        fail(spec, "expected " + std::to_string(count) + " comma-separated numbers, got " +
+                       std::to_string(values.size()));
+    return values;
+}
+
+VertexIndices sorted_unique(VertexIndices v)
+{
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+}
+
+std::string describe(const Selection& selection)
+{
+    struct Describe
+    {
+        std::string operator()(const GroupSelection& s) const { return "group:" + s.name; }
+        std::string operator()(const IdsSelection& s) const { return "ids:" + s.file.string(); }
+        std::string operator()(const SphereSelection&) const { return "sphere"; }
+        std::string operator()(const BoxSelection&) const { return "box"; }
+        std::string operator()(const AllSelection&) const { return "all"; }
+    };
+    return std::visit(Describe{}, selection);
+}
+
+}  // namespace
+
+Selection parse_selection(std::string_view spec)
+{
+    if (spec == "all")
+        return AllSelection{};
+    const std::size_t colon = spec.find(':');
+    if (colon == std::string_view::npos)
+        fail(spec, "expected group:NAME, ids:FILE, sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 or all");
+    const std::string_view kind = spec.substr(0, colon);
+    const std::string_view rest = spec.substr(colon + 1);
+    if (kind == "group")
+    {
+        if (rest.empty())
+            fail(spec, "the group name is empty");
+        return GroupSelection{std::string(rest)};
+    }
+    if (kind == "ids")
+    {
+        if (rest.empty())
+            fail(spec, "the file name is empty");
+        return IdsSelection{std::filesystem::path(std::string(rest))};
+    }
+    if (kind == "sphere")
+    {
+        const auto v = parse_numbers(spec, rest, 4);
+        if (v[3] < 0.0)
+            fail(spec, "the radius is negative");
+        return SphereSelection{Vec3(v[0], v[1], v[2]), v[3]};
+    }
+    if (kind == "box")
+    {
+        const auto v = parse_numbers(spec, rest, 6);
+        const Vec3 lower(v[0], v[1], v[2]);
+        const Vec3 upper(v[3], v[4], v[5]);
+        if ((lower.array() > upper.array()).any())
+            fail(spec, "the box's lower corner exceeds its upper corner");
+        return BoxSelection{lower, upper};
+    }
+    fail(spec, "unknown kind '" + std::string(kind) +
+                   "' (expected group, ids, sphere, box or all)");
+}
+
+VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::size_t n_vertices)
+{
+    VertexIndices ids;
+    std::string line;
+    for (std::size_t line_number = 1; std::getline(in, line); ++line_number)
+    {
+        const std::size_t hash = line.find('#');
+        if (hash != std::string::npos)
+            line.resize(hash);
+        std::istringstream tokens(line);
+        std::string token;
+        while (tokens >> token)
+        {
+            unsigned long long id = 0;
+            const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), id);
+            const std::string where = std::string(source) + ": line " + std::to_string(line_number);
+            if (error == std::errc::result_out_of_range)
+                throw InvalidInput(where + ": vertex index " + token + " out of range (" +
+                                   std::to_string(n_vertices) + " vertices)");
+            if (error != std::errc() || end != token.data() + token.size())
+                throw InvalidInput(where + ": '" + token + "' is not a vertex index");
+            if (id >= n_vertices)
+                throw InvalidInput(where + ": vertex index " + token + " out of range (" +
+                                   std::to_string(n_vertices) + " vertices)");
+            ids.push_back(static_cast<int>(id));
+        }
+    }
+    if (in.bad())
+        throw IoError(std::string(source) + ": read error");
+    return sorted_unique(std::move(ids));
+}
+
+VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, const FaceGroups& groups)
+{
+    VertexIndices result;
+    const auto pick = [&](auto&& inside) {
+        for (auto v : mesh.vertices())
+            if (inside(point(mesh, v)))
+                result.push_back(v.idx());
+    };
+    if (const auto* s = std::get_if<GroupSelection>(&selection))
+    {
+        if (groups.empty())
+            throw InvalidInput("selection 'group:" + s->name + "': the mesh has no groups "
+                               "(only OBJ files carry them)");
+        result = groups.vertices(mesh, s->name);
+    }
+    else if (const auto* s = std::get_if<IdsSelection>(&selection))
+    {
+        std::ifstream in(s->file);
+        if (!in)
+            throw IoError(s->file.string() + ": cannot open the vertex id file");
+        result = read_vertex_ids(in, s->file.string(), mesh.n_vertices());
+    }
+    else if (const auto* s = std::get_if<SphereSelection>(&selection))
+        pick([&](const Vec3& p) { return (p - s->center).squaredNorm() <= s->radius * s->radius; });
+    else if (const auto* s = std::get_if<BoxSelection>(&selection))
+        pick([&](const Vec3& p) {
+            return (p.array() >= s->lower.array()).all() && (p.array() <= s->upper.array()).all();
+        });
+    else
+        pick([](const Vec3&) { return true; });
+
+    if (result.empty())
+        throw InvalidInput("selection '" + describe(selection) + "' matches no vertex");
+    return result;
+}
+
+VertexIndices select_vertices(std::string_view spec, const Mesh& mesh, const FaceGroups& groups)
+{
+    return select_vertices(parse_selection(spec), mesh, groups);
+}
+
+}  // namespace lapdeform

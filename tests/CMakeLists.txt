@@ -1,0 +1,43 @@
+find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+include(GoogleTest)
+
+add_executable(lapdeform_tests
+  laplacian_test.cpp
+  strength_field_test.cpp
+  transform_test.cpp
+  solver_test.cpp
+  deformation_test.cpp
+  selection_test.cpp
+  mesh_io_test.cpp
+  shapes_test.cpp
+  driver_test.cpp
+  meshes_test.cpp
+  names_test.cpp
+)
+target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
+target_compile_definitions(lapdeform_tests PRIVATE
+  LAPDEFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  $<$<TARGET_EXISTS:lapdeform_driver>:LAPDEFORM_DRIVER="$<TARGET_FILE:lapdeform_driver>">)
+if(TARGET lapdeform_driver)
+  add_dependencies(lapdeform_tests lapdeform_driver)
+endif()
+
+# LAPDEFORM_MESHES names the directory of real test meshes (e.g. ../shared/meshes); tests that need
+# one skip with a message when it is unset or the file is missing. Set at configure time it is
+# baked into the tests; otherwise ctest passes on the variable from its own environment.
+set(LAPDEFORM_MESHES "" CACHE PATH "Directory of the shared test meshes (default: from the environment)")
+if(LAPDEFORM_MESHES)
+  set(mesh_environment PROPERTIES ENVIRONMENT "LAPDEFORM_MESHES=${LAPDEFORM_MESHES}")
+endif()
+gtest_discover_tests(lapdeform_tests ${mesh_environment} DISCOVERY_TIMEOUT 60)
+
+# The README's library example, compiled in the build…
+add_executable(example_bend_bar ${PROJECT_SOURCE_DIR}/examples/bend_bar.cpp)
+target_link_libraries(example_bend_bar PRIVATE lapdeform::lapdeform lapdeform_warnings)
+
+# …and built again by a project of its own against the installed package.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -1,0 +1,205 @@
+// The driver end to end: real processes on generated meshes, and every bad input the issue lists.
+
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#ifndef LAPDEFORM_DRIVER
+#error "LAPDEFORM_DRIVER must name the driver executable"
+#endif
+
+namespace lapdeform {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome
+{
+    int exit_code = -1;
+    std::string err;
+
+    int stderr_lines() const
+    {
+        return static_cast<int>(std::count(err.begin(), err.end(), '\n'));
+    }
+};
+
+std::string read_text(const fs::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void write_text(const fs::path& p, const std::string& text)
+{
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+class Driver : public ::testing::Test
+{
+  protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() /
+               ("lapdeform_driver_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        creature_ = dir_ / "creature.obj";
+        const Shape c = make_creature();
+        write_mesh(creature_, c.mesh, c.groups);
+    }
+
+    void TearDown() override { fs::remove_all(dir_); }
+
+    // Runs the driver with `args` (already shell-quoted where needed) in the test directory.
+    Outcome run(const std::string& args) const
+    {
+        const fs::path err = dir_ / "stderr.txt";
+        const std::string command = "cd '" + dir_.string() + "' && '" + LAPDEFORM_DRIVER + "' " + args +
+                                    " > /dev/null 2> '" + err.string() + "' < /dev/null";
+        const int status = std::system(command.c_str());
+        Outcome r;
+        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.err = read_text(err);
+        fs::remove(err);
+        return r;
+    }
+
+    // Expects a failure with one line on stderr mentioning `needle`, and no file `output` made.
+    void expect_refused(const std::string& args, const std::string& needle, const fs::path& output = "out.obj")
+    {
+        SCOPED_TRACE(args);
+        const Outcome r = run(args);
+        EXPECT_NE(r.exit_code, 0);
+        EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+        EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+        EXPECT_FALSE(fs::exists(dir_ / output)) << output;
+    }
+
+    fs::path dir_;
+    fs::path creature_;
+};
+
+TEST_F(Driver, ReportsHeadEditOnTheCreature)
+{
+    const Outcome r = run("deform creature.obj -o raised.obj --handle group:head --rotate x:-15 "
+                      "--preset report --report report.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("setup"), std::string::npos);
+
+    const MeshFile in = read_mesh(creature_);
+    const MeshFile out = read_mesh(dir_ / "raised.obj");
+    ASSERT_EQ(out.mesh.n_vertices(), in.mesh.n_vertices());
+    EXPECT_EQ(out.groups.names, in.groups.names);  // groups survive, so the result can be edited again
+    const Positions P = positions(in.mesh), X = positions(out.mesh);
+    ASSERT_TRUE(X.allFinite());
+    const VertexIndices head = in.groups.vertices(in.mesh, "head");
+    double head_rise = 0.0;
+    for (int i : head)
+        head_rise += (X(i, 1) - P(i, 1)) / head.size();
+    EXPECT_GT(head_rise, 0.0) << "x:-15 raises a head that points to +z";
+
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_EQ(report["vertices"], in.mesh.n_vertices());
+    EXPECT_EQ(report["faces"], in.mesh.n_faces());
+    EXPECT_EQ(report["handle_count"], head.size());
+    EXPECT_EQ(report["fixed_count"], 0);
+    EXPECT_EQ(report["options"]["weights"], "uniform");
+    EXPECT_EQ(report["options"]["distance"], "hops");
+    EXPECT_EQ(report["options"]["falloff"], "linear");
+    EXPECT_EQ(report["options"]["interp"], "blend");
+    EXPECT_EQ(report["options"]["solver"], "lu");
+    for (const char* t : {"load", "setup", "deform_median"})
+        EXPECT_GE(report["timings_ms"][t].get<double>(), 0.0) << t;
+}
+
+TEST_F(Driver, FramesShareOneFactorisation)
+{
+    const Outcome r = run("deform creature.obj -o anim.off --handle group:tail --fixed group:head "
+                      "--rotate y:40 --pivot centroid --frames 3 --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");
+    for (const char* f : {"anim_000.off", "anim_001.off", "anim_002.off"})
+        ASSERT_TRUE(fs::exists(dir_ / f)) << f;
+    // Frame 0 is the identity pose: the input itself.
+    const Positions P = positions(read_mesh(creature_).mesh);
+    const Positions X0 = positions(read_mesh(dir_ / "anim_000.off").mesh);
+    EXPECT_LT((X0 - P).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
+    const Positions X2 = positions(read_mesh(dir_ / "anim_002.off").mesh);
+    EXPECT_GT((X2 - P).cwiseAbs().maxCoeff(), 1.0);
+}
+
+TEST_F(Driver, PolygonsAreTriangulatedWithANotice)
+{
+    write_text(dir_ / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
+    const Outcome r = run("deform quad.obj -o out.obj --handle ids:h.txt --translate 0,0,1 --falloff none");
+    // h.txt is missing: fails cleanly first.
+    EXPECT_NE(r.exit_code, 0);
+    write_text(dir_ / "h.txt", "0 1 2 3\n");
+    const Outcome ok = run("deform quad.obj -o out.obj --handle ids:h.txt --translate 0,0,1 --falloff none");
+    ASSERT_EQ(ok.exit_code, 0) << ok.err;
+    EXPECT_NE(ok.err.find("triangulated"), std::string::npos) << ok.err;
+    EXPECT_EQ(read_mesh(dir_ / "out.obj").mesh.n_faces(), 2u);
+}
+
+TEST_F(Driver, HelpForTheDriverAndEachCommand)
+{
+    EXPECT_EQ(run("--help").exit_code, 0);
+    EXPECT_EQ(run("deform --help").exit_code, 0);
+    EXPECT_EQ(run("generate --help").exit_code, 0);
+}
+
+TEST_F(Driver, BadInputIsRefusedWithOneLineAndNoOutput)
+{
+    const std::string ok = " -o out.obj --handle group:head --rotate x:-15 --quiet";
+    expect_refused("deform missing.obj" + ok, "missing.obj");
+    fs::create_directory(dir_ / "folder.obj");
+    expect_refused("deform folder.obj" + ok, "folder.obj");
+    write_text(dir_ / "garbage.obj", "this is not a mesh\n");
+    expect_refused("deform garbage.obj" + ok, "garbage.obj");
+    write_text(dir_ / "short.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n");
+    expect_refused("deform short.off -o out.obj --handle all --quiet", "short.off");
+    write_text(dir_ / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+    expect_refused("deform nan.obj -o out.obj --handle all --quiet", "nan.obj");
+    expect_refused("deform creature.obj -o out.obj --handle sphere:0,0,9999,1 --quiet", "sphere");
+    expect_refused("deform creature.obj -o out.obj --handle group:nose --quiet", "leg_front_left");
+    write_text(dir_ / "ids.txt", "0 1 99999999\n");
+    expect_refused("deform creature.obj -o out.obj --handle ids:ids.txt --quiet", "ids.txt");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --fixed group:head --quiet", "overlap");
+    expect_refused("deform creature.obj -o creature.obj --handle group:head --quiet", "input");
+    expect_refused("deform creature.obj -o ./sub/../creature.obj --handle group:head --quiet", "input",
+                   "sub");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --bogus --quiet", "--bogus");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --rotate x:abc --quiet", "--rotate");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --rotate 0,0,0:10 --quiet", "--rotate");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --weights cotangent --quiet", "--weights");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --frames 0 --quiet", "--frames");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --falloff sigmoid:1 --quiet", "--falloff");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --handle-weight -1 --quiet",
+                   "--handle-weight");
+    expect_refused("deform creature.obj -o out.xyz --handle group:head --quiet", "out.xyz", "out.xyz");
+    expect_refused("deform creature.obj -o nodir/out.obj --handle group:head --quiet", "nodir");
+    expect_refused("deform creature.obj --handle group:head --quiet", "--output");
+    EXPECT_EQ(read_mesh(creature_).mesh.n_vertices(), make_creature().mesh.n_vertices());
+}
+
+TEST_F(Driver, FailedRunLeavesAnExistingOutputUntouched)
+{
+    write_text(dir_ / "out.obj", "previous result\n");
+    const Outcome r = run("deform creature.obj -o out.obj --handle group:nose --quiet");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(read_text(dir_ / "out.obj"), "previous result\n");
+}
+
+}  // namespace
+}  // namespace lapdeform

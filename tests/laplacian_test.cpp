@@ -1,0 +1,308 @@
+#include "test_meshes.h"
+
+#include "test_printers.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/laplacian.h>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace lapdeform {
+namespace {
+
+constexpr double kExact = 1e-15;        // a few ulps of values of order 1
+constexpr double kRoundoff = 1e-12;     // sums of a few dozen such values
+constexpr double kScaleRoundoff = 1e-9; // relative change allowed under scaling by 1e±8
+
+Eigen::MatrixXd dense(const Eigen::SparseMatrix<double>& A) { return Eigen::MatrixXd(A); }
+
+LaplacianOptions with(Weighting w, Normalization n = Normalization::Row)
+{
+    LaplacianOptions o;
+    o.weighting = w;
+    o.normalization = n;
+    return o;
+}
+
+Mesh jittered_sphere()
+{
+    Mesh m = make_icosphere(2);
+    test::jitter(m, 0.05, 7);
+    return m;
+}
+
+TEST(CornerCotangents, RightIsoscelesTriangleIsExactlyZeroOneOne)
+{
+    const auto cot = corner_cotangents({0, 0, 0}, {1, 0, 0}, {0, 1, 0});
+    EXPECT_EQ(cot[0], 0.0);
+    EXPECT_EQ(cot[1], 1.0);
+    EXPECT_EQ(cot[2], 1.0);
+}
+
+TEST(CornerCotangents, EquilateralTriangleIsOneOverRootThree)
+{
+    const auto cot = corner_cotangents({0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0});
+    for (double c : cot)
+        EXPECT_NEAR(c, 1.0 / std::sqrt(3.0), kExact);
+}
+
+TEST(CornerCotangents, ObtuseCornerIsNegative)
+{
+    // 120° at vertex 0: cot = −1/√3.
+    const auto cot = corner_cotangents({0, 0, 0}, {1, 0, 0}, {-0.5, std::sqrt(3.0) / 2, 0});
+    EXPECT_NEAR(cot[0], -1.0 / std::sqrt(3.0), kExact);
+}
+
+TEST(CornerCotangents, UnchangedByScaling)
+{
+    const Vec3 p0(0.3, -0.2, 0.1), p1(1.1, 0.4, -0.3), p2(0.2, 0.9, 0.5);
+    const auto reference = corner_cotangents(p0, p1, p2);
+    for (double s : {1e-8, 1e8})
+    {
+        const auto cot = corner_cotangents(s * p0, s * p1, s * p2);
+        for (int k = 0; k < 3; ++k)
+            EXPECT_NEAR(cot[k], reference[k], kScaleRoundoff * std::abs(reference[k]));
+    }
+}
+
+TEST(MeanValue, EquilateralHalfAngleTangentIsOneOverRootThree)
+{
+    EXPECT_NEAR(half_angle_tangent({0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}),
+                1.0 / std::sqrt(3.0), kExact);
+    // tan(45°/2) = √2 − 1 for the right isosceles triangle's 45° corner.
+    EXPECT_NEAR(half_angle_tangent({1, 0, 0}, {0, 0, 0}, {0, 1, 0}), std::sqrt(2.0) - 1.0, kExact);
+}
+
+TEST(MeanValue, WeightOfRegularOneRingEdge)
+{
+    // Both angles beside a spoke of a regular hexagon are 60°; the spoke has length 1.
+    const Vec3 c(0, 0, 0), j(1, 0, 0);
+    const Vec3 prev(0.5, -std::sqrt(3.0) / 2, 0), next(0.5, std::sqrt(3.0) / 2, 0);
+    EXPECT_NEAR(mean_value_weight(c, j, prev, next), 2.0 / std::sqrt(3.0), kExact);
+}
+
+TEST(MeanValue, HalfAngleTangentsUnchangedByScaling)
+{
+    const Vec3 c(0.3, -0.2, 0.1), a(1.1, 0.4, -0.3), b(0.2, 0.9, 0.5);
+    const double reference = half_angle_tangent(c, a, b);
+    for (double s : {1e-8, 1e8})
+        EXPECT_NEAR(half_angle_tangent(s * c, s * a, s * b), reference, kScaleRoundoff * reference);
+}
+
+TEST(MeanValue, WeightsArePositive)
+{
+    const Mesh mesh = jittered_sphere();
+    const auto L = laplacian_matrix(mesh, with(Weighting::MeanValue, Normalization::None)).L;
+    for (int j = 0; j < L.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(L, j); it; ++it)
+        {
+            if (it.row() != it.col())
+            {
+                EXPECT_LT(it.value(), 0.0) << "entry (" << it.row() << ", " << it.col() << ")";
+            }
+        }
+}
+
+TEST(DegenerateTriangle, CollinearAndZeroLengthDetected)
+{
+    EXPECT_TRUE(is_degenerate_triangle({0, 0, 0}, {1, 0, 0}, {2, 0, 0}));
+    EXPECT_TRUE(is_degenerate_triangle({0, 0, 0}, {0, 0, 0}, {0, 0, 0}));
+    EXPECT_TRUE(is_degenerate_triangle({0, 0, 0}, {1, 0, 0}, {0.5, 1e-12, 0}));
+    EXPECT_FALSE(is_degenerate_triangle({0, 0, 0}, {1, 0, 0}, {0.5, 1e-6, 0}));
+    EXPECT_FALSE(is_degenerate_triangle({0, 0, 0}, {1e-9, 0, 0}, {0, 1e-9, 0}));  // tiny but shapely
+}
+
+class EveryScheme : public ::testing::TestWithParam<std::tuple<Weighting, Normalization>>
+{
+};
+
+TEST_P(EveryScheme, RowsSumToZero)
+{
+    const auto [w, n] = GetParam();
+    for (const Mesh& mesh : {jittered_sphere(), make_grid(6, 5)})
+    {
+        const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(w, n)).L);
+        EXPECT_LT(L.rowwise().sum().cwiseAbs().maxCoeff(), kRoundoff);
+    }
+}
+
+TEST_P(EveryScheme, PatternIsDiagonalPlusBothDirectionsOfEveryEdge)
+{
+    const auto [w, n] = GetParam();
+    const Mesh mesh = jittered_sphere();
+    const auto L = laplacian_matrix(mesh, with(w, n)).L;
+    EXPECT_EQ(L.nonZeros(), static_cast<Eigen::Index>(mesh.n_vertices() + 2 * mesh.n_edges()));
+}
+
+TEST_P(EveryScheme, ScalingTheMeshScalesTheOperatorAsItsUnitsSay)
+{
+    // Every operator but raw mean-value weights (units 1/length) is dimensionless.
+    const auto [w, n] = GetParam();
+    const bool per_length = w == Weighting::MeanValue && n == Normalization::None;
+    const Mesh mesh = jittered_sphere();
+    const Eigen::MatrixXd reference = dense(laplacian_matrix(mesh, with(w, n)).L);
+    for (double s : {1e-8, 1e8})
+    {
+        const Eigen::MatrixXd expected = per_length ? Eigen::MatrixXd(reference / s) : reference;
+        const Eigen::MatrixXd L = dense(laplacian_matrix(test::scaled(mesh, s), with(w, n)).L);
+        EXPECT_LT((L - expected).cwiseAbs().maxCoeff(), kScaleRoundoff * expected.cwiseAbs().maxCoeff())
+            << "scale " << s;
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Laplacian, EveryScheme,
+    ::testing::Combine(::testing::Values(Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue),
+                       ::testing::Values(Normalization::None, Normalization::Row)));
+
+TEST(Laplacian, UniformRowNormalisedIsTheReportsOperator)
+{
+    const Mesh mesh = test::one_ring(6);
+    const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(Weighting::Uniform)).L);
+    EXPECT_EQ(L(0, 0), 1.0);
+    for (int j = 1; j <= 6; ++j)
+        EXPECT_EQ(L(0, j), -1.0 / 6.0);
+    // A rim vertex has the centre and two rim neighbours.
+    EXPECT_EQ(L(1, 1), 1.0);
+    EXPECT_EQ(L(1, 0), -1.0 / 3.0);
+}
+
+TEST(Laplacian, CotangentOfRegularOneRing)
+{
+    // The triangles of a regular hexagon's fan are equilateral: every angle is 60°.
+    const Mesh mesh = test::one_ring(6);
+    const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(Weighting::Cotangent, Normalization::None)).L);
+    for (int j = 1; j <= 6; ++j)
+        EXPECT_NEAR(L(0, j), -1.0 / std::sqrt(3.0), kExact);
+    EXPECT_NEAR(L(0, 0), 6.0 / std::sqrt(3.0), kRoundoff);
+    // A boundary edge has one triangle: ½ cot 60°.
+    EXPECT_NEAR(L(1, 2), -0.5 / std::sqrt(3.0), kExact);
+}
+
+TEST(Laplacian, CotangentAndUniformAreSymmetricWithoutNormalisation)
+{
+    const Mesh mesh = jittered_sphere();
+    for (Weighting w : {Weighting::Uniform, Weighting::Cotangent})
+    {
+        const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(w, Normalization::None)).L);
+        EXPECT_LT((L - L.transpose()).cwiseAbs().maxCoeff(), kRoundoff);
+    }
+}
+
+TEST(Laplacian, MeanValueIsNotSymmetric)
+{
+    const Mesh mesh = jittered_sphere();
+    const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(Weighting::MeanValue, Normalization::None)).L);
+    EXPECT_GT((L - L.transpose()).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+TEST(Laplacian, CotangentHasLinearPrecisionOnAPlanarMesh)
+{
+    Mesh grid = make_grid(8, 7, 0.5);
+    test::jitter_interior(grid, 0.15, 11);
+    const Positions P = positions(grid);
+    const Positions cot = laplacian_matrix(grid, with(Weighting::Cotangent)).L * P;
+    const Positions uni = laplacian_matrix(grid, with(Weighting::Uniform)).L * P;
+    double uniform_residual = 0.0;
+    for (auto v : grid.vertices())
+        if (!grid.is_boundary(v))
+        {
+            EXPECT_LT(cot.row(v.idx()).norm(), kRoundoff) << "vertex " << v.idx();
+            uniform_residual = std::max(uniform_residual, uni.row(v.idx()).norm());
+        }
+    // Uniform weights do not have it: the test can tell the difference.
+    EXPECT_GT(uniform_residual, 1e-3);
+}
+
+TEST(Laplacian, AssembledMatrixEqualsSumOfTriangleKernels)
+{
+    const Mesh mesh = jittered_sphere();
+    const int n = static_cast<int>(mesh.n_vertices());
+    Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(n, n);
+    for (auto f : mesh.faces())
+    {
+        std::array<int, 3> v;
+        int k = 0;
+        for (auto u : f.vertices())
+            v[k++] = u.idx();
+        const auto cot = corner_cotangents(point(mesh, Mesh::VertexHandle(v[0])),
+                                           point(mesh, Mesh::VertexHandle(v[1])),
+                                           point(mesh, Mesh::VertexHandle(v[2])));
+        for (int c = 0; c < 3; ++c)
+        {
+            const int i = v[(c + 1) % 3];
+            const int j = v[(c + 2) % 3];
+            const double w = 0.5 * cot[c];
+            expected(i, j) -= w;
+            expected(j, i) -= w;
+            expected(i, i) += w;
+            expected(j, j) += w;
+        }
+    }
+    const Eigen::MatrixXd L = dense(laplacian_matrix(mesh, with(Weighting::Cotangent, Normalization::None)).L);
+    EXPECT_LT((L - expected).cwiseAbs().maxCoeff(), kRoundoff);
+}
+
+// Two triangles on edge (0, 1) whose opposite angles are both close to 180°.
+Mesh flat_kite()
+{
+    return test::make_mesh({{0, 0, 0}, {2, 0, 0}, {1, 0.2, 0}, {1, -0.2, 0}}, {{0, 1, 2}, {1, 0, 3}});
+}
+
+TEST(Laplacian, NegativeCotangentWeightsCountedAndClamped)
+{
+    const Mesh kite = flat_kite();
+    LaplacianOptions o = with(Weighting::Cotangent, Normalization::None);
+    const auto raw = laplacian_matrix(kite, o);
+    EXPECT_EQ(raw.negative_weights, 1);
+    EXPECT_GT(raw.L.coeff(0, 1), 0.0);  // −w with w < 0
+
+    o.clamp_negative = true;
+    const auto clamped = laplacian_matrix(kite, o);
+    EXPECT_EQ(clamped.negative_weights, 1);
+    EXPECT_EQ(clamped.L.coeff(0, 1), 0.0);
+    EXPECT_EQ(clamped.L.nonZeros(), raw.L.nonZeros());  // the pattern stays
+    const Eigen::MatrixXd L = dense(clamped.L);
+    EXPECT_LT(L.rowwise().sum().cwiseAbs().maxCoeff(), kRoundoff);
+    for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+        {
+            if (i != j)
+            {
+                EXPECT_LE(L(i, j), 0.0) << "entry (" << i << ", " << j << ")";
+            }
+        }
+}
+
+TEST(Laplacian, DegenerateTriangleSkippedOrRefused)
+{
+    // A square split into two triangles, plus a collinear sliver on the bottom edge.
+    const Mesh mesh = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0, 0}},
+                                      {{0, 2, 3}, {0, 4, 2}, {4, 1, 2}, {0, 1, 4}});
+    LaplacianOptions o = with(Weighting::Cotangent);
+    const auto skipped = laplacian_matrix(mesh, o);
+    EXPECT_EQ(skipped.degenerate_triangles, 1);
+    EXPECT_TRUE(Eigen::MatrixXd(skipped.L).allFinite());
+    EXPECT_LT(dense(skipped.L).rowwise().sum().cwiseAbs().maxCoeff(), kRoundoff);
+
+    o.degenerate = DegenerateTriangles::Error;
+    EXPECT_THROW(laplacian_matrix(mesh, o), InvalidInput);
+}
+
+TEST(Laplacian, IsolatedVertexHasZeroRow)
+{
+    Mesh mesh = test::right_triangle();
+    mesh.add_vertex(Mesh::Point(5, 5, 5));
+    for (Weighting w : {Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue})
+    {
+        const auto lap = laplacian_matrix(mesh, with(w));
+        ASSERT_EQ(lap.zero_rows, VertexIndices{3});
+        EXPECT_EQ(dense(lap.L).row(3).cwiseAbs().sum(), 0.0);
+    }
+}
+
+}  // namespace
+}  // namespace lapdeform

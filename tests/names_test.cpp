@@ -1,0 +1,31 @@
+#include <lapdeform/names.h>
+
+#include <gtest/gtest.h>
+
+namespace lapdeform {
+namespace {
+
+template <class Enum>
+void expect_round_trip(std::initializer_list<Enum> values, const std::string& all)
+{
+    for (Enum v : values)
+        EXPECT_EQ(from_string<Enum>(to_string(v)), v) << to_string(v);
+    EXPECT_EQ(names_of<Enum>(), all);
+    EXPECT_FALSE(from_string<Enum>("bogus").has_value());
+}
+
+TEST(Names, EveryEnumRoundTrips)
+{
+    expect_round_trip({Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue},
+                      "uniform|cotan|mean-value");
+    expect_round_trip({Normalization::None, Normalization::Row}, "none|row");
+    expect_round_trip({DegenerateTriangles::Skip, DegenerateTriangles::Error}, "skip|error");
+    expect_round_trip({DistanceKind::Hops, DistanceKind::Geodesic}, "hops|geodesic");
+    expect_round_trip({FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep, FalloffKind::None},
+                      "linear|sigmoid|smoothstep|none");
+    expect_round_trip({Interpolation::MatrixBlend, Interpolation::Slerp}, "blend|slerp");
+    expect_round_trip({SolverKind::Cholesky, SolverKind::LU}, "cholesky|lu");
+}
+
+}  // namespace
+}  // namespace lapdeform

@@ -1,0 +1,138 @@
+#include "test_printers.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/solver.h>
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace lapdeform {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+constexpr double kRoundoff = 1e-12;
+
+// The 4 × 4 path Laplacian with unit Dirichlet ends: tridiag(−1, 2, −1).
+SparseMatrix path_matrix(int n = 4)
+{
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < n; ++i)
+    {
+        t.emplace_back(i, i, 2.0);
+        if (i + 1 < n)
+        {
+            t.emplace_back(i, i + 1, -1.0);
+            t.emplace_back(i + 1, i, -1.0);
+        }
+    }
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    return A;
+}
+
+// A random sparse SPD matrix: BᵀB + I for a sparse B, from a seeded generator.
+SparseMatrix random_spd(int n, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> index(0, n - 1);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int k = 0; k < 4 * n; ++k)
+        t.emplace_back(index(rng), index(rng), value(rng));
+    SparseMatrix B(n, n);
+    B.setFromTriplets(t.begin(), t.end());
+    SparseMatrix I(n, n);
+    I.setIdentity();
+    SparseMatrix A = SparseMatrix(B.transpose()) * B + I;
+    A.makeCompressed();
+    return A;
+}
+
+class EverySolver : public ::testing::TestWithParam<SolverKind>
+{
+};
+
+TEST_P(EverySolver, PathLaplacianKnownAnswers)
+{
+    const SparseMatrix A = path_matrix();
+    Eigen::MatrixXd B(4, 2);
+    B.col(0) << 1, 0, 0, 1;  // A·(1, 1, 1, 1) = (1, 0, 0, 1)
+    B.col(1) << 0, 0, 0, 5;  // A·(1, 2, 3, 4) = (0, 0, 0, 5)
+    const Eigen::MatrixXd X = solve_once(A, B, GetParam());
+    Eigen::MatrixXd expected(4, 2);
+    expected.col(0) << 1, 1, 1, 1;
+    expected.col(1) << 1, 2, 3, 4;
+    EXPECT_LT((X - expected).cwiseAbs().maxCoeff(), kRoundoff);
+}
+
+TEST_P(EverySolver, PrefactoredEqualsOneShotAndResidualIsSmall)
+{
+    const SparseMatrix A = random_spd(200, 5);
+    std::mt19937 rng(9);
+    std::normal_distribution<double> normal;
+    LinearSolver solver(GetParam());
+    solver.compute(A);
+    EXPECT_EQ(solver.size(), 200);
+    for (int pose = 0; pose < 3; ++pose)
+    {
+        const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(200, 3, [&] { return normal(rng); });
+        const Eigen::MatrixXd X = solver.solve(B);
+        EXPECT_LT((X - solve_once(A, B, GetParam())).cwiseAbs().maxCoeff(), kRoundoff);
+        EXPECT_LT((A * X - B).norm() / B.norm(), kRoundoff);
+    }
+}
+
+TEST_P(EverySolver, RefactorizeWithSamePattern)
+{
+    SparseMatrix A = random_spd(50, 2);
+    LinearSolver solver(GetParam());
+    solver.analyze(A);
+    solver.factorize(A);
+    A.coeffs() *= 2.0;  // same pattern, new values
+    solver.factorize(A);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(50, 1);
+    EXPECT_LT((A * solver.solve(B) - B).norm(), kRoundoff * 50);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solver, EverySolver, ::testing::Values(SolverKind::Cholesky, SolverKind::LU));
+
+TEST(Solver, CholeskyAndLuAgree)
+{
+    const SparseMatrix A = random_spd(300, 13);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(300, 3);
+    EXPECT_LT((solve_once(A, B, SolverKind::Cholesky) - solve_once(A, B, SolverKind::LU))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-10);
+}
+
+TEST(Solver, CholeskyRefusesAnIndefiniteMatrix)
+{
+    SparseMatrix A(2, 2);
+    A.insert(0, 0) = 1.0;
+    A.insert(0, 1) = 2.0;
+    A.insert(1, 0) = 2.0;
+    A.insert(1, 1) = 1.0;
+    A.makeCompressed();
+    LinearSolver solver(SolverKind::Cholesky);
+    EXPECT_THROW(solver.compute(A), SolverError);
+}
+
+TEST(Solver, SingularMatrixIsASolverError)
+{
+    // The path Laplacian without Dirichlet ends: constants are in its null space.
+    SparseMatrix A = path_matrix(3);
+    A.coeffRef(0, 0) = 1.0;
+    A.coeffRef(2, 2) = 1.0;
+    A.coeffRef(1, 1) = 2.0;
+    Eigen::MatrixXd singular = Eigen::MatrixXd(A);
+    ASSERT_NEAR(singular.determinant(), 0.0, kRoundoff);
+    for (SolverKind kind : {SolverKind::Cholesky, SolverKind::LU})
+        EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError)
+            << (kind == SolverKind::LU ? "LU" : "Cholesky");
+}
+
+}  // namespace
+}  // namespace lapdeform

@@ -1,0 +1,78 @@
+#pragma once
+// Small procedural meshes with known answers, for the kernel and matrix tests.
+
+#include <lapdeform/shapes.h>
+#include <lapdeform/types.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace lapdeform::test {
+
+/// A mesh from positions and triangles (indices into `points`).
+inline Mesh make_mesh(const std::vector<Vec3>& points, const std::vector<std::array<int, 3>>& faces)
+{
+    Mesh mesh;
+    for (const Vec3& p : points)
+        mesh.add_vertex(Mesh::Point(p.x(), p.y(), p.z()));
+    for (const auto& f : faces)
+        mesh.add_face(Mesh::VertexHandle(f[0]), Mesh::VertexHandle(f[1]), Mesh::VertexHandle(f[2]));
+    return mesh;
+}
+
+/// The right isosceles triangle with the right angle at vertex 0.
+inline Mesh right_triangle()
+{
+    return make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2}});
+}
+
+/// The equilateral triangle of side 1.
+inline Mesh equilateral_triangle()
+{
+    return make_mesh({{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2.0, 0}}, {{0, 1, 2}});
+}
+
+/// A regular one-ring: vertex 0 at the origin, `valence` vertices on the unit circle around it.
+inline Mesh one_ring(int valence = 6)
+{
+    std::vector<Vec3> points{{0, 0, 0}};
+    std::vector<std::array<int, 3>> faces;
+    for (int k = 0; k < valence; ++k)
+    {
+        const double a = 2.0 * M_PI * k / valence;
+        points.emplace_back(std::cos(a), std::sin(a), 0.0);
+        faces.push_back({0, 1 + k, 1 + (k + 1) % valence});
+    }
+    return make_mesh(points, faces);
+}
+
+/// Moves every interior vertex of a planar grid by a seeded random offset in the plane (up to
+/// `amount` times the spacing), keeping the grid planar and its triangles positively oriented.
+inline void jitter_interior(Mesh& grid, double amount, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> offset(-amount, amount);
+    for (auto v : grid.vertices())
+        if (!grid.is_boundary(v))
+            grid.point(v) += Mesh::Point(offset(rng), offset(rng), 0.0);
+}
+
+/// Moves every vertex by a seeded random offset of up to `amount` in each coordinate.
+inline void jitter(Mesh& mesh, double amount, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> offset(-amount, amount);
+    for (auto v : mesh.vertices())
+        mesh.point(v) += Mesh::Point(offset(rng), offset(rng), offset(rng));
+}
+
+/// `mesh` with every point multiplied by `s`.
+inline Mesh scaled(Mesh mesh, double s)
+{
+    for (auto v : mesh.vertices())
+        mesh.point(v) *= s;
+    return mesh;
+}
+
+}  // namespace lapdeform::test
