@@ -268,7 +268,7 @@ void add_deform_command(CLI::App& app)
         "Defaults are the paper's choices: cotan weights (row-normalised), geodesic distance, "
         "smoothstep falloff, slerp interpolation, cholesky. --preset report gives the report's "
         "system exactly (uniform weights, hops, linear falloff, matrix blend, LU); options given "
-        "after it override it.\n"
+        "explicitly override it.\n"
         "Example: lapdeform deform tiger.obj -o raised.obj --handle group:object11 "
         "--rotate x:-15 --preset report");
     cmd->add_option("input", args->input, "Input mesh (.obj, .off, .ply, .stl)")->required();
@@ -276,10 +276,17 @@ void add_deform_command(CLI::App& app)
                     "Output mesh; its extension picks the format; with --frames N, a zero-padded "
                     "frame number goes before the extension")
         ->required();
+    // One value per occurrence, every occurrence kept: `--handle A --handle B` is the union, and
+    // a positional INPUT after `--handle A` stays the input.
     cmd->add_option("--handle", args->handle, "Handle selection SEL (repeatable: the union)")
         ->required()
+        ->expected(1)
+        ->allow_extra_args(false)
         ->take_all();
-    cmd->add_option("--fixed", args->fixed, "Fixed selection SEL (repeatable: the union)")->take_all();
+    cmd->add_option("--fixed", args->fixed, "Fixed selection SEL (repeatable: the union)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->take_all();
     cmd->add_option("--rotate", args->rotate, "Handle rotation AXIS:DEG, AXIS x, y, z or AX,AY,AZ");
     cmd->add_option("--pivot", args->pivot,
                     "Rotation centre: origin (as in the report), centroid (of the handle) or X,Y,Z")

@@ -14,6 +14,7 @@ add_executable(lapdeform_tests
   driver_test.cpp
   meshes_test.cpp
   names_test.cpp
+  readme_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 target_compile_definitions(lapdeform_tests PRIVATE

@@ -123,6 +123,21 @@ TEST_F(Driver, ReportsHeadEditOnTheCreature)
         EXPECT_GE(report["timings_ms"][t].get<double>(), 0.0) << t;
 }
 
+TEST_F(Driver, RepeatedHandlesAreTheUnionAndTheInputMayFollowThem)
+{
+    const Outcome r = run("deform --handle group:head creature.obj --handle group:tail -o out.obj "
+                          "--rotate x:-15 --report report.json --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const MeshFile in = read_mesh(creature_);
+    VertexIndices both = in.groups.vertices(in.mesh, "head");
+    const VertexIndices tail = in.groups.vertices(in.mesh, "tail");
+    both.insert(both.end(), tail.begin(), tail.end());
+    std::sort(both.begin(), both.end());
+    both.erase(std::unique(both.begin(), both.end()), both.end());
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_EQ(report["handle_count"], both.size());
+}
+
 TEST_F(Driver, FramesShareOneFactorisation)
 {
     const Outcome r = run("deform creature.obj -o anim.off --handle group:tail --fixed group:head "

@@ -1357,18 +1357,34 @@ void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string&
             "' would not read back (empty, '#', line break or white space at an end)");
 }
 
+// "x y z\n" in shortest round-trip form: the vertex line of OBJ and OFF.
+void ascii_point(Output& out, const Mesh::Point& p)
+{
+    out.number(p[0]);
+    out.text(" ");
+    out.number(p[1]);
+    out.text(" ");
+    out.number(p[2]);
+    out.text("\n");
+}
+
+// " i j k\n", the face's vertex indices counted from `base` (1 for OBJ, 0 for OFF).
+void ascii_face(Output& out, const Mesh& mesh, Mesh::FaceHandle f, int base)
+{
+    for (const auto v : mesh.fv_range(f))
+    {
+        out.text(" ");
+        out.number(v.idx() + base);
+    }
+    out.text("\n");
+}
+
 void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const std::string& name)
 {
     for (std::size_t k = 0; k < mesh.n_vertices(); ++k)
     {
-        const Mesh::Point p = finite_point(mesh, k, name);
         out.text("v ");
-        out.number(p[0]);
-        out.text(" ");
-        out.number(p[1]);
-        out.text(" ");
-        out.number(p[2]);
-        out.text("\n");
+        ascii_point(out, finite_point(mesh, k, name));
     }
     const bool grouped = !groups.of_face.empty();
     int group = -1;
@@ -1382,12 +1398,7 @@ void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const st
                                : "g " + groups.names[static_cast<std::size_t>(group)] + "\n");
         }
         out.text("f");
-        for (const auto v : mesh.fv_range(f))
-        {
-            out.text(" ");
-            out.number(v.idx() + 1);
-        }
-        out.text("\n");
+        ascii_face(out, mesh, f, 1);
     }
 }
 
@@ -1399,24 +1410,11 @@ void write_off(Output& out, const Mesh& mesh, const std::string& name)
     out.number(count_faces(mesh));
     out.text(" 0\n");
     for (std::size_t k = 0; k < mesh.n_vertices(); ++k)
-    {
-        const Mesh::Point p = finite_point(mesh, k, name);
-        out.number(p[0]);
-        out.text(" ");
-        out.number(p[1]);
-        out.text(" ");
-        out.number(p[2]);
-        out.text("\n");
-    }
+        ascii_point(out, finite_point(mesh, k, name));
     for (const auto f : mesh.faces())
     {
         out.text("3");
-        for (const auto v : mesh.fv_range(f))
-        {
-            out.text(" ");
-            out.number(v.idx());
-        }
-        out.text("\n");
+        ascii_face(out, mesh, f, 0);
     }
 }
 
