@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.21)
 project(lapdeform VERSION 0.1.0
   DESCRIPTION "Large mesh deformation with Laplacian coordinates"
   LANGUAGES CXX)
@@ -6,13 +6,15 @@ project(lapdeform VERSION 0.1.0
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Alone, lapdeform builds Release with its driver, tests and benchmarks; as a subproject
+# (add_subdirectory) it builds only the library and leaves the parent's build type alone.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(LAPDEFORM_BUILD_APPS  "Build the lapdeform driver" ON)
-option(LAPDEFORM_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(LAPDEFORM_BUILD_APPS  "Build the lapdeform driver" ${PROJECT_IS_TOP_LEVEL})
+option(LAPDEFORM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
+option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
 
 # Warnings for the project's own targets only (never for dependencies' headers).

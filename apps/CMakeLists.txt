@@ -6,6 +6,7 @@ add_executable(lapdeform_driver
   arguments.cpp
   deform_command.cpp
   output.cpp
+  edit.cpp
   generate_command.cpp
 )
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)

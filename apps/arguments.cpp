@@ -70,8 +70,9 @@ Rotation parse_rotation(std::string_view option, std::string_view text)
         if (v.size() != 3)
             fail(option, text, "the axis is x, y, z or three numbers AX,AY,AZ");
         r.axis = Vec3(v[0], v[1], v[2]);
-        if (!(r.axis.norm() > 0.0))
-            fail(option, text, "the axis is the zero vector");
+        const double length = r.axis.stableNorm();
+        if (!(length > 0.0) || !std::isfinite(length))
+            fail(option, text, "the axis must be a non-zero direction");
     }
     r.degrees = parse_number(option, text, text.substr(colon + 1));
     return r;
@@ -89,6 +90,8 @@ Falloff parse_falloff(std::string_view option, std::string_view text)
         const auto v = parse_list(option, text, text.substr(colon + 1));
         if (v.size() != 2)
             fail(option, text, "expected sigmoid:A,B");
+        if (!(v[0] > 0.0))
+            fail(option, text, "the slope A must be positive (the strength falls away from the handle)");
         f.sigmoid_slope = v[0];
         f.sigmoid_offset = v[1];
     }

@@ -34,7 +34,7 @@ void run(const GenerateArguments& a)
         shape = make_bar(a.length, a.width, a.segments, a.segments_across);
     else
         shape.mesh = make_icosphere(a.subdivisions);
-    write_mesh(a.output, shape.mesh, shape.groups);
+    write_mesh(a.output, shape.mesh, shape.groups);  // atomic by itself: one file
     std::cerr << "generate " << a.shape << ": " << shape.mesh.n_vertices() << " vertices, "
               << shape.mesh.n_faces() << " faces, " << shape.groups.names.size() << " groups -> "
               << a.output << '\n';

@@ -3,9 +3,10 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
-#include <ostream>
 
 namespace lapdeform::cli {
 
@@ -57,21 +58,68 @@ std::vector<fs::path> frame_paths(const fs::path& output, int frames)
     return paths;
 }
 
-void check_output_path(const fs::path& output, const fs::path& input, const char* option)
+namespace {
+
+// The path with `.`, `..` and links resolved as far as it exists.
+fs::path resolved(const fs::path& p)
 {
     std::error_code ec;
-    const bool same = fs::weakly_canonical(output, ec) == fs::weakly_canonical(input, ec) ||
-                      (fs::exists(output, ec) && fs::equivalent(output, input, ec));
-    if (same)
-        throw InvalidInput(std::string(option) + " '" + output.string() +
-                           "': is the input file; lapdeform never overwrites its input");
-    if (fs::is_directory(output, ec))
-        throw InvalidInput(std::string(option) + " '" + output.string() + "': is a directory");
+    const fs::path absolute = fs::absolute(p, ec).lexically_normal();
+    fs::path r = fs::weakly_canonical(absolute, ec);
+    return ec ? absolute : r;
 }
 
-void write_text(const fs::path& path, const std::string& text)
+}  // namespace
+
+Outputs::~Outputs()
 {
-    write_atomically(path, [&](std::ostream& out) { out << text; });
+    for (const auto& [temp, target] : staged_)
+    {
+        std::error_code ec;
+        fs::remove(temp, ec);
+    }
+}
+
+void Outputs::add(const fs::path& target, const char* option, bool mesh)
+{
+    const std::string where = std::string(option) + " '" + target.string() + "'";
+    std::error_code ec;
+    const fs::path full = resolved(target);
+    if (full == resolved(input_) || (fs::exists(target, ec) && fs::equivalent(target, input_, ec)))
+        throw InvalidInput(where + ": is the input file; lapdeform never overwrites its input");
+    if (fs::is_directory(target, ec))
+        throw InvalidInput(where + ": is a directory");
+    const fs::path directory = full.parent_path();
+    if (!fs::is_directory(directory, ec))
+        throw InvalidInput(where + ": the directory " + directory.string() + " does not exist");
+    if (mesh && !has_mesh_extension(target))
+        throw InvalidInput(where + ": unknown mesh extension (expected .obj, .off, .ply or .stl)");
+    if (std::find(targets_.begin(), targets_.end(), full) != targets_.end())
+        throw InvalidInput(where + ": is also another output of this command");
+    targets_.push_back(full);
+}
+
+fs::path Outputs::stage(const fs::path& target)
+{
+    // Hidden, beside the target (so the rename stays on one file system), with the target's
+    // extension last (so the mesh writer still knows the format).
+    fs::path temp = target;
+    temp.replace_filename("." + target.filename().string() + ".lapdeform-" +
+                          std::to_string(::getpid()) + target.extension().string());
+    staged_.emplace_back(temp, target);
+    return temp;
+}
+
+void Outputs::commit()
+{
+    for (auto it = staged_.begin(); it != staged_.end();)
+    {
+        std::error_code ec;
+        fs::rename(it->first, it->second, ec);
+        if (ec)
+            throw IoError(it->second.string() + ": cannot write: " + ec.message());
+        it = staged_.erase(it);
+    }
 }
 
 }  // namespace lapdeform::cli

@@ -1,9 +1,11 @@
 #pragma once
-// What the driver's commands share: output paths, safe writes, timing and formatting.
+// What the driver's commands share for their output: paths, all-or-nothing writes, timing and
+// formatting.
 
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lapdeform::cli {
@@ -23,12 +25,36 @@ double median(std::vector<double> values);
 /// (at least three).
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& output, int frames);
 
-/// Throws InvalidInput naming `option` when `output` is the input file (also through links),
-/// or is a directory.
-void check_output_path(const std::filesystem::path& output, const std::filesystem::path& input,
-                       const char* option);
+/// The files one command writes, checked before any work and written all or none.
+///
+/// `add` checks a target: not the input (also through links and `..`), not a directory, in an
+/// existing directory, not named twice. `stage` gives the hidden temporary file beside a target
+/// that the command writes instead; `commit` renames every staged file over its target. Files
+/// staged but not committed are removed when the object goes, so a failure half-way leaves the
+/// previous outputs as they were.
+class Outputs
+{
+  public:
+    explicit Outputs(std::filesystem::path input) : input_(std::move(input)) {}
+    ~Outputs();
+    Outputs(const Outputs&) = delete;
+    Outputs& operator=(const Outputs&) = delete;
 
-/// Writes `text` to `path` through a temporary file and a rename.
-void write_text(const std::filesystem::path& path, const std::string& text);
+    /// Checks `target`, named by `option` in errors; `mesh` also requires a mesh extension.
+    /// \throw InvalidInput naming `option` and `target`.
+    void add(const std::filesystem::path& target, const char* option, bool mesh);
+
+    /// \return where to write `target` (which `add` accepted) until `commit`.
+    std::filesystem::path stage(const std::filesystem::path& target);
+
+    /// Renames every staged file over its target.
+    /// \throw IoError naming the target a rename fails for.
+    void commit();
+
+  private:
+    std::filesystem::path input_;
+    std::vector<std::filesystem::path> targets_;
+    std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temp, target
+};
 
 }  // namespace lapdeform::cli

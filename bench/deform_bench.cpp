@@ -48,7 +48,7 @@ Scene creature()
     return Scene{std::move(shape.mesh), std::move(head)};
 }
 
-const HandleTransform kRaise = HandleTransform::rotation({1, 0, 0}, -15);
+const HandleTransform kRaise = HandleTransform::rotation_about({1, 0, 0}, -15);
 
 DeformationOptions options_for(bool report)
 {

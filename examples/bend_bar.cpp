@@ -21,7 +21,7 @@ int main()
     Mesh bent = bar.mesh;
     for (int degrees : {30, 60, 90})         // each pose is one back-substitution
     {
-        set_positions(bent, deformer.deform(HandleTransform::rotation({0, 0, 1}, degrees, {10, 0, 0})));
+        set_positions(bent, deformer.deform(HandleTransform::rotation_about({0, 0, 1}, degrees, {10, 0, 0})));
         write_mesh("bar_" + std::to_string(degrees) + ".obj", bent, bar.groups);
     }
 }

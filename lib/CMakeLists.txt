@@ -8,8 +8,10 @@ add_library(lapdeform
   src/transform.cpp
   src/solver.cpp
   src/deformation.cpp
+  src/metrics.cpp
   src/selection.cpp
   src/names.cpp
+  src/colormap.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)
 target_include_directories(lapdeform PUBLIC
@@ -18,14 +20,11 @@ target_include_directories(lapdeform PUBLIC
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE $<BUILD_INTERFACE:lapdeform_warnings>)
-# OpenMesh's headers need _USE_MATH_DEFINES on some platforms; harmless elsewhere.
-target_compile_definitions(lapdeform PUBLIC _USE_MATH_DEFINES)
 set_target_properties(lapdeform PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   POSITION_INDEPENDENT_CODE ON)
 
 # Installation: headers, the library and a CMake package for find_package(lapdeform CONFIG).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS lapdeform EXPORT lapdeformTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

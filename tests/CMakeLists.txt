@@ -8,6 +8,7 @@ add_executable(lapdeform_tests
   transform_test.cpp
   solver_test.cpp
   deformation_test.cpp
+  metrics_test.cpp
   selection_test.cpp
   mesh_io_test.cpp
   shapes_test.cpp
@@ -15,6 +16,7 @@ add_executable(lapdeform_tests
   meshes_test.cpp
   names_test.cpp
   readme_test.cpp
+  colormap_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 target_compile_definitions(lapdeform_tests PRIVATE

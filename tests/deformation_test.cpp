@@ -90,7 +90,7 @@ TEST_P(EveryConfiguration, RotatingEverythingIsReproducedExactly)
     VertexIndices all(mesh.n_vertices());
     std::iota(all.begin(), all.end(), 0);
     deformer.set_constraints(all);
-    const auto transform = HandleTransform::rotation({1, 2, -0.5}, 75, {0.2, 0.1, 0}, {1, 0, 3});
+    const auto transform = HandleTransform::rotation_about({1, 2, -0.5}, 75, {0.2, 0.1, 0}, {1, 0, 3});
     const Positions x = deformer.deform(transform);
     Positions expected(mesh.n_vertices(), 3);
     for (auto v : mesh.vertices())
@@ -103,8 +103,8 @@ TEST_P(EveryConfiguration, ResolveAfterNewPoseEqualsFreshSolve)
     const BarCase bar;
     Deformer session(bar.mesh, options());
     session.set_constraints(bar.handle, bar.fixed);
-    const auto first = HandleTransform::rotation({0, 0, 1}, 20, {10, 0, 0});
-    const auto second = HandleTransform::rotation({0, 1, 0}, -35, {10, 0, 0}, {0, 1, 0});
+    const auto first = HandleTransform::rotation_about({0, 0, 1}, 20, {10, 0, 0});
+    const auto second = HandleTransform::rotation_about({0, 1, 0}, -35, {10, 0, 0}, {0, 1, 0});
     session.deform(first);
     const Positions resolved = session.deform(second);
     const Positions fresh = deform(bar.mesh, bar.handle, bar.fixed, second, options());
@@ -120,7 +120,7 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(Deformation, CholeskyAndLuAgree)
 {
     const BarCase bar;
-    const auto bend = HandleTransform::rotation({0, 0, 1}, 60, {10, 0, 0});
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 60, {10, 0, 0});
     for (Weighting w : {Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue})
     {
         const Positions chol = deform(bar.mesh, bar.handle, bar.fixed, bend, options_for(w, SolverKind::Cholesky));
@@ -129,35 +129,55 @@ TEST(Deformation, CholeskyAndLuAgree)
     }
 }
 
-TEST(Deformation, SolutionMinimisesTheEnergy)
+TEST(Deformation, SolutionSolvesTheNormalEquations)
 {
-    // The normal equations' solution has zero gradient: perturbing it raises the energy.
+    // (LᵀL + C) x = Lᵀδ' + C q assembled densely from the definitions, not from the Deformer.
     const BarCase bar;
     const DeformationOptions o = options_for(Weighting::Cotangent, SolverKind::Cholesky);
     Deformer deformer(bar.mesh, o);
     deformer.set_constraints(bar.handle, bar.fixed);
-    const auto bend = HandleTransform::rotation({0, 0, 1}, 45, {10, 0, 0});
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 45, {10, 0, 0});
     const Positions x = deformer.deform(bend);
-    const auto T = propagate(bend.linear, deformer.strength().strength, o.interpolation);
-    const auto energy = [&](const Positions& y) {
-        Positions r = deformer.laplacian().L * y;
-        for (Eigen::Index i = 0; i < y.rows(); ++i)
-            r.row(i) -= (T[i] * deformer.laplacian_coordinates().row(i).transpose()).transpose();
-        double e = r.squaredNorm();
-        for (int i : bar.handle)
-            e += (y.row(i) - bend.apply(point(bar.mesh, Mesh::VertexHandle(i))).transpose()).squaredNorm();
-        for (int i : bar.fixed)
-            e += (y.row(i) - point(bar.mesh, Mesh::VertexHandle(i)).transpose()).squaredNorm();
-        return e;
-    };
-    const double e0 = energy(x);
-    std::mt19937 rng(21);
-    std::normal_distribution<double> normal(0.0, 1e-3);
-    for (int trial = 0; trial < 5; ++trial)
+
+    const Eigen::MatrixXd L(laplacian_matrix(bar.mesh, o.laplacian).L);
+    const Positions P = positions(bar.mesh);
+    const auto s = strength_field(bar.mesh, bar.handle, o.strength, bar.fixed).strength;
+    const auto T = propagate(bend, s, o.interpolation);
+    Positions delta = L * P;
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+        delta.row(i) = (T[i] * delta.row(i).transpose()).transpose();
+    Eigen::MatrixXd A = L.transpose() * L;
+    Eigen::MatrixXd b = L.transpose() * delta;
+    for (int i : bar.handle)
     {
-        const Positions dx = Positions::NullaryExpr(x.rows(), 3, [&] { return normal(rng); });
-        EXPECT_GT(energy(x + dx), e0);
+        A(i, i) += o.handle_weight;
+        b.row(i) += o.handle_weight * bend.apply(P.row(i).transpose()).transpose();
     }
+    for (int i : bar.fixed)
+    {
+        A(i, i) += o.fixed_weight;
+        b.row(i) += o.fixed_weight * P.row(i);
+    }
+    EXPECT_LT((A * x - b).norm() / b.norm(), 1e-12);
+}
+
+TEST(Deformation, DeformBeforeConstraintsIsInvalidInput)
+{
+    const Deformer deformer(make_icosphere(1));
+    EXPECT_THROW(deformer.deform(HandleTransform{}), InvalidInput);
+}
+
+TEST(Deformation, FailedConstraintsKeepTheSessionUsable)
+{
+    // Two parts, only one constrained: refused before anything changes.
+    const Mesh mesh = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}},
+                                      {{0, 1, 2}, {3, 4, 5}});
+    Deformer deformer(mesh);
+    deformer.set_constraints({0}, {4});
+    const auto t = HandleTransform::rotation_about({0, 0, 1}, 10);
+    const Positions before = deformer.deform(t);
+    EXPECT_THROW(deformer.set_constraints({0}), InvalidInput);
+    EXPECT_EQ(deformer.deform(t), before);
 }
 
 TEST(Deformation, ReportPresetBuildsTheReportsSystem)
@@ -174,7 +194,7 @@ TEST(Deformation, ReportPresetBuildsTheReportsSystem)
     // (LᵀL + SᵀS) x = Lᵀδ' + Sᵀq assembled by hand from the report's definitions, solved densely.
     const Mesh mesh = make_icosphere(1);
     const VertexIndices handle{0, 1, 2};
-    const auto t = HandleTransform::rotation({1, 0, 0}, 15);
+    const auto t = HandleTransform::rotation_about({1, 0, 0}, 15);
     const int n = static_cast<int>(mesh.n_vertices());
     Eigen::MatrixXd L = Eigen::MatrixXd::Identity(n, n);
     for (auto v : mesh.vertices())
@@ -184,7 +204,7 @@ TEST(Deformation, ReportPresetBuildsTheReportsSystem)
     const auto field = strength_field(mesh, handle, o.strength);
     Positions delta = L * P;
     for (int i = 0; i < n; ++i)
-        delta.row(i) = ((field.strength[i] * t.linear +
+        delta.row(i) = ((field.strength[i] * t.linear() +
                          (1 - field.strength[i]) * Mat3::Identity()) *
                         delta.row(i).transpose())
                            .transpose();
@@ -204,7 +224,7 @@ TEST(Deformation, IsolatedVertexKeepsItsPosition)
 {
     Mesh mesh = make_icosphere(1);
     const auto lonely = mesh.add_vertex(Mesh::Point(3, 3, 3));
-    const auto t = HandleTransform::rotation({0, 0, 1}, 30, {}, {1, 0, 0});
+    const auto t = HandleTransform::rotation_about({0, 0, 1}, 30, {}, {1, 0, 0});
     const Positions x = deform(mesh, {0, 1}, {5}, t);
     EXPECT_EQ(x.row(lonely.idx()), Eigen::RowVector3d(3, 3, 3));
     EXPECT_TRUE(x.allFinite());
@@ -227,7 +247,7 @@ TEST(Deformation, UnconstrainedComponentIsReportedNotSolved)
             EXPECT_NE(std::string(e.what()).find("no handle or fixed vertex"), std::string::npos) << e.what();
         }
         deformer.set_constraints({0}, {4});
-        EXPECT_TRUE(deformer.deform(HandleTransform::rotation({0, 0, 1}, 10)).allFinite());
+        EXPECT_TRUE(deformer.deform(HandleTransform::rotation_about({0, 0, 1}, 10)).allFinite());
     }
 }
 
@@ -239,13 +259,16 @@ TEST(Deformation, BadConstraintSetsAreInvalidInput)
     EXPECT_THROW(deformer.set_constraints({0, static_cast<int>(bar.mesh.n_vertices())}), InvalidInput);
     EXPECT_THROW(deformer.set_constraints({3}, {3}), InvalidInput);
     EXPECT_THROW(deformer.set_constraints({3, 3}), InvalidInput);
+    DeformationOptions heavy;
+    heavy.handle_weight = 1e300;
+    EXPECT_THROW(Deformer(bar.mesh, heavy), InvalidInput);
 }
 
 TEST(Deformation, FarVerticesMoveLessThanTheHandle)
 {
     // Bend the bar's right end up; strength falls off towards the fixed left end.
     const BarCase bar;
-    const auto bend = HandleTransform::rotation({0, 0, 1}, 30, {5, 0, 0});
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 30, {5, 0, 0});
     const Positions P = positions(bar.mesh);
     const Positions x = deform(bar.mesh, bar.handle, bar.fixed, bend);
     const Eigen::VectorXd moved = (x - P).rowwise().norm();
@@ -264,7 +287,7 @@ TEST(Tiger, RaisingTheHeadWithTheReportPreset)
         GTEST_SKIP() << shared_meshes_hint;
     const MeshFile file = read_mesh(*path);
     const VertexIndices head = select_vertices("group:object11", file.mesh, file.groups);
-    const auto raise = HandleTransform::rotation({1, 0, 0}, -15);
+    const auto raise = HandleTransform::rotation_about({1, 0, 0}, -15);
     const Positions P = positions(file.mesh);
     const Positions x = deform(file.mesh, head, {}, raise, DeformationOptions::report());
     ASSERT_TRUE(x.allFinite());

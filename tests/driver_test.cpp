@@ -54,9 +54,9 @@ class Driver : public ::testing::Test
                ("lapdeform_driver_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
         fs::remove_all(dir_);
         fs::create_directories(dir_);
+        // The creature meshes/ ships, as a user runs the driver on it.
         creature_ = dir_ / "creature.obj";
-        const Shape c = make_creature();
-        write_mesh(creature_, c.mesh, c.groups);
+        fs::copy_file(fs::path(LAPDEFORM_SOURCE_DIR) / "meshes/creature.obj", creature_);
     }
 
     void TearDown() override { fs::remove_all(dir_); }
@@ -154,6 +154,41 @@ TEST_F(Driver, FramesShareOneFactorisation)
     EXPECT_GT((X2 - P).cwiseAbs().maxCoeff(), 1.0);
 }
 
+TEST_F(Driver, FrameUIsThePoseUOfTheWayThere)
+{
+    // Frame 1 of 3 of a 90° turn is the 45° edit, also with the report's matrix blend (which
+    // blends the per-vertex transforms, never the handle's pose).
+    ASSERT_EQ(run("deform creature.obj -o anim.obj --handle group:head --rotate x:-90 --preset report "
+                  "--frames 3 --quiet").exit_code, 0);
+    ASSERT_EQ(run("deform creature.obj -o half.obj --handle group:head --rotate x:-45 --preset report "
+                  "--quiet").exit_code, 0);
+    const Positions a = positions(read_mesh(dir_ / "anim_001.obj").mesh);
+    const Positions b = positions(read_mesh(dir_ / "half.obj").mesh);
+    EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-9 * b.cwiseAbs().maxCoeff());
+}
+
+TEST_F(Driver, ErrorsAreOneLineWithoutQuietToo)
+{
+    const Outcome r = run("deform creature.obj -o out.obj --handle group:nose --rotate x:-15");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
+}
+
+TEST_F(Driver, ReportAndOutputsNeverClashOrHalfExist)
+{
+    expect_refused("deform creature.obj -o out.obj --report out.obj --handle group:head --quiet",
+                   "another output");
+    expect_refused("deform creature.obj -o out.obj --frames 3 --report out_001.obj --handle group:head --quiet",
+                   "another output", "out_000.obj");
+    // The report's directory is checked before any work: no mesh is written either.
+    expect_refused("deform creature.obj -o out.obj --report nodir/r.json --handle group:head --quiet",
+                   "nodir");
+    // No temporary file is left beside the outputs.
+    for (const auto& entry : fs::directory_iterator(dir_))
+        EXPECT_EQ(entry.path().filename().string().find(".lapdeform-"), std::string::npos) << entry.path();
+}
+
 TEST_F(Driver, PolygonsAreTriangulatedWithANotice)
 {
     write_text(dir_ / "quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
@@ -200,6 +235,14 @@ TEST_F(Driver, BadInputIsRefusedWithOneLineAndNoOutput)
     expect_refused("deform creature.obj -o out.obj --handle group:head --weights cotangent --quiet", "--weights");
     expect_refused("deform creature.obj -o out.obj --handle group:head --frames 0 --quiet", "--frames");
     expect_refused("deform creature.obj -o out.obj --handle group:head --falloff sigmoid:1 --quiet", "--falloff");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --falloff sigmoid:-56,12 --quiet",
+                   "--falloff");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --frames 100000000 --quiet", "--frames");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --handle-weight 1e308 --quiet",
+                   "--handle-weight");
+    expect_refused("deform creature.obj -o out.obj --handle ids:. --quiet", "--handle");
+    expect_refused("deform creature.obj -o out.obj --handle group:head --weights cotan,uniform --quiet",
+                   "--weights");
     expect_refused("deform creature.obj -o out.obj --handle group:head --handle-weight -1 --quiet",
                    "--handle-weight");
     expect_refused("deform creature.obj -o out.xyz --handle group:head --quiet", "out.xyz", "out.xyz");

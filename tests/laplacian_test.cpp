@@ -217,6 +217,21 @@ TEST(Laplacian, CotangentHasLinearPrecisionOnAPlanarMesh)
     EXPECT_GT(uniform_residual, 1e-3);
 }
 
+TEST(Laplacian, MeanValueHasLinearPrecisionOnAPlanarMesh)
+{
+    // Mean-value coordinates reproduce linear functions (Floater 2003): Σ_j w_ij (p_i − p_j) = 0
+    // at every interior vertex of a planar mesh, which a mix-up of i and j in the per-halfedge
+    // assembly breaks.
+    Mesh grid = make_grid(8, 7, 0.5);
+    test::jitter_interior(grid, 0.15, 12);
+    const Positions LP = laplacian_matrix(grid, with(Weighting::MeanValue)).L * positions(grid);
+    for (auto v : grid.vertices())
+        if (!grid.is_boundary(v))
+        {
+            EXPECT_LT(LP.row(v.idx()).norm(), kRoundoff) << "vertex " << v.idx();
+        }
+}
+
 TEST(Laplacian, AssembledMatrixEqualsSumOfTriangleKernels)
 {
     const Mesh mesh = jittered_sphere();

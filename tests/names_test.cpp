@@ -20,7 +20,8 @@ TEST(Names, EveryEnumRoundTrips)
                       "uniform|cotan|mean-value");
     expect_round_trip({Normalization::None, Normalization::Row}, "none|row");
     expect_round_trip({DegenerateTriangles::Skip, DegenerateTriangles::Error}, "skip|error");
-    expect_round_trip({DistanceKind::Hops, DistanceKind::Geodesic}, "hops|geodesic");
+    expect_round_trip({DistanceKind::Hops, DistanceKind::Geodesic, DistanceKind::Harmonic},
+                      "hops|geodesic|harmonic");
     expect_round_trip({FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep, FalloffKind::None},
                       "linear|sigmoid|smoothstep|none");
     expect_round_trip({Interpolation::MatrixBlend, Interpolation::Slerp}, "blend|slerp");

@@ -190,6 +190,94 @@ TEST(StrengthField, HandleEverywhereGivesFullStrength)
         EXPECT_EQ(s, 1.0);
 }
 
+TEST(HarmonicField, LinearAcrossAStrip)
+{
+    // 1 on the left end, 0 on the right: the harmonic function is 1 − x / length.
+    const int nx = 12, ny = 3;
+    const Mesh strip = make_grid(nx, ny, 0.5);
+    VertexIndices left, right;
+    for (int j = 0; j <= ny; ++j)
+    {
+        left.push_back(grid_index(0, j, nx));
+        right.push_back(grid_index(nx, j, nx));
+    }
+    const auto h = harmonic_field(strip, left, right);
+    for (auto v : strip.vertices())
+        EXPECT_NEAR(h[v.idx()], 1.0 - strip.point(v)[0] / (nx * 0.5), kRoundoff) << "vertex " << v.idx();
+}
+
+TEST(HarmonicField, MaximumPrincipleOnABumpySphere)
+{
+    Mesh sphere = make_icosphere(3);
+    test::jitter(sphere, 0.03, 5);
+    const auto h = harmonic_field(sphere, {0, 1, 2}, {100, 200, 300, 400});
+    for (double value : h)
+    {
+        EXPECT_GE(value, 0.0);
+        EXPECT_LE(value, 1.0);
+    }
+    EXPECT_EQ(h[0], 1.0);
+    EXPECT_EQ(h[300], 0.0);
+    // Interior values are strictly between: the field is not a step.
+    EXPECT_GT(h[50], 0.0);
+    EXPECT_LT(h[50], 1.0);
+}
+
+TEST(HarmonicField, UnreachablePartIsZeroAndOverlapIsInvalid)
+{
+    const Mesh mesh = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}},
+                                      {{0, 1, 2}, {3, 4, 5}});
+    const auto h = harmonic_field(mesh, {0}, {1});
+    EXPECT_EQ(h[3], 0.0);
+    EXPECT_THROW(harmonic_field(mesh, {0}, {0}), InvalidInput);
+    EXPECT_THROW(harmonic_field(mesh, {}, {1}), InvalidInput);
+}
+
+TEST(StrengthField, HarmonicWithLinearFalloffIsTheHarmonicField)
+{
+    const int nx = 10;
+    const Mesh strip = make_grid(nx, 2);
+    const VertexIndices left{grid_index(0, 0, nx), grid_index(0, 1, nx), grid_index(0, 2, nx)};
+    const VertexIndices right{grid_index(nx, 0, nx), grid_index(nx, 1, nx), grid_index(nx, 2, nx)};
+    StrengthOptions o;
+    o.distance = DistanceKind::Harmonic;
+    o.falloff.kind = FalloffKind::Linear;
+    const auto field = strength_field(strip, left, o, right);
+    const auto h = harmonic_field(strip, left, right);
+    for (std::size_t i = 0; i < h.size(); ++i)
+        EXPECT_NEAR(field.strength[i], h[i], kRoundoff);
+    // Without a fixed set the far region is the zero boundary: the far end gets 0.
+    const auto far = strength_field(strip, left, o);
+    EXPECT_EQ(far.strength[grid_index(nx, 1, nx)], 0.0);
+    EXPECT_GT(far.strength[grid_index(nx / 2, 1, nx)], 0.0);
+}
+
+TEST(StrengthField, FixedSetGetsZeroStrength)
+{
+    // A strip with the handle on the left column and the fixed set on the right: t = d_H/(d_H + d_F)
+    // is 0 and 1 there, and i/nx along the bottom row.
+    const int nx = 8;
+    const Mesh strip = make_grid(nx, 1);
+    StrengthOptions o;
+    o.falloff.kind = FalloffKind::Linear;
+    for (DistanceKind d : {DistanceKind::Hops, DistanceKind::Geodesic})
+    {
+        o.distance = d;
+        const auto field = strength_field(strip, {grid_index(0, 0, nx), grid_index(0, 1, nx)}, o,
+                                          {grid_index(nx, 0, nx), grid_index(nx, 1, nx)});
+        for (int i = 0; i <= nx; ++i)
+            EXPECT_NEAR(field.strength[grid_index(i, 0, nx)], 1.0 - double(i) / nx, kRoundoff)
+                << to_string(d) << " at column " << i;
+    }
+}
+
+TEST(StrengthField, NonPositiveSigmoidSlopeIsInvalidInput)
+{
+    StrengthOptions o;
+    o.falloff = {FalloffKind::Sigmoid, -56.0, 12.0};
+    EXPECT_THROW(strength_field(test::one_ring(5), {0}, o), InvalidInput);
+}
+
 TEST(StrengthField, EmptyHandleIsInvalidInput)
 {
     EXPECT_THROW(strength_field(test::one_ring(5), {}), InvalidInput);

@@ -40,7 +40,7 @@ inline Mesh one_ring(int valence = 6)
     std::vector<std::array<int, 3>> faces;
     for (int k = 0; k < valence; ++k)
     {
-        const double a = 2.0 * M_PI * k / valence;
+        const double a = 2.0 * EIGEN_PI * k / valence;
         points.emplace_back(std::cos(a), std::sin(a), 0.0);
         faces.push_back({0, 1 + k, 1 + (k + 1) % valence});
     }

@@ -1,7 +1,6 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
-#include <cassert>
 #include <numeric>
 #include <string>
 
@@ -94,6 +93,15 @@ void check_indices(const VertexIndices& set, const char* name, int n, std::vecto
     }
 }
 
+// Outside [1e-8, 1e8] the constraint term swamps or vanishes under the Laplacian term in double
+// precision (and 1e308 overflows the matrix).
+void check_weight(double w, const char* which)
+{
+    if (!(w >= 1e-8 && w <= 1e8))
+        throw InvalidInput(std::string("Deformer: the ") + which + " weight " + std::to_string(w) +
+                           " is outside [1e-8, 1e8]");
+}
+
 }  // namespace
 
 struct Deformer::Impl
@@ -113,6 +121,13 @@ struct Deformer::Impl
     LinearSolver solver;
 
     Impl(const Mesh& m, const DeformationOptions& o) : mesh(m), options(o), solver(o.solver) {}
+
+    void check_constrained() const
+    {
+        if (handle.empty())
+            throw InvalidInput("Deformer::deform: no constraints (call set_constraints first, "
+                               "or it failed)");
+    }
 
     // x from (LᵀL + C) x = Lᵀ δ' + C q.
     Positions solve(const Positions& delta_prime, const Positions& handle_targets,
@@ -134,8 +149,8 @@ Deformer::Deformer(const Mesh& mesh, const DeformationOptions& options)
 {
     if (mesh.n_vertices() == 0)
         throw InvalidInput("Deformer: the mesh has no vertex");
-    if (!(options.handle_weight > 0.0) || !(options.fixed_weight > 0.0))
-        throw InvalidInput("Deformer: the handle and fixed weights must be positive");
+    check_weight(options.handle_weight, "handle");
+    check_weight(options.fixed_weight, "fixed");
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
     const SparseMatrix& L = d.laplacian.L;
@@ -177,11 +192,14 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
         }
     check_every_part_constrained(d.laplacian.L, weight);
 
-    StrengthField strength = strength_field(d.mesh, handle, d.options.strength);
+    StrengthField strength = strength_field(d.mesh, handle, d.options.strength, fixed);
 
     SparseMatrix A = d.LtL;
     for (int i = 0; i < n; ++i)
         A.coeffRef(i, i) += weight[i];
+    // A failed factorisation leaves no usable one: forget the old constraints with it, so that
+    // deform() refuses instead of solving with a broken factor.
+    d.handle.clear();
     d.solver.factorize(A);
 
     d.handle = handle;
@@ -194,9 +212,9 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
 Positions Deformer::deform(const HandleTransform& transform) const
 {
     const Impl& d = *impl_;
-    assert(!d.handle.empty() && "set_constraints() before deform()");
+    d.check_constrained();
     // T_i δ_i row by row: no #V array of matrices on the per-pose path.
-    const LinearBlend blend(transform.linear, d.options.interpolation);
+    const LinearBlend blend(transform, d.options.interpolation);
     const auto n = d.rest.rows();
     Positions delta_prime(n, 3);
     for (Eigen::Index i = 0; i < n; ++i)
@@ -214,7 +232,7 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
                            const Positions& fixed_targets) const
 {
     const Impl& d = *impl_;
-    assert(!d.handle.empty() && "set_constraints() before deform()");
+    d.check_constrained();
     const auto n = d.rest.rows();
     if (static_cast<Eigen::Index>(transforms.size()) != n ||
         handle_targets.rows() != static_cast<Eigen::Index>(d.handle.size()) ||

@@ -89,17 +89,25 @@ struct RawFaces
 class SilenceOmerr
 {
   public:
-    SilenceOmerr() : was_enabled_(::omerr().is_enabled()) { ::omerr().disable(); }
+    SilenceOmerr()
+        : err_enabled_(::omerr().is_enabled()), log_enabled_(::omlog().is_enabled())
+    {
+        ::omerr().disable();
+        ::omlog().disable();  // the STL writer announces itself there
+    }
     ~SilenceOmerr()
     {
-        if (was_enabled_)
+        if (err_enabled_)
             ::omerr().enable();
+        if (log_enabled_)
+            ::omlog().enable();
     }
     SilenceOmerr(const SilenceOmerr&) = delete;
     SilenceOmerr& operator=(const SilenceOmerr&) = delete;
 
   private:
-    bool was_enabled_;
+    bool err_enabled_;
+    bool log_enabled_;
 };
 
 std::string lower(std::string s)
@@ -1418,11 +1426,18 @@ void write_off(Output& out, const Mesh& mesh, const std::string& name)
     }
 }
 
-void write_ply(Output& out, const Mesh& mesh, const std::string& name)
+void write_ply(Output& out, const Mesh& mesh, const std::string& name, const VertexField& field = {})
 {
+    const bool quality = !field.quality.empty();
+    const bool color = !field.color.empty();
     out.text("ply\nformat binary_little_endian 1.0\nelement vertex ");
     out.number(mesh.n_vertices());
-    out.text("\nproperty double x\nproperty double y\nproperty double z\nelement face ");
+    out.text("\nproperty double x\nproperty double y\nproperty double z\n");
+    if (quality)
+        out.text("property double quality\n");
+    if (color)
+        out.text("property uchar red\nproperty uchar green\nproperty uchar blue\n");
+    out.text("element face ");
     out.number(count_faces(mesh));
     out.text("\nproperty list uchar int vertex_indices\nend_header\n");
     for (std::size_t k = 0; k < mesh.n_vertices(); ++k)
@@ -1431,6 +1446,11 @@ void write_ply(Output& out, const Mesh& mesh, const std::string& name)
         out.little_endian(p[0]);
         out.little_endian(p[1]);
         out.little_endian(p[2]);
+        if (quality)
+            out.little_endian(field.quality[k]);
+        if (color)
+            for (std::uint8_t c : field.color[k])
+                out.little_endian(c);
     }
     for (const auto f : mesh.faces())
     {
@@ -1480,6 +1500,12 @@ VertexIndices FaceGroups::vertices(const Mesh& mesh, std::string_view name) cons
     return result;
 }
 
+bool has_mesh_extension(const std::filesystem::path& path)
+{
+    const std::string extension = lower(path.extension().string());
+    return extension == ".obj" || extension == ".off" || extension == ".ply" || extension == ".stl";
+}
+
 MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options)
 {
     const std::string name = path.string();
@@ -1507,7 +1533,7 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceG
 {
     const std::string name = path.string();
     const std::string extension = lower(path.extension().string());
-    if (extension != ".obj" && extension != ".off" && extension != ".ply" && extension != ".stl")
+    if (!has_mesh_extension(path))
         fail(name, "cannot write: unknown extension '" + path.extension().string() +
                        "' (expected .obj, .off, .ply or .stl)");
     if (extension == ".obj")
@@ -1542,6 +1568,33 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceG
                          out.drain();
                      });
     }
+    temp.rename_to(path);
+}
+
+void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,
+                           const VertexField& field)
+{
+    const std::string name = path.string();
+    if (lower(path.extension().string()) != ".ply")
+        fail(name, "cannot write: vertex fields are written as PLY (expected .ply)");
+    const std::size_t n = mesh.n_vertices();
+    if ((!field.quality.empty() && field.quality.size() != n) ||
+        (!field.color.empty() && field.color.size() != n))
+        throw InvalidInput(name + ": cannot write: the vertex field has " +
+                           std::to_string(std::max(field.quality.size(), field.color.size())) +
+                           " values for " + std::to_string(n) + " vertices");
+    for (std::size_t k = 0; k < field.quality.size(); ++k)
+        if (!std::isfinite(field.quality[k]))
+            throw InvalidInput(name + ": cannot write: the quality of vertex " + std::to_string(k) +
+                               " is not finite");
+    TempFile temp(path, name, ".ply");
+    write_stream(temp, name,
+                 [&](std::ostream& stream)
+                 {
+                     Output out(stream, name);
+                     write_ply(out, mesh, name, field);
+                     out.drain();
+                 });
     temp.rename_to(path);
 }
 

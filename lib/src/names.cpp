@@ -17,8 +17,9 @@ constexpr Table<Normalization, 2> normalization_names{
     {{Normalization::None, "none"}, {Normalization::Row, "row"}}};
 constexpr Table<DegenerateTriangles, 2> degenerate_names{
     {{DegenerateTriangles::Skip, "skip"}, {DegenerateTriangles::Error, "error"}}};
-constexpr Table<DistanceKind, 2> distance_names{
-    {{DistanceKind::Hops, "hops"}, {DistanceKind::Geodesic, "geodesic"}}};
+constexpr Table<DistanceKind, 3> distance_names{{{DistanceKind::Hops, "hops"},
+                                                 {DistanceKind::Geodesic, "geodesic"},
+                                                 {DistanceKind::Harmonic, "harmonic"}}};
 constexpr Table<FalloffKind, 4> falloff_names{{{FalloffKind::Linear, "linear"},
                                                {FalloffKind::Sigmoid, "sigmoid"},
                                                {FalloffKind::Smoothstep, "smoothstep"},

@@ -1,22 +1,37 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/transform.h>
 
-#include <Eigen/Geometry>
 #include <Eigen/SVD>
 
 #include <cmath>
 
 namespace lapdeform {
 
-HandleTransform HandleTransform::rotation(const Vec3& axis, double degrees, const Vec3& pivot,
-                                          const Vec3& translation)
+HandleTransform HandleTransform::rotation_about(const Vec3& axis, double degrees,
+                                                const Vec3& pivot, const Vec3& translation)
 {
-    const double length = axis.norm();
-    if (!(length > 0.0) || !std::isfinite(length) || !std::isfinite(degrees))
-        throw InvalidInput("HandleTransform::rotation: the axis must be a finite non-zero vector "
-                           "and the angle finite");
+    const double length = axis.stableNorm();
+    if (!(length > 0.0) || !std::isfinite(length) || !std::isfinite(degrees) ||
+        !pivot.allFinite() || !translation.allFinite())
+        throw InvalidInput("HandleTransform::rotation_about: the axis must be a finite non-zero "
+                           "vector, the angle, pivot and translation finite");
     HandleTransform t;
-    t.linear = Eigen::AngleAxisd(degrees * M_PI / 180.0, axis / length).toRotationMatrix();
+    t.rotation = Eigen::AngleAxisd(degrees * EIGEN_PI / 180.0, axis / length);
+    t.pivot = pivot;
+    t.translation = translation;
+    return t;
+}
+
+HandleTransform HandleTransform::from_linear(const Mat3& A, const Vec3& pivot,
+                                             const Vec3& translation)
+{
+    if (!A.allFinite() || !(A.determinant() > 0.0))
+        throw InvalidInput("HandleTransform::from_linear: the linear map must be finite with a "
+                           "positive determinant (no reflection)");
+    const PolarDecomposition polar = polar_decomposition(A);
+    HandleTransform t;
+    t.rotation = Eigen::AngleAxisd(polar.rotation);
+    t.stretch = polar.stretch;
     t.pivot = pivot;
     t.translation = translation;
     return t;
@@ -37,15 +52,9 @@ PolarDecomposition polar_decomposition(const Mat3& A)
     return {U * V.transpose(), V * sigma.asDiagonal() * V.transpose()};
 }
 
-LinearBlend::LinearBlend(const Mat3& A, Interpolation interpolation)
-    : A_(A), interpolation_(interpolation)
+LinearBlend::LinearBlend(const HandleTransform& transform, Interpolation interpolation)
+    : transform_(transform), A_(transform.linear()), interpolation_(interpolation)
 {
-    if (interpolation_ == Interpolation::Slerp)
-    {
-        const PolarDecomposition polar = polar_decomposition(A);
-        rotation_ = Eigen::Quaterniond(polar.rotation);
-        stretch_ = polar.stretch;
-    }
 }
 
 Mat3 LinearBlend::operator()(double s) const
@@ -53,30 +62,25 @@ Mat3 LinearBlend::operator()(double s) const
     const Mat3 I = Mat3::Identity();
     if (interpolation_ == Interpolation::MatrixBlend)
         return s * A_ + (1.0 - s) * I;
-    return Eigen::Quaterniond::Identity().slerp(s, rotation_).toRotationMatrix() *
-           ((1.0 - s) * I + s * stretch_);
+    const Eigen::AngleAxisd R(s * transform_.rotation.angle(), transform_.rotation.axis());
+    return R.toRotationMatrix() * ((1.0 - s) * I + s * transform_.stretch);
 }
 
-Mat3 blend_linear(const Mat3& A, double s, Interpolation interpolation)
-{
-    return LinearBlend(A, interpolation)(s);
-}
-
-std::vector<Mat3> propagate(const Mat3& A, const std::vector<double>& strengths,
+std::vector<Mat3> propagate(const HandleTransform& transform, const std::vector<double>& strengths,
                             Interpolation interpolation)
 {
-    const LinearBlend blend(A, interpolation);
+    const LinearBlend blend(transform, interpolation);
     std::vector<Mat3> T(strengths.size());
     for (std::size_t i = 0; i < strengths.size(); ++i)
         T[i] = blend(strengths[i]);
     return T;
 }
 
-HandleTransform partial_transform(const HandleTransform& transform, double u,
-                                  Interpolation interpolation)
+HandleTransform partial_transform(const HandleTransform& transform, double u)
 {
     HandleTransform t = transform;
-    t.linear = blend_linear(transform.linear, u, interpolation);
+    t.rotation.angle() = u * transform.rotation.angle();
+    t.stretch = (1.0 - u) * Mat3::Identity() + u * transform.stretch;
     t.translation = u * transform.translation;
     return t;
 }

@@ -1,5 +1,5 @@
 # A research project using an installed lapdeform: builds the README's library example.
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.21)
 project(lapdeform_consumer LANGUAGES CXX)
 find_package(lapdeform CONFIG REQUIRED)
 add_executable(bend_bar ${EXAMPLE_SOURCE})

@@ -32,8 +32,10 @@ struct DeformationOptions
     StrengthOptions strength;    ///< default: geodesic distance, smoothstep falloff
     Interpolation interpolation = Interpolation::Slerp;  ///< default: slerp
     SolverKind solver = SolverKind::Cholesky;            ///< default: sparse Cholesky
-    double handle_weight = 1.0;  ///< w_H, soft-constraint weight of the handle; default 1 (the report)
-    double fixed_weight = 1.0;   ///< w_F, soft-constraint weight of the fixed set; default 1
+    double handle_weight = 1.0;  ///< w_H ∈ [1e-8, 1e8], soft-constraint weight of the handle;
+                                 ///< default 1 (the report)
+    double fixed_weight = 1.0;   ///< w_F ∈ [1e-8, 1e8], soft-constraint weight of the fixed set;
+                                 ///< default 1
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
     /// matrix blend, LU, handle weight 1.
@@ -44,14 +46,16 @@ struct DeformationOptions
 ///
 ///     Deformer deformer(mesh, options);            // assembles L and δ, analyses the pattern
 ///     deformer.set_constraints(head, {});          // strength field, factorisation
-///     Positions x = deformer.deform(HandleTransform::rotation({1, 0, 0}, 15));  // per pose
+///     Positions x = deformer.deform(HandleTransform::rotation_about({1, 0, 0}, 15));  // per pose
 ///
 /// Vertices with an all-zero Laplacian row (isolated vertices; vertices whose every triangle is
 /// degenerate) keep their rest position.
 class Deformer
 {
   public:
-    /// \throw InvalidInput when the mesh has no vertex, or as `laplacian_matrix` does.
+    /// Copies the mesh (its connectivity and rest positions serve every later strength field).
+    /// \throw InvalidInput when the mesh has no vertex, a weight is out of range, or as
+    ///        `laplacian_matrix` does.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
     ~Deformer();
     Deformer(Deformer&&) noexcept;
@@ -62,13 +66,14 @@ class Deformer
     /// \throw InvalidInput when the handle is empty, an index is out of range or repeated, the
     ///        sets overlap, or a connected part of the mesh has no constrained vertex (the system
     ///        would be singular).
-    /// \throw SolverError when the factorisation fails.
+    /// \throw SolverError when the factorisation fails; the session then has no constraints
+    ///        until the next successful call.
     void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {});
 
     /// The deformed positions for a handle transform: T_i from the strength field and
     /// `options.interpolation`, q_i = transform.apply(p_i) on the handle, the fixed set at rest.
     /// \return #V × 3 positions
-    /// \pre `set_constraints` was called
+    /// \throw InvalidInput when no `set_constraints` call has succeeded.
     Positions deform(const HandleTransform& transform) const;
 
     /// The general solve: any per-vertex transforms and any targets.
@@ -76,17 +81,17 @@ class Deformer
     /// \param handle_targets |H| × 3 targets, in the order of `handle()`
     /// \param fixed_targets  |F| × 3 targets, in the order of `fixed()`
     /// \return #V × 3 positions
-    /// \throw InvalidInput on sizes that do not match.
+    /// \throw InvalidInput on sizes that do not match, or before constraints are set.
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
                      const Positions& fixed_targets) const;
 
-    const DeformationOptions& options() const;
-    const LaplacianMatrix& laplacian() const;
-    const Positions& rest_positions() const;       ///< P, #V × 3
+    const DeformationOptions& options() const;      ///< as given to the constructor
+    const LaplacianMatrix& laplacian() const;       ///< L and what its assembly met
+    const Positions& rest_positions() const;        ///< P, #V × 3
     const Positions& laplacian_coordinates() const; ///< δ = L·P, #V × 3
-    const VertexIndices& handle() const;
-    const VertexIndices& fixed() const;
-    const StrengthField& strength() const;          ///< of the current handle
+    const VertexIndices& handle() const;            ///< the current handle (empty before constraints)
+    const VertexIndices& fixed() const;             ///< the current fixed set
+    const StrengthField& strength() const;          ///< the current handle's strength field
 
   private:
     struct Impl;

@@ -9,6 +9,8 @@
 
 #include <lapdeform/types.h>
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -61,6 +63,9 @@ struct MeshFile
                                        ///< dropped, and how many
 };
 
+/// \return true when the extension of `path` (any case) is one `read_mesh` and `write_mesh` know.
+bool has_mesh_extension(const std::filesystem::path& path);
+
 /// Reads a triangle mesh; the format is chosen by the extension (.obj, .off, .ply, .stl, any case).
 /// Polygons are triangulated as fans (with a notice); faces that repeat a vertex are dropped
 /// (with a notice). Vertices referenced by no face are kept.
@@ -97,6 +102,20 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
 ///        entry per face, or a group name would not read back the same (empty, or with '#',
 ///        a line break or white space at either end).
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups = {});
+
+/// Per-vertex values written with a mesh as PLY vertex properties, for viewers such as MeshLab.
+struct VertexField
+{
+    std::vector<double> quality;                     ///< #V values, written as `property double quality`
+    std::vector<std::array<std::uint8_t, 3>> color;  ///< #V colours, `red`, `green`, `blue` (uchar);
+                                                     ///< may be empty
+};
+
+/// Writes `mesh` as a binary PLY file (like `write_mesh`) with the vertex properties of `field`.
+/// \throw IoError when `path` does not end in .ply or on any write failure; InvalidInput when a
+///        field's size is not #V or a quality value is not finite.
+void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,
+                           const VertexField& field);
 
 /// Writes a file by calling `write` on a binary stream into a temporary file in the directory of
 /// `path`, then renaming it over `path`: `path` holds the old file or the whole new one, never a

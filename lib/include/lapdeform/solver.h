@@ -54,6 +54,7 @@ class LinearSolver
     /// \pre `factorize` succeeded
     Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
+    /// \return the factorisation this solver uses.
     SolverKind kind() const { return kind_; }
 
     /// \return the order n of the factored system, 0 before `analyze`.

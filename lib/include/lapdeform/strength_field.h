@@ -10,11 +10,14 @@
 
 namespace lapdeform {
 
-/// The distance the strength field is measured in.
+/// How the strength field propagates from the handle.
 enum class DistanceKind
 {
     Hops,      ///< unweighted shortest path: number of mesh edges (the report)
     Geodesic,  ///< shortest path over edge lengths (Dijkstra), an approximation of geodesic distance
+    Harmonic,  ///< 1 − h, h the harmonic function that is 1 on the handle and 0 on the fixed set
+               ///< (or the far region): smooth and independent of the triangulation (Zayer et
+               ///< al., "Harmonic Guidance for Surface Deformation", Eurographics 2005)
 };
 
 /// The shape of the falloff from the handle (t = 0) to the farthest vertex (t = 1).
@@ -53,11 +56,21 @@ std::vector<double> bfs_hops(const Mesh& mesh, const VertexIndices& seeds,
 std::vector<double> dijkstra_distances(const Mesh& mesh, const VertexIndices& seeds,
                                        double max_distance = std::numeric_limits<double>::infinity());
 
+/// Solves for the harmonic function h on `mesh`: Δh = 0 (clamped cotangent Laplacian, so
+/// 0 ≤ h ≤ 1 by the discrete maximum principle) with h = 1 on `ones` and h = 0 on `zeros`.
+/// \return #V values; 0 at vertices not connected to `ones`.
+/// \throw InvalidInput when `ones` is empty, the sets overlap or an index is out of range;
+///        SolverError when the system cannot be factored.
+std::vector<double> harmonic_field(const Mesh& mesh, const VertexIndices& ones,
+                                   const VertexIndices& zeros);
+
 /// Options of `strength_field`.
 struct StrengthOptions
 {
     DistanceKind distance = DistanceKind::Geodesic;  ///< default: geodesic (the paper)
     Falloff falloff;                                 ///< default: smoothstep
+    double far_region = 0.9;  ///< Harmonic without a fixed set: h = 0 where the geodesic distance
+                              ///< is at least this fraction of its maximum; default 0.9
 };
 
 /// A per-vertex strength s_i ∈ [0, 1] and the distances it came from.
@@ -69,10 +82,14 @@ struct StrengthField
     int unreachable = 0;           ///< vertices the handle cannot reach (other components)
 };
 
-/// The strength field of a handle: s_i = falloff(d_i / d_max), d_max the largest finite distance.
-/// When every reachable vertex is at distance 0 (e.g. the handle is everything), t = 0 throughout.
-/// \throw InvalidInput when `handle` is empty or has an index out of range.
+/// The strength field of a handle: s_i = falloff(t_i) with t_i = d_i / d_max, d_max the largest
+/// finite distance from the handle (the report's normalisation). With a fixed set, t_i =
+/// d_i / (d_i + e_i), e_i the distance to the fixed set, so t is 0 on the handle and 1 on the fixed
+/// set; the harmonic field uses the fixed set as its zero boundary instead. When every reachable
+/// vertex is at distance 0 (e.g. the handle is everything), t = 0 throughout.
+/// \throw InvalidInput when `handle` is empty or has an index out of range, the sigmoid's slope is
+///        not positive, or as `harmonic_field` does.
 StrengthField strength_field(const Mesh& mesh, const VertexIndices& handle,
-                             const StrengthOptions& options = {});
+                             const StrengthOptions& options = {}, const VertexIndices& fixed = {});
 
 }  // namespace lapdeform
