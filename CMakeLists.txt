@@ -16,6 +16,7 @@ option(LAPDEFORM_BUILD_APPS  "Build the lapdeform driver" ${PROJECT_IS_TOP_LEVEL
 option(LAPDEFORM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
+option(LAPDEFORM_BUILD_FUZZ  "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
 add_library(lapdeform_warnings INTERFACE)
@@ -32,6 +33,9 @@ endif()
 if(LAPDEFORM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LAPDEFORM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(LAPDEFORM_BUILD_BENCH)
   find_package(benchmark QUIET)

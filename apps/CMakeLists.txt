@@ -5,9 +5,13 @@ add_executable(lapdeform_driver
   main.cpp
   arguments.cpp
   deform_command.cpp
+  compare_command.cpp
+  field_command.cpp
+  report.cpp
   output.cpp
   edit.cpp
   generate_command.cpp
+  check_command.cpp
 )
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE

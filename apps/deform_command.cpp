@@ -4,10 +4,12 @@
 #include "commands.h"
 #include "edit.h"
 #include "output.h"
+#include "report.h"
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/metrics.h>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,7 @@ struct DeformArguments
     std::string output;
     int frames = 1;
     std::string report;
+    std::string field_out;
 };
 
 nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& a,
@@ -59,9 +62,10 @@ void run(const DeformArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit, command);
-    if (a.edit.weights.find(',') != std::string::npos)
-        throw InvalidInput("--weights '" + a.edit.weights + "': deform takes one scheme "
-                           "(compare takes several)");
+    for (const auto& [name, value] : {std::pair{"--weights", a.edit.weights}, std::pair{"--interp", a.edit.interp}})
+        if (value.find(',') != std::string::npos)
+            throw InvalidInput(std::string(name) + " '" + value + "': deform takes one value "
+                               "(compare takes several)");
     if (a.frames < 1 || a.frames > kMaxFrames)
         throw InvalidInput("--frames: must be between 1 and " + std::to_string(kMaxFrames));
 
@@ -72,6 +76,12 @@ void run(const DeformArguments& a, const CLI::App& command)
         outputs.add(path, "--output", true);
     if (!a.report.empty())
         outputs.add(a.report, "--report", false);
+    if (!a.field_out.empty())
+    {
+        outputs.add(a.field_out, "--field-out", true);
+        if (std::filesystem::path(a.field_out).extension() != ".ply")
+            throw InvalidInput("--field-out '" + a.field_out + "': the field is written as PLY (.ply)");
+    }
 
     Edit edit = load_edit(a.edit, log);
     const Mesh& mesh = edit.file.mesh;
@@ -99,14 +109,19 @@ void run(const DeformArguments& a, const CLI::App& command)
         Log::warning(std::to_string(deformer.strength().unreachable) +
                      " vertices cannot be reached from the handle: strength 0 there");
 
+    if (!a.field_out.empty())
+        write_field(outputs.stage(a.field_out), mesh, deformer.strength());
+
     std::vector<double> pose_ms;
     double write_ms = 0.0;
+    Positions last;
     Mesh result = mesh;
     for (int k = 0; k < a.frames; ++k)
     {
         const double u = a.frames == 1 ? 1.0 : static_cast<double>(k) / (a.frames - 1);
         start = Clock::now();
-        const Positions x = deformer.deform(partial_transform(edit.transform, u));
+        last = deformer.deform(partial_transform(edit.transform, u));
+        const Positions& x = last;
         pose_ms.push_back(milliseconds_since(start));
         start = Clock::now();
         set_positions(result, x);
@@ -126,6 +141,10 @@ void run(const DeformArguments& a, const CLI::App& command)
         std::vector<std::string> names;
         for (const auto& f : frames)
             names.push_back(f.string());
+        Positions targets(edit.handle.size(), 3);
+        for (std::size_t k = 0; k < edit.handle.size(); ++k)
+            targets.row(k) =
+                edit.transform.apply(point(mesh, Mesh::VertexHandle(edit.handle[k]))).transpose();
         const nlohmann::json report = {
             {"input", a.edit.input},
             {"outputs", names},
@@ -144,6 +163,7 @@ void run(const DeformArguments& a, const CLI::App& command)
             {"timings_ms",
              {{"load", edit.load_ms}, {"setup", setup_ms}, {"deform_median", median_ms},
               {"deform", pose_ms}, {"write", write_ms}}},
+            {"metrics", metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
         };
         const std::string text = report.dump(2) + "\n";
         write_atomically(outputs.stage(a.report), [&](std::ostream& out) { out << text; });
@@ -178,7 +198,10 @@ void add_deform_command(CLI::App& app)
                     "Poses from the identity to the full transform, on one factorisation "
                     "(at most 10000)")
         ->capture_default_str();
-    cmd->add_option("--report", args->report, "Write a JSON report of counts, options and timings");
+    cmd->add_option("--report", args->report,
+                    "Write a JSON report of counts, options, timings and the last pose's metrics");
+    cmd->add_option("--field-out", args->field_out,
+                    "Write the strength field as PLY vertex colours and quality");
     cmd->callback([args, cmd] { run(*args, *cmd); });
 }
 

@@ -89,7 +89,7 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
         o.strength.distance = parse_enum<DistanceKind>("--distance", a.distance);
     if (given("--falloff"))
         o.strength.falloff = parse_falloff("--falloff", a.falloff);
-    if (given("--interp"))
+    if (given("--interp") && a.interp.find(',') == std::string::npos)
         o.interpolation = parse_enum<Interpolation>("--interp", a.interp);
     if (given("--solver"))
         o.solver = parse_enum<SolverKind>("--solver", a.solver);

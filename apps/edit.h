@@ -42,7 +42,8 @@ struct EditOptionSet
 void add_edit_options(CLI::App& command, EditArguments& arguments, const EditOptionSet& set = {});
 
 /// The deformation options an edit asks for: the defaults or `--preset report`, then every option
-/// given explicitly. `--weights` is read only when it names one scheme.
+/// given explicitly. `--weights` and `--interp` are read only when they name one value (compare
+/// takes lists of them).
 /// \throw InvalidInput naming the option on a bad value.
 DeformationOptions deformation_options(const EditArguments& arguments, const CLI::App& command);
 

@@ -13,6 +13,9 @@ int main(int argc, char** argv)
                  "lapdeform"};
     app.require_subcommand(1);
     lapdeform::cli::add_deform_command(app);
+    lapdeform::cli::add_compare_command(app);
+    lapdeform::cli::add_field_command(app);
+    lapdeform::cli::add_check_command(app);
     lapdeform::cli::add_generate_command(app);
     try
     {
@@ -36,6 +39,10 @@ int main(int argc, char** argv)
     {
         std::cerr << "lapdeform: " << e.what() << '\n';
         return 1;
+    }
+    catch (const lapdeform::cli::ExitStatus& e)
+    {
+        return e.code;  // a command's verdict, already printed (check: 4, not deformable)
     }
     catch (const std::exception& e)
     {

@@ -12,6 +12,7 @@ add_library(lapdeform
   src/selection.cpp
   src/names.cpp
   src/colormap.cpp
+  src/validation.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)
 target_include_directories(lapdeform PUBLIC

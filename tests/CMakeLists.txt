@@ -17,6 +17,9 @@ add_executable(lapdeform_tests
   names_test.cpp
   readme_test.cpp
   colormap_test.cpp
+  validation_test.cpp
+  check_test.cpp
+  shared_meshes_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 target_compile_definitions(lapdeform_tests PRIVATE

@@ -1,5 +1,8 @@
 // The driver end to end: real processes on generated meshes, and every bad input the issue lists.
 
+#include "driver_helpers.h"
+
+#include <lapdeform/colormap.h>
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/shapes.h>
 
@@ -7,43 +10,18 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <sys/wait.h>
-
-#ifndef LAPDEFORM_DRIVER
-#error "LAPDEFORM_DRIVER must name the driver executable"
-#endif
 
 namespace lapdeform {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Outcome
-{
-    int exit_code = -1;
-    std::string err;
-
-    int stderr_lines() const
-    {
-        return static_cast<int>(std::count(err.begin(), err.end(), '\n'));
-    }
-};
-
-std::string read_text(const fs::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void write_text(const fs::path& p, const std::string& text)
-{
-    std::ofstream(p, std::ios::binary) << text;
-}
+using test::Outcome;
+using test::read_text;
+using test::write_text;
 
 class Driver : public ::testing::Test
 {
@@ -62,18 +40,7 @@ class Driver : public ::testing::Test
     void TearDown() override { fs::remove_all(dir_); }
 
     // Runs the driver with `args` (already shell-quoted where needed) in the test directory.
-    Outcome run(const std::string& args) const
-    {
-        const fs::path err = dir_ / "stderr.txt";
-        const std::string command = "cd '" + dir_.string() + "' && '" + LAPDEFORM_DRIVER + "' " + args +
-                                    " > /dev/null 2> '" + err.string() + "' < /dev/null";
-        const int status = std::system(command.c_str());
-        Outcome r;
-        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        r.err = read_text(err);
-        fs::remove(err);
-        return r;
-    }
+    Outcome run(const std::string& args) const { return test::run_driver(dir_, args); }
 
     // Expects a failure with one line on stderr mentioning `needle`, and no file `output` made.
     void expect_refused(const std::string& args, const std::string& needle, const fs::path& output = "out.obj")
@@ -187,6 +154,87 @@ TEST_F(Driver, ReportAndOutputsNeverClashOrHalfExist)
     // No temporary file is left beside the outputs.
     for (const auto& entry : fs::directory_iterator(dir_))
         EXPECT_EQ(entry.path().filename().string().find(".lapdeform-"), std::string::npos) << entry.path();
+}
+
+TEST_F(Driver, CompareMeasuresEverySchemeOnTheSameEdit)
+{
+    fs::create_directory(dir_ / "rows");
+    const Outcome r = run("compare creature.obj --handle group:head --rotate x:-30 "
+                          "--weights uniform,cotan,cotan-clamped,mean-value --interp blend,slerp "
+                          "--csv table.csv --json table.json --out-dir rows --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // Markdown: a header, a rule and one row per combination.
+    EXPECT_GE(std::count(r.out.begin(), r.out.end(), '\n'), 10) << r.out;
+    EXPECT_NE(r.out.find("| cotan-clamped | slerp |"), std::string::npos) << r.out;
+    const auto j = nlohmann::json::parse(read_text(dir_ / "table.json"));
+    ASSERT_EQ(j["rows"].size(), 8u);
+    double lo = 1e300, hi = 0.0;
+    for (const auto& row : j["rows"])
+    {
+        const double e = row["metrics"]["handle_rms"].get<double>();
+        lo = std::min(lo, e);
+        hi = std::max(hi, e);
+        EXPECT_GT(row["metrics"]["volume"].get<double>(), 0.9);  // closed creature: a ratio
+        EXPECT_TRUE(fs::exists(dir_ / "rows" /
+                               ("creature_" + row["scheme"].get<std::string>() + "_" +
+                                row["interp"].get<std::string>() + ".obj")));
+    }
+    EXPECT_LE(hi - lo, 1e-3) << "equal constraint strength across rows";
+    const std::string table = read_text(dir_ / "table.csv");
+    EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 9);
+}
+
+TEST_F(Driver, CompareRefusesWhatCannotBeCompared)
+{
+    expect_refused("compare creature.obj --handle group:head --rotate x:-15 --weights cotan,bogus --quiet",
+                   "bogus");
+    expect_refused("compare creature.obj --handle group:head --rotate x:-15 --weights , --quiet", "--weights");
+    expect_refused("compare creature.obj --handle all --rotate x:-15 --quiet", "every vertex");
+    // An open mesh has no volume ratio: n/a, and the other columns still computed.
+    const Shape grid{make_grid(6, 6), {}};
+    write_mesh(dir_ / "grid.obj", grid.mesh);
+    const Outcome r = run("compare grid.obj --handle box:5,5,-1,6,6,1 --fixed box:0,0,-1,1,1,1 "
+                          "--translate 0,0,1 --weights uniform,cotan --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("n/a"), std::string::npos) << r.out;
+}
+
+TEST_F(Driver, FieldWritesStrengthAsQualityAndColour)
+{
+    const Outcome r = run("field creature.obj --handle group:head --distance geodesic --falloff linear "
+                          "-o field.ply --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string ply = read_text(dir_ / "field.ply");
+    const std::size_t body = ply.find("end_header\n") + std::string("end_header\n").size();
+    ASSERT_NE(body, std::string::npos);
+    EXPECT_NE(ply.find("property double quality"), std::string::npos);
+    // Vertex records: x, y, z, quality (doubles), red, green, blue (bytes).
+    const MeshFile in = read_mesh(creature_);
+    const std::size_t record = 4 * sizeof(double) + 3;
+    const auto quality = [&](int v) {
+        double q;
+        std::memcpy(&q, ply.data() + body + v * record + 3 * sizeof(double), sizeof q);
+        return q;
+    };
+    const auto colour = [&](int v) {
+        const unsigned char* c =
+            reinterpret_cast<const unsigned char*>(ply.data() + body + v * record + 4 * sizeof(double));
+        return Rgb{c[0], c[1], c[2]};
+    };
+    const int head = in.groups.vertices(in.mesh, "head").front();
+    EXPECT_EQ(quality(head), 1.0);
+    EXPECT_EQ(colour(head), viridis(1.0));
+    double lowest = 1.0;
+    int farthest = 0;
+    for (int v = 0; v < static_cast<int>(in.mesh.n_vertices()); ++v)
+        if (quality(v) < lowest)
+        {
+            lowest = quality(v);
+            farthest = v;
+        }
+    EXPECT_EQ(lowest, 0.0);
+    EXPECT_EQ(colour(farthest), viridis(0.0));
+    expect_refused("field creature.obj --handle group:head -o field.obj --quiet", ".ply", "field.obj");
 }
 
 TEST_F(Driver, PolygonsAreTriangulatedWithANotice)

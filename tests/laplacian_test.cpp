@@ -1,9 +1,11 @@
 #include "test_meshes.h"
+#include "test_paths.h"
 
 #include "test_printers.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/laplacian.h>
+#include <lapdeform/mesh_io.h>
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
@@ -155,7 +157,8 @@ TEST_P(EveryScheme, ScalingTheMeshScalesTheOperatorAsItsUnitsSay)
 
 INSTANTIATE_TEST_SUITE_P(
     Laplacian, EveryScheme,
-    ::testing::Combine(::testing::Values(Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue),
+    ::testing::Combine(::testing::Values(Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue,
+                                         Weighting::IntrinsicDelaunay),
                        ::testing::Values(Normalization::None, Normalization::Row)));
 
 TEST(Laplacian, UniformRowNormalisedIsTheReportsOperator)
@@ -305,6 +308,102 @@ TEST(Laplacian, DegenerateTriangleSkippedOrRefused)
 
     o.degenerate = DegenerateTriangles::Error;
     EXPECT_THROW(laplacian_matrix(mesh, o), InvalidInput);
+}
+
+TEST(CornerCotangents, FromLengthsMatchTheGeometricKernel)
+{
+    const Vec3 p0(0.3, -0.2, 0.1), p1(1.1, 0.4, -0.3), p2(0.2, 0.9, 0.5);
+    const auto geometric = corner_cotangents(p0, p1, p2);
+    const auto intrinsic =
+        corner_cotangents_from_lengths((p2 - p1).norm(), (p0 - p2).norm(), (p1 - p0).norm());
+    for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(intrinsic[k], geometric[k], kRoundoff);
+    // Collinear: the 180° corner (opposite the longest side) has cot −∞, the others +∞.
+    const auto flat = corner_cotangents_from_lengths(2.0, 1.0, 1.0);
+    EXPECT_EQ(flat[0], -std::numeric_limits<double>::infinity());
+    EXPECT_EQ(flat[1], std::numeric_limits<double>::infinity());
+}
+
+TEST(IntrinsicDelaunay, FlipsTheKitesNegativeEdgeAway)
+{
+    // The kite's shared edge (0, 1) has weight < 0; its intrinsic flip (2, 3) is Delaunay.
+    LaplacianOptions o = with(Weighting::IntrinsicDelaunay, Normalization::None);
+    const auto lap = laplacian_matrix(flat_kite(), o);
+    EXPECT_EQ(lap.flips, 1);
+    EXPECT_EQ(lap.negative_weights, 0);
+    EXPECT_EQ(lap.L.coeff(0, 1), 0.0);
+    EXPECT_LT(lap.L.coeff(2, 3), 0.0);
+    EXPECT_EQ(lap.L.nonZeros(), 4 + 2 * 5);
+}
+
+TEST(IntrinsicDelaunay, EqualsCotangentOnADelaunayMesh)
+{
+    const Mesh mesh = make_icosphere(2);  // every edge already Delaunay
+    const auto id = laplacian_matrix(mesh, with(Weighting::IntrinsicDelaunay, Normalization::None));
+    EXPECT_EQ(id.flips, 0);
+    const Eigen::MatrixXd cot = dense(laplacian_matrix(mesh, with(Weighting::Cotangent, Normalization::None)).L);
+    EXPECT_LT((dense(id.L) - cot).cwiseAbs().maxCoeff(), kRoundoff);
+}
+
+TEST(IntrinsicDelaunay, NonNegativeWeightsAndLinearPrecisionOnABadPlanarMesh)
+{
+    // A jittered grid with long slivers: flips give the planar Delaunay triangulation, whose
+    // cotangent operator keeps linear precision with non-negative weights.
+    Mesh grid = make_grid(8, 7, 0.5);
+    test::jitter_interior(grid, 0.22, 4);
+    const auto lap = laplacian_matrix(grid, with(Weighting::IntrinsicDelaunay));
+    EXPECT_GT(lap.flips, 0);
+    const Eigen::MatrixXd L = dense(lap.L);
+    for (int i = 0; i < L.rows(); ++i)
+        for (int j = 0; j < L.cols(); ++j)
+        {
+            if (i != j)
+            {
+                EXPECT_LE(L(i, j), 0.0);
+            }
+        }
+    const Positions LP = lap.L * positions(grid);
+    for (auto v : grid.vertices())
+        if (!grid.is_boundary(v))
+        {
+            EXPECT_LT(LP.row(v.idx()).norm(), 1e-10) << "vertex " << v.idx();
+        }
+}
+
+TEST(IntrinsicDelaunay, SoundOnTheSharedObtuseMesh)
+{
+    const auto path = shared_mesh("decimated-max.obj");
+    if (!path)
+        GTEST_SKIP() << shared_meshes_hint;
+    const Mesh mesh = read_mesh(*path).mesh;
+    const auto cot = laplacian_matrix(mesh, with(Weighting::Cotangent, Normalization::None));
+    const auto id = laplacian_matrix(mesh, with(Weighting::IntrinsicDelaunay, Normalization::None));
+    EXPECT_GT(cot.negative_weights, 100);
+    // Only flips that would duplicate an edge are skipped; those few weights are clamped.
+    EXPECT_LE(id.negative_weights, 2);
+    EXPECT_GT(id.flips, 0);
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(mesh.n_vertices());
+    EXPECT_LT((id.L * ones).cwiseAbs().maxCoeff(), 1e-9);
+    for (int j = 0; j < id.L.outerSize(); ++j)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(id.L, j); it; ++it)
+        {
+            if (it.row() != it.col())
+            {
+                ASSERT_LE(it.value(), 0.0);
+            }
+        }
+}
+
+TEST(IntrinsicDelaunay, FlipsTheTigersCollinearTriangleAway)
+{
+    const auto path = shared_mesh("tiger.obj");
+    if (!path)
+        GTEST_SKIP() << shared_meshes_hint;
+    const Mesh mesh = read_mesh(*path).mesh;
+    EXPECT_EQ(laplacian_matrix(mesh, with(Weighting::Cotangent)).degenerate_triangles, 1);
+    const auto id = laplacian_matrix(mesh, with(Weighting::IntrinsicDelaunay));
+    EXPECT_EQ(id.degenerate_triangles, 0);
+    EXPECT_TRUE(Eigen::MatrixXd(id.L).allFinite());
 }
 
 TEST(Laplacian, IsolatedVertexHasZeroRow)

@@ -16,8 +16,9 @@ void expect_round_trip(std::initializer_list<Enum> values, const std::string& al
 
 TEST(Names, EveryEnumRoundTrips)
 {
-    expect_round_trip({Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue},
-                      "uniform|cotan|mean-value");
+    expect_round_trip({Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue,
+                       Weighting::IntrinsicDelaunay},
+                      "uniform|cotan|mean-value|intrinsic");
     expect_round_trip({Normalization::None, Normalization::Row}, "none|row");
     expect_round_trip({DegenerateTriangles::Skip, DegenerateTriangles::Error}, "skip|error");
     expect_round_trip({DistanceKind::Hops, DistanceKind::Geodesic, DistanceKind::Harmonic},

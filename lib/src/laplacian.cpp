@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <string>
 
@@ -43,6 +44,125 @@ double mean_value_weight(const Vec3& p_i, const Vec3& p_j, const Vec3& p_prev, c
 }
 
 namespace {
+
+// 4·area of the triangle with side lengths a, b, c (Heron in Kahan's stable ordering: sorted
+// x ≥ y ≥ z, 16·area² = (x+(y+z))(z−(x−y))(z+(x−y))(x+(y−z))). Lengths that miss the triangle
+// inequality by rounding (a collinear triangle) give 0, so its 180° corner has cot = −∞.
+double four_area_from_lengths(double a, double b, double c)
+{
+    std::array<double, 3> s{a, b, c};
+    std::sort(s.begin(), s.end(), std::greater<>());
+    const double x = s[0], y = s[1], z = s[2];
+    return std::sqrt(std::max(0.0, (x + (y + z)) * (z - (x - y)) * (z + (x - y)) * (x + (y - z))));
+}
+
+}  // namespace
+
+std::array<double, 3> corner_cotangents_from_lengths(double a, double b, double c)
+{
+    const double four_area = four_area_from_lengths(a, b, c);
+    return {(b * b + c * c - a * a) / four_area, (c * c + a * a - b * b) / four_area,
+            (a * a + b * b - c * c) / four_area};
+}
+
+namespace {
+
+// The intrinsic Delaunay triangulation of a mesh's metric: a copy of its connectivity with edge
+// lengths, flipped until every interior edge's cotangent weight is non-negative.
+struct IntrinsicTriangulation
+{
+    Mesh mesh;                   // connectivity only: its points are not the geometry
+    std::vector<double> length;  // per edge
+    int flips = 0;
+};
+
+// The corner cotangents of face `f` from edge lengths, corner k at from_vertex(h[k]).
+std::array<double, 3> face_cotangents(const IntrinsicTriangulation& t,
+                                      const std::array<Mesh::HalfedgeHandle, 3>& h)
+{
+    // Corner k is opposite the edge of h[k+1].
+    const auto len = [&](Mesh::HalfedgeHandle e) { return t.length[t.mesh.edge_handle(e).idx()]; };
+    return corner_cotangents_from_lengths(len(h[1]), len(h[2]), len(h[0]));
+}
+
+std::array<Mesh::HalfedgeHandle, 3> face_halfedges(const Mesh& mesh, Mesh::HalfedgeHandle h0)
+{
+    const auto h1 = mesh.next_halfedge_handle(h0);
+    return {h0, h1, mesh.next_halfedge_handle(h1)};
+}
+
+// ½ (cot α + cot β) of an interior edge, from lengths.
+double edge_cotangent_weight(const IntrinsicTriangulation& t, Mesh::EdgeHandle e)
+{
+    double w = 0.0;
+    for (int side = 0; side < 2; ++side)
+    {
+        const auto h = t.mesh.halfedge_handle(e, side);
+        if (t.mesh.is_boundary(h))
+            continue;
+        // The corner opposite h is the one at from_vertex(prev(h)) = corner 2 of h's face.
+        w += 0.5 * face_cotangents(t, face_halfedges(t.mesh, h))[2];
+    }
+    return w;
+}
+
+// The length of the other diagonal of the two triangles on interior edge e, laid out flat.
+double flipped_length(const IntrinsicTriangulation& t, Mesh::EdgeHandle e)
+{
+    const auto h = t.mesh.halfedge_handle(e, 0);
+    const auto o = t.mesh.opposite_halfedge_handle(h);
+    const auto len = [&](Mesh::HalfedgeHandle x) { return t.length[t.mesh.edge_handle(x).idx()]; };
+    // i → j along h; k opposite h, l opposite o. i at the origin, j on the +x axis.
+    const double ij = len(h);
+    const double jk = len(t.mesh.next_halfedge_handle(h)), ki = len(t.mesh.prev_halfedge_handle(h));
+    const double il = len(t.mesh.next_halfedge_handle(o)), lj = len(t.mesh.prev_halfedge_handle(o));
+    const auto apex = [ij](double from_i, double from_j, double side) {
+        const double x = (from_i * from_i - from_j * from_j + ij * ij) / (2.0 * ij);
+        return Eigen::Vector2d(x, side * std::sqrt(std::max(0.0, from_i * from_i - x * x)));
+    };
+    return (apex(ki, jk, 1.0) - apex(il, lj, -1.0)).norm();
+}
+
+IntrinsicTriangulation intrinsic_delaunay(const Mesh& mesh)
+{
+    IntrinsicTriangulation t{mesh, std::vector<double>(mesh.n_edges()), 0};
+    for (auto e : mesh.edges())
+        t.length[e.idx()] = (point(mesh, e.v0()) - point(mesh, e.v1())).norm();
+    std::vector<int> queue;
+    std::vector<char> queued(mesh.n_edges(), 1);
+    for (auto e : mesh.edges())
+        queue.push_back(e.idx());
+    // Each flip lowers the Dirichlet energy of the triangulation, so the loop ends; the cap only
+    // guards against rounding cycling between two nearly cocircular configurations.
+    const long long cap = 100LL * static_cast<long long>(mesh.n_edges()) + 1000;
+    for (long long step = 0; !queue.empty() && step < cap; ++step)
+    {
+        const Mesh::EdgeHandle e(queue.back());
+        queue.pop_back();
+        queued[e.idx()] = 0;
+        if (t.mesh.is_boundary(e) || !(edge_cotangent_weight(t, e) < 0.0) || !t.mesh.is_flip_ok(e))
+            continue;
+        const double flipped = flipped_length(t, e);
+        const auto h = t.mesh.halfedge_handle(e, 0);
+        const auto o = t.mesh.opposite_halfedge_handle(h);
+        const std::array<Mesh::HalfedgeHandle, 4> around{
+            t.mesh.next_halfedge_handle(h), t.mesh.prev_halfedge_handle(h),
+            t.mesh.next_halfedge_handle(o), t.mesh.prev_halfedge_handle(o)};
+        t.mesh.flip(e);
+        t.length[e.idx()] = flipped;
+        ++t.flips;
+        for (auto x : around)
+        {
+            const int idx = t.mesh.edge_handle(x).idx();
+            if (!queued[idx])
+            {
+                queued[idx] = 1;
+                queue.push_back(idx);
+            }
+        }
+    }
+    return t;
+}
 
 // Directed weights w[h] of every halfedge h = (i → j): the weight of j in the row of i.
 struct HalfedgeWeights
@@ -130,21 +250,59 @@ HalfedgeWeights halfedge_weights(const Mesh& mesh, const LaplacianOptions& optio
     return result;
 }
 
-}  // namespace
-
-LaplacianMatrix laplacian_matrix(const Mesh& mesh, const LaplacianOptions& options)
+// Cotangent weights of the intrinsic triangulation, from its lengths; negative weights left by
+// skipped flips are clamped.
+HalfedgeWeights intrinsic_weights(const IntrinsicTriangulation& t, const LaplacianOptions& options)
 {
-    const auto weights = halfedge_weights(mesh, options);
-    const auto& w = weights.w;
+    HalfedgeWeights result;
+    result.w.assign(t.mesh.n_halfedges(), 0.0);
+    for (auto f : t.mesh.faces())
+    {
+        const auto h = face_halfedges(t.mesh, t.mesh.halfedge_handle(f));
+        const double a = t.length[t.mesh.edge_handle(h[1]).idx()];
+        const double b = t.length[t.mesh.edge_handle(h[2]).idx()];
+        const double c = t.length[t.mesh.edge_handle(h[0]).idx()];
+        const double longest = std::max({a, b, c});
+        // The test of is_degenerate_triangle, 2·area ≤ tolerance · longest², on lengths.
+        const bool degenerate = !(0.5 * four_area_from_lengths(a, b, c) >
+                                  options.degenerate_tolerance * longest * longest);
+        if (degenerate)
+        {
+            if (options.degenerate == DegenerateTriangles::Error)
+                throw InvalidInput("laplacian_matrix: intrinsic triangle " + std::to_string(f.idx()) +
+                                   " is degenerate");
+            ++result.degenerate_triangles;
+            continue;
+        }
+        const auto cot = face_cotangents(t, h);
+        for (int k = 0; k < 3; ++k)
+        {
+            const auto e = h[(k + 1) % 3];
+            result.w[e.idx()] += 0.5 * cot[k];
+            result.w[t.mesh.opposite_halfedge_handle(e).idx()] += 0.5 * cot[k];
+        }
+    }
+    for (auto e : t.mesh.edges())
+        if (result.w[e.h0().idx()] < 0.0)
+        {
+            ++result.negative_weights;
+            result.w[e.h0().idx()] = result.w[e.h1().idx()] = 0.0;
+        }
+    return result;
+}
 
+LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weights,
+                         Normalization normalization)
+{
+    const auto& w = weights.w;
     LaplacianMatrix result;
     result.degenerate_triangles = weights.degenerate_triangles;
     result.negative_weights = weights.negative_weights;
 
-    const int n = static_cast<int>(mesh.n_vertices());
+    const int n = static_cast<int>(connectivity.n_vertices());
     std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(mesh.n_vertices() + mesh.n_halfedges());
-    for (auto v : mesh.vertices())
+    triplets.reserve(connectivity.n_vertices() + connectivity.n_halfedges());
+    for (auto v : connectivity.vertices())
     {
         double sum = 0.0;
         for (auto h : v.outgoing_halfedges())
@@ -152,15 +310,25 @@ LaplacianMatrix laplacian_matrix(const Mesh& mesh, const LaplacianOptions& optio
         const bool zero_row = !(sum != 0.0);
         if (zero_row)
             result.zero_rows.push_back(v.idx());
-        const double scale = zero_row ? 0.0
-                             : options.normalization == Normalization::Row ? 1.0 / sum
-                                                                          : 1.0;
+        const double scale = zero_row ? 0.0 : normalization == Normalization::Row ? 1.0 / sum : 1.0;
         triplets.emplace_back(v.idx(), v.idx(), scale * sum);
         for (auto h : v.outgoing_halfedges())
             triplets.emplace_back(v.idx(), h.to().idx(), -scale * w[h.idx()]);
     }
     result.L.resize(n, n);
     result.L.setFromTriplets(triplets.begin(), triplets.end());
+    return result;
+}
+
+}  // namespace
+
+LaplacianMatrix laplacian_matrix(const Mesh& mesh, const LaplacianOptions& options)
+{
+    if (options.weighting != Weighting::IntrinsicDelaunay)
+        return assemble(mesh, halfedge_weights(mesh, options), options.normalization);
+    const IntrinsicTriangulation t = intrinsic_delaunay(mesh);
+    LaplacianMatrix result = assemble(t.mesh, intrinsic_weights(t, options), options.normalization);
+    result.flips = t.flips;
     return result;
 }
 

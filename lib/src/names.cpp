@@ -10,9 +10,10 @@ namespace {
 template <class Enum, std::size_t N>
 using Table = std::array<std::pair<Enum, std::string_view>, N>;
 
-constexpr Table<Weighting, 3> weighting_names{{{Weighting::Uniform, "uniform"},
+constexpr Table<Weighting, 4> weighting_names{{{Weighting::Uniform, "uniform"},
                                                {Weighting::Cotangent, "cotan"},
-                                               {Weighting::MeanValue, "mean-value"}}};
+                                               {Weighting::MeanValue, "mean-value"},
+                                               {Weighting::IntrinsicDelaunay, "intrinsic"}}};
 constexpr Table<Normalization, 2> normalization_names{
     {{Normalization::None, "none"}, {Normalization::Row, "row"}}};
 constexpr Table<DegenerateTriangles, 2> degenerate_names{

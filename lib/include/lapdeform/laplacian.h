@@ -26,6 +26,13 @@ enum class Weighting
     Uniform,    ///< w_ij = 1 (the report)
     Cotangent,  ///< w_ij = ½ (cot α_ij + cot β_ij) (Pinkall & Polthier 1993; the paper)
     MeanValue,  ///< w_ij = (tan(γ_ij/2) + tan(γ'_ij/2)) / ‖p_j − p_i‖ (Floater 2003); not symmetric
+    IntrinsicDelaunay,  ///< cotangent weights of the intrinsic Delaunay triangulation (Bobenko &
+                        ///< Springborn, "A discrete Laplace–Beltrami operator for simplicial
+                        ///< surfaces", 2007): edges are flipped, on their lengths alone, until
+                        ///< every edge's opposite angles sum to at most π, so every weight is
+                        ///< non-negative and slivers and collinear triangles are flipped away. The
+                        ///< operator couples the vertices of the flipped triangulation (a flip
+                        ///< that would duplicate an edge is skipped, and its weight clamped).
 };
 
 /// How each row of the operator is scaled.
@@ -79,6 +86,13 @@ double mean_value_half_weight(const Vec3& p_i, const Vec3& p_j, const Vec3& p_k)
 /// non-degenerate triangles. Defined per halfedge: w_ij ≠ w_ji in general.
 double mean_value_weight(const Vec3& p_i, const Vec3& p_j, const Vec3& p_prev, const Vec3& p_next);
 
+/// The cotangents of the corner angles of a triangle given by its edge lengths, `a` opposite
+/// corner 0, `b` opposite 1, `c` opposite 2: cot θ = (b² + c² − a²) / (4·area), area by Heron's
+/// formula in Kahan's stable ordering.
+/// \return ±∞ (or NaN for a right angle) entries when the area is 0, which lengths that violate
+///         the triangle inequality are taken to have.
+std::array<double, 3> corner_cotangents_from_lengths(double a, double b, double c);
+
 /// An assembled Laplacian and what the assembly met.
 struct LaplacianMatrix
 {
@@ -87,6 +101,7 @@ struct LaplacianMatrix
                                     ///< weight is zero, so the pattern depends on connectivity alone
     int degenerate_triangles = 0;   ///< triangles skipped as degenerate
     int negative_weights = 0;       ///< cotangent edges with a negative weight (before clamping)
+    int flips = 0;                  ///< IntrinsicDelaunay: edges flipped
     VertexIndices zero_rows;        ///< vertices with no incident weight (isolated vertices, or
                                     ///< all incident triangles degenerate): their row is all zero
 };

@@ -1,0 +1,296 @@
+// `lapdeform compare`: the same edit under several weighting schemes, measured alike.
+
+#include "arguments.h"
+#include "commands.h"
+#include "edit.h"
+#include "output.h"
+#include "report.h"
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/metrics.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace lapdeform::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Poses timed per row; the median is reported.
+constexpr int kTimedPoses = 5;
+// Rows agree on the constraint strength when their handle RMS errors differ by less than this
+// (relative to the bounding-box diagonal).
+constexpr double kHandleAgreement = 1e-3;
+
+struct CompareArguments
+{
+    EditArguments edit;
+    std::string schemes = "uniform,cotan,mean-value";
+    std::string interps;
+    std::string csv, json, out_dir;
+};
+
+// A row's weighting: the Laplacian's weights and whether negative cotangents are clamped.
+struct Scheme
+{
+    std::string name;
+    Weighting weighting;
+    bool clamp;
+};
+
+std::vector<std::string> split(const std::string& text)
+{
+    std::vector<std::string> parts;
+    std::stringstream in(text);
+    for (std::string part; std::getline(in, part, ',');)
+        parts.push_back(part);
+    if (!text.empty() && text.back() == ',')
+        parts.emplace_back();
+    return parts;
+}
+
+std::vector<Scheme> parse_schemes(const std::string& text)
+{
+    std::vector<Scheme> schemes;
+    for (const std::string& name : split(text))
+    {
+        if (name == "cotan-clamped")
+            schemes.push_back({name, Weighting::Cotangent, true});
+        else if (const auto w = from_string<Weighting>(name))
+            schemes.push_back({name, *w, false});
+        else
+            throw InvalidInput("--weights '" + text + "': unknown scheme '" + name + "' (expected " +
+                               names_of<Weighting>() + "|cotan-clamped)");
+    }
+    if (schemes.empty())
+        throw InvalidInput("--weights: the list of schemes is empty");
+    return schemes;
+}
+
+struct Row
+{
+    std::string scheme;
+    Interpolation interpolation = Interpolation::Slerp;
+    double setup_ms = 0.0;
+    double pose_ms = 0.0;
+    DeformationMetrics metrics;
+    Positions x;
+};
+
+Row run_row(const Edit& edit, const Scheme& scheme, Interpolation interpolation,
+            DeformationOptions options, const Positions& targets)
+{
+    options.laplacian.weighting = scheme.weighting;
+    options.laplacian.clamp_negative = scheme.clamp;
+    options.interpolation = interpolation;
+    Row row;
+    row.scheme = scheme.name;
+    row.interpolation = interpolation;
+    auto start = Clock::now();
+    Deformer deformer(edit.file.mesh, options);
+    deformer.set_constraints(edit.handle, edit.fixed);
+    row.setup_ms = milliseconds_since(start);
+    std::vector<double> times;
+    for (int k = 0; k < kTimedPoses; ++k)
+    {
+        start = Clock::now();
+        row.x = deformer.deform(edit.transform);
+        times.push_back(milliseconds_since(start));
+    }
+    row.pose_ms = median(times);
+    row.metrics = measure_deformation(edit.file.mesh, row.x, edit.handle, targets);
+    return row;
+}
+
+std::string markdown(const std::vector<Row>& rows)
+{
+    std::ostringstream t;
+    t << "| scheme | interp |";
+    for (const auto& c : metric_columns())
+        t << ' ' << c.name << " |";
+    t << " setup_ms | pose_ms |\n|---|---|";
+    for (std::size_t k = 0; k < metric_columns().size() + 2; ++k)
+        t << "---:|";
+    t << '\n';
+    for (const Row& r : rows)
+    {
+        t << "| " << r.scheme << " | " << to_string(r.interpolation) << " |";
+        for (const auto& c : metric_columns())
+            t << ' ' << cell(c.value(r.metrics)) << " |";
+        t << ' ' << cell(r.setup_ms) << " | " << cell(r.pose_ms) << " |\n";
+    }
+    return t.str();
+}
+
+std::string csv(const std::vector<Row>& rows)
+{
+    std::ostringstream t;
+    t << "scheme,interp";
+    for (const auto& c : metric_columns())
+        t << ',' << c.name;
+    t << ",setup_ms,pose_ms\n";
+    t.precision(10);
+    for (const Row& r : rows)
+    {
+        t << r.scheme << ',' << to_string(r.interpolation);
+        for (const auto& c : metric_columns())
+        {
+            const double v = c.value(r.metrics);
+            t << ',';
+            if (!std::isnan(v))
+                t << v;
+        }
+        t << ',' << r.setup_ms << ',' << r.pose_ms << '\n';
+    }
+    return t.str();
+}
+
+void run(const CompareArguments& a, const CLI::App& command)
+{
+    const Log log(a.edit.quiet);
+    const std::vector<Scheme> schemes = parse_schemes(a.schemes);
+    DeformationOptions options = deformation_options(a.edit, command);
+    std::vector<Interpolation> interps;
+    for (const std::string& name : a.interps.empty() ? std::vector<std::string>{std::string(to_string(options.interpolation))}
+                                                     : split(a.interps))
+        interps.push_back(parse_enum<Interpolation>("--interp", name));
+
+    Outputs outputs(a.edit.input);
+    if (!a.csv.empty())
+        outputs.add(a.csv, "--csv", false);
+    if (!a.json.empty())
+        outputs.add(a.json, "--json", false);
+    const auto mesh_path = [&](const std::string& scheme, Interpolation interpolation) {
+        return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + scheme + "_" +
+                                      std::string(to_string(interpolation)) + ".obj");
+    };
+    if (!a.out_dir.empty())
+    {
+        std::error_code ec;
+        if (!fs::is_directory(a.out_dir, ec))
+            throw InvalidInput("--out-dir '" + a.out_dir + "': is not a directory");
+        for (const Scheme& s : schemes)
+            for (Interpolation i : interps)
+                outputs.add(mesh_path(s.name, i), "--out-dir", true);
+    }
+
+    const Edit edit = load_edit(a.edit, log);
+    if (edit.handle.size() == edit.file.mesh.n_vertices())
+        throw InvalidInput("--handle: covers every vertex, so every scheme returns the rigid motion; "
+                           "there is nothing to compare");
+    Positions targets(edit.handle.size(), 3);
+    for (std::size_t k = 0; k < edit.handle.size(); ++k)
+        targets.row(k) = edit.transform.apply(point(edit.file.mesh, Mesh::VertexHandle(edit.handle[k]))).transpose();
+
+    // Equal constraint strength: soft constraints, with the weight raised tenfold until every
+    // row's handle RMS error is within kHandleAgreement of the others'.
+    std::vector<Row> rows;
+    while (true)
+    {
+        rows.clear();
+        for (const Scheme& s : schemes)
+            for (Interpolation i : interps)
+            {
+                try
+                {
+                    rows.push_back(run_row(edit, s, i, options, targets));
+                }
+                catch (const InvalidInput& e)
+                {
+                    throw InvalidInput("--handle/--fixed: " + std::string(e.what()));
+                }
+            }
+        double lo = rows.front().metrics.handle_error_rms, hi = lo;
+        for (const Row& r : rows)
+        {
+            lo = std::min(lo, r.metrics.handle_error_rms);
+            hi = std::max(hi, r.metrics.handle_error_rms);
+        }
+        if (hi - lo <= kHandleAgreement || options.handle_weight * 10.0 > 1e8)
+            break;
+        options.handle_weight *= 10.0;
+        options.fixed_weight = std::min(options.fixed_weight * 10.0, 1e8);
+        log.line("compare  handle errors differ by " + cell(hi - lo) + ": handle weight raised to " +
+                 cell(options.handle_weight));
+    }
+
+    std::cout << markdown(rows);
+    std::cout << "\nSame handle (" << edit.handle.size() << " vertices), fixed set ("
+              << edit.fixed.size() << "), strength field (" << to_string(options.strength.distance)
+              << ", " << falloff_name(options.strength.falloff) << ") and soft-constraint weight ("
+              << cell(options.handle_weight) << ") for every row; metrics as in lapdeform/metrics.h; "
+              << "pose_ms is the median of " << kTimedPoses << " solves.\n";
+
+    if (!a.csv.empty())
+    {
+        const std::string text = csv(rows);
+        write_atomically(outputs.stage(a.csv), [&](std::ostream& out) { out << text; });
+    }
+    if (!a.json.empty())
+    {
+        nlohmann::json j = {{"input", a.edit.input},
+                            {"vertices", edit.file.mesh.n_vertices()},
+                            {"handle_count", edit.handle.size()},
+                            {"fixed_count", edit.fixed.size()},
+                            {"distance", to_string(options.strength.distance)},
+                            {"falloff", falloff_name(options.strength.falloff)},
+                            {"handle_weight", options.handle_weight},
+                            {"rows", nlohmann::json::array()}};
+        for (const Row& r : rows)
+            j["rows"].push_back({{"scheme", r.scheme},
+                                 {"interp", to_string(r.interpolation)},
+                                 {"metrics", metrics_json(r.metrics)},
+                                 {"timings_ms", {{"setup", r.setup_ms}, {"pose", r.pose_ms}}}});
+        const std::string text = j.dump(2) + "\n";
+        write_atomically(outputs.stage(a.json), [&](std::ostream& out) { out << text; });
+    }
+    if (!a.out_dir.empty())
+    {
+        Mesh result = edit.file.mesh;
+        for (const Row& r : rows)
+        {
+            set_positions(result, r.x);
+            write_mesh(outputs.stage(mesh_path(r.scheme, r.interpolation)), result, edit.file.groups);
+        }
+    }
+    outputs.commit();
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app)
+{
+    auto args = std::make_shared<CompareArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "compare", "Run one edit under several weighting schemes and measure each alike.");
+    cmd->footer("Every row shares the handle, the fixed set, the strength field and the constraint "
+                "strength (soft weights, raised until the handle errors agree within 1e-3 of the "
+                "bounding-box diagonal). The Markdown table goes to stdout.\n"
+                "Example: lapdeform compare tiger.obj --handle group:object11 --rotate x:-15 "
+                "--weights uniform,cotan,cotan-clamped,mean-value --interp blend,slerp");
+    add_edit_options(*cmd, args->edit);
+    cmd->get_option("--weights")
+        ->description("Comma-separated schemes: " + names_of<Weighting>() +
+                      "|cotan-clamped (default uniform,cotan,mean-value)");
+    cmd->get_option("--interp")->description("Comma-separated: " + names_of<Interpolation>());
+    cmd->callback([args, cmd] {
+        CompareArguments a = *args;
+        if (!args->edit.weights.empty())
+            a.schemes = args->edit.weights;
+        a.interps = args->edit.interp;
+        run(a, *cmd);
+    });
+    cmd->add_option("--csv", args->csv, "Write the table as CSV");
+    cmd->add_option("--json", args->json, "Write the rows as JSON");
+    cmd->add_option("--out-dir", args->out_dir, "Write each row's deformed mesh into this directory");
+}
+
+}  // namespace lapdeform::cli

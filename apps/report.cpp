@@ -1,0 +1,57 @@
+#include "report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace lapdeform::cli {
+
+const std::vector<MetricColumn>& metric_columns()
+{
+    static const std::vector<MetricColumn> columns{
+        {"handle_rms", "RMS handle error / bbox diagonal",
+         [](const DeformationMetrics& m) { return m.handle_error_rms; }},
+        {"handle_max", "max handle error / bbox diagonal",
+         [](const DeformationMetrics& m) { return m.handle_error_max; }},
+        {"detail", "detail residual (clamped-cotangent reference, rotation-aware), relative",
+         [](const DeformationMetrics& m) { return m.detail_residual; }},
+        {"volume", "volume ratio V'/V (n/a: open mesh)",
+         [](const DeformationMetrics& m) {
+             return m.volume_ratio ? *m.volume_ratio : std::numeric_limits<double>::quiet_NaN();
+         }},
+        {"edge_mean", "mean |l'/l - 1|", [](const DeformationMetrics& m) { return m.edge_distortion_mean; }},
+        {"edge_max", "max |l'/l - 1|", [](const DeformationMetrics& m) { return m.edge_distortion_max; }},
+        {"area_mean", "mean |log A'/A|", [](const DeformationMetrics& m) { return m.area_distortion_mean; }},
+        {"area_max", "max |log A'/A|", [](const DeformationMetrics& m) { return m.area_distortion_max; }},
+        {"angle_deg", "mean angle change, degrees",
+         [](const DeformationMetrics& m) { return m.angle_distortion_mean_degrees; }},
+        {"arap", "ARAP energy / sum w |e|^2", [](const DeformationMetrics& m) { return m.arap_energy; }},
+        {"flipped", "triangles turned over",
+         [](const DeformationMetrics& m) { return static_cast<double>(m.flipped_triangles); }},
+    };
+    return columns;
+}
+
+nlohmann::json metrics_json(const DeformationMetrics& m)
+{
+    nlohmann::json j;
+    for (const auto& c : metric_columns())
+    {
+        const double v = c.value(m);
+        j[c.name] = std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v);
+    }
+    j["collapsed"] = m.collapsed_triangles;
+    j["negative_cotangent_share"] = m.negative_cotangent_share;
+    return j;
+}
+
+std::string cell(double value)
+{
+    if (std::isnan(value))
+        return "n/a";
+    char text[32];
+    std::snprintf(text, sizeof text, "%.5g", value);
+    return text;
+}
+
+}  // namespace lapdeform::cli

@@ -1,0 +1,124 @@
+#pragma once
+/// \file validation.h
+/// What is wrong with a mesh before anything is solved on it: degenerate triangles, duplicate
+/// vertices and faces, isolated vertices, non-manifold edges and vertices, inconsistent
+/// orientation, several components, boundaries and non-finite coordinates.
+///
+/// Connectivity findings (duplicate faces, non-manifold edges and vertices, orientation) are
+/// computed on the *file's* vertices: a vertex that `read_mesh` split off at a non-manifold
+/// edge or vertex (`MeshFile::split_from`) counts as the file vertex it copies, so the file's
+/// defects are reported even though the half-edge mesh, by construction, has none. Components
+/// and boundary loops are those of the mesh as read (after the split), which is what a
+/// deformation sees. Every check is O(F log F) or better.
+///
+/// Each finding has a severity that says what `Deformer` does with it:
+/// - `Error`: deformation refuses the mesh, or would write NaN;
+/// - `Warning`: deformation handles it by a documented policy, or needs a constraint in every
+///   component;
+/// - `Note`: informational.
+
+#include <lapdeform/laplacian.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/types.h>
+
+#include <cstddef>
+#include <string_view>
+#include <vector>
+
+namespace lapdeform {
+
+/// What `validate_mesh` looks for. The examples of each kind list indices as documented here.
+enum class FindingKind
+{
+    EmptyMesh,                ///< no vertex or no face; examples: none
+    NonFiniteCoordinates,     ///< vertices with a NaN or infinite coordinate; {vertex}
+    DegenerateTriangles,      ///< faces with `is_degenerate_triangle`; {face}
+    DuplicateVertices,        ///< file vertices at exactly the position of an earlier one;
+                              ///< {vertex, earlier vertex}
+    DuplicateFaces,           ///< faces on the same three file vertices as an earlier face (in
+                              ///< any order or orientation); {face, earlier face}
+    IsolatedVertices,         ///< vertices referenced by no face; {vertex}
+    NonManifoldEdges,         ///< file edges shared by more than two faces; {vertex, vertex,
+                              ///< number of faces}
+    NonManifoldVertices,      ///< file vertices whose faces form more than one fan (a "bowtie");
+                              ///< {vertex, number of fans}
+    InconsistentOrientation,  ///< file edges whose two faces traverse them in the same
+                              ///< direction; {vertex, vertex}
+    SplitVertices,            ///< vertices `read_mesh` appended as copies at non-manifold
+                              ///< places; {mesh vertex, file vertex it copies}
+    Components,               ///< more than one connected part of the mesh as read (vertices
+                              ///< joined by faces; isolated vertices not counted), largest
+                              ///< first; {vertices in the part, its smallest vertex}
+    BoundaryLoops,            ///< closed chains of boundary edges of the mesh as read; {edges in
+                              ///< the loop, its smallest vertex}
+};
+
+/// How much a finding matters to a deformation (see the file comment).
+enum class Severity
+{
+    Note,
+    Warning,
+    Error,
+};
+
+/// \return the finding's name in reports, e.g. "isolated_vertices".
+std::string_view to_string(FindingKind kind);
+
+/// \return "note", "warning" or "error".
+std::string_view to_string(Severity severity);
+
+/// One kind of defect found, how often, and where.
+struct Finding
+{
+    FindingKind kind = FindingKind::EmptyMesh;
+    Severity severity = Severity::Note;
+    std::size_t count = 0;                   ///< how many elements (vertices, faces, edges, parts)
+    std::vector<std::vector<int>> examples;  ///< the first few, as `FindingKind` documents
+    std::string message;                     ///< one line: the count, what it is, what deform does
+};
+
+/// Options of `validate_mesh`.
+struct ValidationOptions
+{
+    DegenerateTriangles degenerate = DegenerateTriangles::Skip;  ///< what the deformation will
+                                                                 ///< do with degenerate
+                                                                 ///< triangles: Error makes them
+                                                                 ///< an Error finding; default Skip
+    double degenerate_tolerance = 1e-10;  ///< as `LaplacianOptions::degenerate_tolerance`
+    std::size_t max_examples = 5;         ///< examples kept per finding; default 5
+};
+
+/// The counts of a mesh and every defect found in it.
+struct MeshReport
+{
+    std::size_t vertices = 0;        ///< #V of the mesh (including split copies)
+    std::size_t file_vertices = 0;   ///< vertices in the file
+    std::size_t faces = 0;           ///< #F
+    std::size_t edges = 0;           ///< edges of the mesh
+    std::size_t components = 0;      ///< connected parts with at least one face, of the mesh
+                                     ///< as read: the parts a deformation must constrain
+    std::size_t file_components = 0; ///< the same for the file's connectivity (split copies
+                                     ///< merged back); equal to `components` without splits
+    std::size_t boundary_loops = 0;  ///< 0 for a closed mesh
+    std::vector<Finding> findings;   ///< only kinds found at least once, in `FindingKind` order
+
+    /// \return the finding of `kind`, or nullptr when there is none.
+    const Finding* find(FindingKind kind) const;
+
+    /// \return how many elements of `kind` were found (0 when none).
+    std::size_t count(FindingKind kind) const;
+
+    /// \return true when no finding is an Error: the mesh can be deformed.
+    bool deformable() const;
+};
+
+/// Validates a mesh as `read_mesh` returned it (its split vertices are mapped back to the
+/// file's vertices for the connectivity checks).
+/// \throw InvalidInput when `file.split_from` does not match the mesh (more copies than vertices
+///        beyond `file.file_vertices`, or a copied index out of range).
+MeshReport validate_mesh(const MeshFile& file, const ValidationOptions& options = {});
+
+/// Validates a mesh built in memory: every vertex is a file vertex.
+MeshReport validate_mesh(const Mesh& mesh, const ValidationOptions& options = {});
+
+}  // namespace lapdeform

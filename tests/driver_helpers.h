@@ -1,0 +1,63 @@
+#pragma once
+/// \file driver_helpers.h
+/// Running the driver executable as a user does, for the end-to-end tests.
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#ifndef LAPDEFORM_DRIVER
+#error "LAPDEFORM_DRIVER must name the driver executable"
+#endif
+
+namespace lapdeform::test {
+
+/// What a driver run left: its exit status and what it wrote.
+struct Outcome
+{
+    int exit_code = -1;  ///< the process's exit status; −1 when it did not exit normally
+    std::string out;     ///< stdout
+    std::string err;     ///< stderr
+
+    /// \return the number of lines on stderr.
+    int stderr_lines() const { return static_cast<int>(std::count(err.begin(), err.end(), '\n')); }
+};
+
+/// \return the whole content of `p` (empty when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// Writes `text` to `p`, replacing it.
+inline void write_text(const std::filesystem::path& p, const std::string& text)
+{
+    std::ofstream(p, std::ios::binary) << text;
+}
+
+/// Runs the driver with `args` (already shell-quoted where needed) in `dir`, stdin from
+/// /dev/null, capturing stdout and stderr.
+inline Outcome run_driver(const std::filesystem::path& dir, const std::string& args)
+{
+    const std::filesystem::path out = dir / "stdout.txt";
+    const std::filesystem::path err = dir / "stderr.txt";
+    const std::string command = "cd '" + dir.string() + "' && '" + LAPDEFORM_DRIVER + "' " + args +
+                                " > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
+    const int status = std::system(command.c_str());
+    Outcome r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = read_text(out);
+    r.err = read_text(err);
+    std::filesystem::remove(out);
+    std::filesystem::remove(err);
+    return r;
+}
+
+}  // namespace lapdeform::test
