@@ -1,7 +1,8 @@
+#include "detail/disjoint_sets.h"
+
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
-#include <numeric>
 #include <string>
 
 namespace lapdeform {
@@ -24,24 +25,7 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// Union–find over vertices, for the connected parts of the operator's graph.
-class DisjointSets
-{
-  public:
-    explicit DisjointSets(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-
-    int find(int i)
-    {
-        while (parent_[i] != i)
-            i = parent_[i] = parent_[parent_[i]];
-        return i;
-    }
-
-    void unite(int i, int j) { parent_[find(i)] = find(j); }
-
-  private:
-    std::vector<int> parent_;
-};
+using detail::DisjointSets;
 
 // Throws unless every connected part of L's graph (edges with a non-zero weight in either
 // direction) holds a constrained vertex: otherwise LᵀL + C is singular on that part.

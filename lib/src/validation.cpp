@@ -1,6 +1,7 @@
-#include <lapdeform/validation.h>
+#include "detail/disjoint_sets.h"
 
 #include <lapdeform/errors.h>
+#include <lapdeform/validation.h>
 
 #include <algorithm>
 #include <array>
@@ -14,23 +15,7 @@ namespace lapdeform {
 
 namespace {
 
-class DisjointSets
-{
-  public:
-    explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-
-    int find(int i)
-    {
-        while (parent_[i] != i)
-            i = parent_[i] = parent_[parent_[i]];
-        return i;
-    }
-
-    void unite(int i, int j) { parent_[find(i)] = find(j); }
-
-  private:
-    std::vector<int> parent_;
-};
+using detail::DisjointSets;
 
 std::string counted(std::size_t n, const char* one, const char* many)
 {
