@@ -96,7 +96,7 @@ Row run_row(const Edit& edit, const Scheme& scheme, Interpolation interpolation,
     row.interpolation = interpolation;
     auto start = Clock::now();
     Deformer deformer(edit.file.mesh, options);
-    deformer.set_constraints(edit.handle, edit.fixed);
+    deformer.set_constraints(edit.handle, edit.fixed, edit.region);
     row.setup_ms = milliseconds_since(start);
     std::vector<double> times;
     for (int k = 0; k < kTimedPoses; ++k)

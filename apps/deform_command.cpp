@@ -45,6 +45,9 @@ nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& 
         {"falloff", falloff_name(o.strength.falloff)},
         {"interp", to_string(o.interpolation)},
         {"solver", to_string(o.solver)},
+        {"ordering", to_string(o.ordering)},
+        {"constraints", to_string(o.constraints)},
+        {"roi", a.edit.region},
         {"handle_weight", o.handle_weight},
         {"fixed_weight", o.fixed_weight},
         {"handle", a.edit.handle},
@@ -90,17 +93,18 @@ void run(const DeformArguments& a, const CLI::App& command)
     Deformer deformer(mesh, options);
     try
     {
-        deformer.set_constraints(edit.handle, edit.fixed);
+        deformer.set_constraints(edit.handle, edit.fixed, edit.region);
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput(std::string("--handle/--fixed: ") + e.what());
+        throw InvalidInput(std::string("--handle/--fixed/--roi: ") + e.what());
     }
     const double setup_ms = milliseconds_since(start);
     log.line("setup    " + std::string(to_string(options.laplacian.weighting)) + " weights, " +
              std::string(to_string(options.strength.distance)) + " " +
              falloff_name(options.strength.falloff) + " strength, " +
-             std::string(to_string(options.solver)) + " factorisation in " + format_ms(setup_ms));
+             std::string(to_string(deformer.solver().kind())) + " factorisation of " +
+             std::to_string(deformer.unknowns()) + " unknowns in " + format_ms(setup_ms));
     const auto& lap = deformer.laplacian();
     if (lap.degenerate_triangles > 0)
         Log::warning(std::to_string(lap.degenerate_triangles) +
@@ -152,7 +156,12 @@ void run(const DeformArguments& a, const CLI::App& command)
             {"faces", mesh.n_faces()},
             {"handle_count", edit.handle.size()},
             {"fixed_count", edit.fixed.size()},
+            {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
             {"options", options_json(options, a, edit.transform)},
+            {"solver",
+             {{"backend", to_string(deformer.solver().kind())},
+              {"unknowns", deformer.unknowns()},
+              {"factor_nonzeros", deformer.solver().factor_nonzeros()}}},
             {"laplacian",
              {{"degenerate_triangles", lap.degenerate_triangles},
               {"negative_cotangent_weights", lap.negative_weights},
@@ -184,7 +193,8 @@ void add_deform_command(CLI::App& app)
         "Selections (SEL): group:NAME (an OBJ g/o group), ids:FILE (0-based vertex indices, "
         "'#' comments), sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1, all.\n"
         "Defaults are the paper's choices: cotan weights (row-normalised), geodesic distance, "
-        "smoothstep falloff, slerp interpolation, cholesky. --preset report gives the report's "
+        "smoothstep falloff, slerp interpolation, soft constraints, the fastest Cholesky built "
+        "(auto). --preset report gives the report's "
         "system exactly (uniform weights, hops, linear falloff, matrix blend, LU); options given "
         "explicitly override it.\n"
         "Example: lapdeform deform tiger.obj -o raised.obj --handle group:object11 "

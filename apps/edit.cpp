@@ -54,7 +54,18 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
     if (set.solve)
     {
         cmd.add_option("--interp", a.interp, names_of<Interpolation>() + " (default slerp)");
-        cmd.add_option("--solver", a.solver, names_of<SolverKind>() + " (default cholesky)");
+        cmd.add_option("--solver", a.solver,
+                       names_of<SolverKind>() + " (default auto: CHOLMOD when built with it)");
+        cmd.add_option("--ordering", a.ordering,
+                       names_of<Ordering>() + ": fill-reducing ordering of CHOLMOD (default amd)");
+        cmd.add_option("--constraints", a.constraints,
+                       names_of<ConstraintMode>() + ": weighted terms, or the handle and fixed set "
+                                                    "held exactly (default soft)");
+        cmd.add_option("--roi", a.region,
+                       "Region of interest SEL: only it (and the handle) moves; repeatable")
+            ->expected(1)
+            ->allow_extra_args(false)
+            ->take_all();
         cmd.add_option("--handle-weight", a.handle_weight,
                        "Soft-constraint weight of the handle, in [1e-8, 1e8]")
             ->capture_default_str();
@@ -93,6 +104,13 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
         o.interpolation = parse_enum<Interpolation>("--interp", a.interp);
     if (given("--solver"))
         o.solver = parse_enum<SolverKind>("--solver", a.solver);
+    if (given("--ordering"))
+        o.ordering = parse_enum<Ordering>("--ordering", a.ordering);
+    if (given("--constraints"))
+        o.constraints = parse_enum<ConstraintMode>("--constraints", a.constraints);
+    if (!solver_available(o.solver))
+        throw InvalidInput("--solver " + std::string(to_string(o.solver)) +
+                           ": this lapdeform was built without SuiteSparse (CHOLMOD)");
     if (given("--handle-weight"))
         o.handle_weight = a.handle_weight;
     if (given("--fixed-weight"))
@@ -157,6 +175,7 @@ Edit load_edit(const EditArguments& a, const Log& log)
 
     edit.handle = union_of(a.handle, edit.file, "--handle");
     edit.fixed = union_of(a.fixed, edit.file, "--fixed");
+    edit.region = union_of(a.region, edit.file, "--roi");
     VertexIndices both;
     std::set_intersection(edit.handle.begin(), edit.handle.end(), edit.fixed.begin(),
                           edit.fixed.end(), std::back_inserter(both));

@@ -18,11 +18,13 @@ struct EditArguments
     std::string input;
     std::vector<std::string> handle;
     std::vector<std::string> fixed;
+    std::vector<std::string> region;
     std::string rotate;
     std::string pivot = "origin";
     std::string translate;
     std::string preset;
-    std::string weights, normalization, degenerate, distance, falloff, interp, solver;
+    std::string weights, normalization, degenerate, distance, falloff, interp, solver, ordering;
+    std::string constraints;
     std::string non_manifold = "split";
     bool clamp = false;
     double handle_weight = 1.0;
@@ -35,7 +37,8 @@ struct EditOptionSet
 {
     bool transform = true;  ///< --rotate, --pivot, --translate
     bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
-    bool solve = true;      ///< --interp, --solver, --handle-weight, --fixed-weight, --preset
+    bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
+                            ///< --handle-weight, --fixed-weight, --preset
 };
 
 /// Adds the input positional and the edit options to `command`.
@@ -66,6 +69,7 @@ struct Edit
     MeshFile file;
     VertexIndices handle;
     VertexIndices fixed;
+    VertexIndices region;  ///< empty: the whole mesh may move
     HandleTransform transform;
     double load_ms = 0.0;
 };

@@ -21,6 +21,30 @@ target_include_directories(lapdeform PUBLIC
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE $<BUILD_INTERFACE:lapdeform_warnings>)
+# CHOLMOD (SuiteSparse) back ends of the solver module: optional. Its supernodal module is GPL:
+# a lapdeform built with it is distributed under the GPL's terms (see solver.h).
+find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h)
+find_library(CHOLMOD_LIBRARY cholmod)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+  set(cholmod_found ON)
+else()
+  set(cholmod_found OFF)
+endif()
+option(LAPDEFORM_WITH_CHOLMOD "Build the CHOLMOD solver back ends (libsuitesparse-dev; GPL)" ${cholmod_found})
+if(LAPDEFORM_WITH_CHOLMOD)
+  if(NOT cholmod_found)
+    message(FATAL_ERROR "LAPDEFORM_WITH_CHOLMOD is ON but CHOLMOD was not found (libsuitesparse-dev)")
+  endif()
+  target_sources(lapdeform PRIVATE src/detail/cholmod_factor.cpp)
+  target_include_directories(lapdeform SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
+  # A full path, so the installed package links it too (the static library needs it).
+  target_link_libraries(lapdeform PRIVATE ${CHOLMOD_LIBRARY})
+  message(STATUS "lapdeform: CHOLMOD solver back ends on (${CHOLMOD_LIBRARY})")
+else()
+  message(STATUS "lapdeform: CHOLMOD not found or off: Eigen's solvers only")
+endif()
+target_compile_definitions(lapdeform PRIVATE LAPDEFORM_HAS_CHOLMOD=$<BOOL:${LAPDEFORM_WITH_CHOLMOD}>)
+
 set_target_properties(lapdeform PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   POSITION_INDEPENDENT_CODE ON)

@@ -2,6 +2,7 @@
 #include "test_paths.h"
 
 #include "test_printers.h"
+#include "test_solvers.h"
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
@@ -10,6 +11,8 @@
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
+
+#include <numeric>
 
 namespace lapdeform {
 namespace {
@@ -116,6 +119,200 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue),
                        ::testing::Values(SolverKind::Cholesky, SolverKind::LU),
                        ::testing::Values(Interpolation::MatrixBlend, Interpolation::Slerp)));
+
+// Every back end, constraint mode and per-pose path must give the same deformation (to 1e-9 of
+// the bounding-box diagonal): they solve one system.
+class EveryBackEnd
+    : public ::testing::TestWithParam<std::tuple<SolverKind, ConstraintMode, Interpolation>>
+{
+  protected:
+    DeformationOptions options(SolverKind solver) const
+    {
+        const auto [_, mode, interpolation] = GetParam();
+        DeformationOptions o = options_for(Weighting::Cotangent, solver, interpolation);
+        o.constraints = mode;
+        return o;
+    }
+    DeformationOptions options() const { return options(std::get<0>(GetParam())); }
+};
+
+TEST_P(EveryBackEnd, AgreesWithLu)
+{
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 70, {10, 0, 0}, {0, 1, 0});
+    const Positions x = deform(bar.mesh, bar.handle, bar.fixed, bend, options());
+    const Positions lu = deform(bar.mesh, bar.handle, bar.fixed, bend, options(SolverKind::LU));
+    EXPECT_LT(max_distance(x, lu), kExact * diagonal(lu));
+}
+
+TEST_P(EveryBackEnd, PosePathEqualsBackSubstitution)
+{
+    // deform(transform) takes the blend's precomputed basis; deform(T, q, f) back-substitutes.
+    const BarCase bar;
+    Deformer deformer(bar.mesh, options());
+    deformer.set_constraints(bar.handle, bar.fixed);
+    const Positions P = positions(bar.mesh);
+    for (const auto& pose : {HandleTransform::rotation_about({0, 0, 1}, 70, {10, 0, 0}, {0, 1, 0}),
+                             HandleTransform::rotation_about({1, 1, 0}, -140, {5, 0, 0}, {2, 0, 1})})
+    {
+        const auto T = propagate(pose, deformer.strength().strength, deformer.options().interpolation);
+        Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
+        for (std::size_t k = 0; k < bar.handle.size(); ++k)
+            q.row(k) = pose.apply(P.row(bar.handle[k]).transpose()).transpose();
+        for (std::size_t k = 0; k < bar.fixed.size(); ++k)
+            f.row(k) = P.row(bar.fixed[k]);
+        EXPECT_LT(max_distance(deformer.deform(pose), deformer.deform(T, q, f)), kExact * diagonal(P));
+    }
+}
+
+TEST_P(EveryBackEnd, RigidMotionOfEveryConstraintIsReproducedExactly)
+{
+    const BarCase bar;
+    Deformer deformer(bar.mesh, options());
+    deformer.set_constraints(bar.handle, bar.fixed);
+    const auto motion = HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5});
+    const Positions P = positions(bar.mesh);
+    Positions expected(P.rows(), 3);
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+        expected.row(i) = motion.apply(P.row(i).transpose()).transpose();
+    Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
+    for (std::size_t k = 0; k < bar.handle.size(); ++k)
+        q.row(k) = expected.row(bar.handle[k]);
+    for (std::size_t k = 0; k < bar.fixed.size(); ++k)
+        f.row(k) = expected.row(bar.fixed[k]);
+    const std::vector<Mat3> R(P.rows(), motion.linear());
+    EXPECT_LT(max_distance(deformer.deform(R, q, f), expected), kExact * diagonal(P));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Deformation, EveryBackEnd,
+    ::testing::Combine(::testing::ValuesIn(available_solvers()),
+                       ::testing::Values(ConstraintMode::Soft, ConstraintMode::Hard),
+                       ::testing::Values(Interpolation::MatrixBlend, Interpolation::Slerp)));
+
+TEST(HardConstraints, HoldTheHandleAndTheFixedSetExactly)
+{
+    const BarCase bar;
+    DeformationOptions o;
+    o.constraints = ConstraintMode::Hard;
+    Deformer deformer(bar.mesh, o);
+    deformer.set_constraints(bar.handle, bar.fixed);
+    EXPECT_EQ(deformer.unknowns(),
+              static_cast<Eigen::Index>(bar.mesh.n_vertices() - bar.handle.size() - bar.fixed.size()));
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 80, {10, 0, 0});
+    const Positions P = positions(bar.mesh);
+    const Positions x = deformer.deform(bend);
+    for (int i : bar.handle)
+        EXPECT_LT((x.row(i).transpose() - bend.apply(P.row(i).transpose())).norm(), kExact * diagonal(P));
+    for (int i : bar.fixed)
+        EXPECT_EQ(x.row(i), P.row(i));
+}
+
+TEST(HardConstraints, AreTheLimitOfHeavySoftWeights)
+{
+    // Soft weights w move the constrained vertices by O(1/w) from their targets.
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 60, {10, 0, 0});
+    DeformationOptions hard;
+    hard.constraints = ConstraintMode::Hard;
+    DeformationOptions heavy;
+    heavy.handle_weight = heavy.fixed_weight = 1e7;
+    const Positions x_hard = deform(bar.mesh, bar.handle, bar.fixed, bend, hard);
+    const Positions x_heavy = deform(bar.mesh, bar.handle, bar.fixed, bend, heavy);
+    EXPECT_LT(max_distance(x_hard, x_heavy), 1e-5 * diagonal(x_hard));
+}
+
+TEST(HardConstraints, EveryVertexHeldNeedsNoFactorisation)
+{
+    const Mesh mesh = make_icosphere(1);
+    VertexIndices all(mesh.n_vertices());
+    std::iota(all.begin(), all.end(), 0);
+    DeformationOptions o;
+    o.constraints = ConstraintMode::Hard;
+    Deformer deformer(mesh, o);
+    deformer.set_constraints(all);
+    EXPECT_EQ(deformer.unknowns(), 0);
+    const auto t = HandleTransform::rotation_about({0, 1, 0}, 30, {}, {1, 2, 3});
+    const Positions x = deformer.deform(t);
+    for (auto v : mesh.vertices())
+        EXPECT_LT((x.row(v.idx()).transpose() - t.apply(point(mesh, v))).norm(), kExact);
+}
+
+TEST(RegionOfInterest, EqualsFixingEveryVertexOutsideIt)
+{
+    // A region is the fixed set's complement held exactly: both sessions solve one system.
+    const BarCase bar;
+    const Positions P = positions(bar.mesh);
+    const VertexIndices region = vertices_where(bar.mesh, [](const Vec3& p) { return p.x() > 4.0; });
+    const VertexIndices outside = vertices_where(bar.mesh, [](const Vec3& p) { return p.x() <= 4.0; });
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 45, {10, 0, 0});
+    for (Interpolation interpolation : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        DeformationOptions o = options_for(Weighting::Cotangent, SolverKind::Auto, interpolation);
+        o.constraints = ConstraintMode::Hard;
+        Deformer local(bar.mesh, o);
+        local.set_constraints(bar.handle, {}, region);
+        EXPECT_EQ(local.unknowns(), static_cast<Eigen::Index>(region.size() - bar.handle.size()));
+        // The strength fields differ (the fixed set shapes one), so pose both with the same
+        // per-vertex transforms through the general solve.
+        Deformer with_fixed(bar.mesh, o);
+        with_fixed.set_constraints(bar.handle, outside);
+        const auto T = propagate(bend, with_fixed.strength().strength, interpolation);
+        Positions q(bar.handle.size(), 3), f(outside.size(), 3);
+        for (std::size_t k = 0; k < bar.handle.size(); ++k)
+            q.row(k) = bend.apply(P.row(bar.handle[k]).transpose()).transpose();
+        for (std::size_t k = 0; k < outside.size(); ++k)
+            f.row(k) = P.row(outside[k]);
+        EXPECT_LT(max_distance(local.deform(T, q, Positions(0, 3)), with_fixed.deform(T, q, f)),
+                  kExact * diagonal(P));
+        const Positions y = local.deform(bend);
+        for (int i : outside)
+            EXPECT_EQ(y.row(i), P.row(i)) << "vertex " << i << " is outside the region";
+    }
+}
+
+TEST(RegionOfInterest, SoftHandleInsideAHeldOutside)
+{
+    const BarCase bar;
+    const VertexIndices region = vertices_where(bar.mesh, [](const Vec3& p) { return p.x() > 6.0; });
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 30, {10, 0, 0});
+    Deformer deformer(bar.mesh);
+    deformer.set_constraints(bar.handle, bar.fixed, region);
+    const Positions P = positions(bar.mesh);
+    const Positions x = deformer.deform(bend);
+    for (auto v : bar.mesh.vertices())
+    {
+        if (point(bar.mesh, v).x() <= 6.0)
+        {
+            EXPECT_EQ(x.row(v.idx()), P.row(v.idx()));
+        }
+    }
+    EXPECT_GT((x - P).rowwise().norm().maxCoeff(), 0.1);
+    EXPECT_THROW(deformer.set_constraints(bar.handle, {}, {-1}), InvalidInput);
+}
+
+TEST(Deformation, NewConstraintSetsEqualFreshSessions)
+{
+    // Sets of different sizes change the unknowns (hard) or only the diagonal (soft): the
+    // session reanalyses or reuses its analysis, and must match a fresh session either way.
+    const BarCase bar;
+    const VertexIndices other_handle = vertices_where(bar.mesh, [](const Vec3& p) { return p.x() > 7.0; });
+    const auto bend = HandleTransform::rotation_about({0, 1, 0}, 40, {10, 0, 0});
+    for (ConstraintMode mode : {ConstraintMode::Soft, ConstraintMode::Hard})
+    {
+        DeformationOptions o;
+        o.constraints = mode;
+        Deformer session(bar.mesh, o);
+        session.set_constraints(bar.handle, bar.fixed);
+        session.set_constraints(other_handle, bar.fixed);
+        const Positions fresh = deform(bar.mesh, other_handle, bar.fixed, bend, o);
+        EXPECT_LT(max_distance(session.deform(bend), fresh), kExact * diagonal(fresh)) << to_string(mode);
+        session.set_constraints(bar.handle, bar.fixed);
+        EXPECT_LT(max_distance(session.deform(bend), deform(bar.mesh, bar.handle, bar.fixed, bend, o)),
+                  kExact * diagonal(fresh))
+            << to_string(mode);
+    }
+}
 
 TEST(Deformation, CholeskyAndLuAgree)
 {
@@ -234,7 +431,7 @@ TEST(Deformation, UnconstrainedComponentIsReportedNotSolved)
 {
     const Mesh mesh = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}},
                                       {{0, 1, 2}, {3, 4, 5}});
-    for (SolverKind s : {SolverKind::Cholesky, SolverKind::LU})
+    for (SolverKind s : available_solvers())
     {
         Deformer deformer(mesh, options_for(Weighting::Cotangent, s));
         try

@@ -26,7 +26,11 @@ TEST(Names, EveryEnumRoundTrips)
     expect_round_trip({FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep, FalloffKind::None},
                       "linear|sigmoid|smoothstep|none");
     expect_round_trip({Interpolation::MatrixBlend, Interpolation::Slerp}, "blend|slerp");
-    expect_round_trip({SolverKind::Cholesky, SolverKind::LU}, "cholesky|lu");
+    expect_round_trip({SolverKind::Auto, SolverKind::Cholesky, SolverKind::LU, SolverKind::Cholmod,
+                       SolverKind::CholmodSimplicial},
+                      "auto|cholesky|lu|cholmod|cholmod-simplicial");
+    expect_round_trip({Ordering::AMD, Ordering::METIS}, "amd|metis");
+    expect_round_trip({ConstraintMode::Soft, ConstraintMode::Hard}, "soft|hard");
 }
 
 }  // namespace

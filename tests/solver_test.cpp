@@ -1,4 +1,5 @@
 #include "test_printers.h"
+#include "test_solvers.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/solver.h>
@@ -96,28 +97,104 @@ TEST_P(EverySolver, RefactorizeWithSamePattern)
     EXPECT_LT((A * solver.solve(B) - B).norm(), kRoundoff * 50);
 }
 
-INSTANTIATE_TEST_SUITE_P(Solver, EverySolver, ::testing::Values(SolverKind::Cholesky, SolverKind::LU));
+TEST_P(EverySolver, ReportsTheFactorsSize)
+{
+    LinearSolver solver(GetParam());
+    EXPECT_EQ(solver.factor_nonzeros(), 0.0);
+    const SparseMatrix A = path_matrix(10);
+    solver.compute(A);
+    // A tridiagonal matrix factors without fill: L has A's 9 subdiagonal non-zeros, its
+    // diagonal (10) where the back end stores it, and LU's U as many again.
+    EXPECT_GE(solver.factor_nonzeros(), 9.0);
+    EXPECT_LE(solver.factor_nonzeros(), 2.0 * 19.0);
+}
 
-TEST(Solver, CholeskyAndLuAgree)
+INSTANTIATE_TEST_SUITE_P(Solver, EverySolver, ::testing::ValuesIn(available_solvers()));
+
+TEST(Solver, EveryBackEndAgrees)
 {
     const SparseMatrix A = random_spd(300, 13);
     const Eigen::MatrixXd B = Eigen::MatrixXd::Random(300, 3);
-    EXPECT_LT((solve_once(A, B, SolverKind::Cholesky) - solve_once(A, B, SolverKind::LU))
-                  .cwiseAbs()
-                  .maxCoeff(),
-              1e-10);
+    const Eigen::MatrixXd reference = solve_once(A, B, SolverKind::LU);
+    for (SolverKind kind : available_solvers())
+        EXPECT_LT((solve_once(A, B, kind) - reference).cwiseAbs().maxCoeff(), 1e-10) << to_string(kind);
 }
 
-TEST(Solver, CholeskyRefusesAnIndefiniteMatrix)
+TEST(Solver, MetisOrderingSolvesTheSameSystem)
 {
-    SparseMatrix A(2, 2);
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "this build has no CHOLMOD (libsuitesparse-dev)";
+    const SparseMatrix A = random_spd(400, 21);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(400, 3);
+    const Eigen::MatrixXd reference = solve_once(A, B, SolverKind::LU);
+    for (SolverKind kind : {SolverKind::Cholmod, SolverKind::CholmodSimplicial})
+    {
+        LinearSolver solver(kind, Ordering::METIS);
+        solver.compute(A);
+        EXPECT_LT((solver.solve(B) - reference).cwiseAbs().maxCoeff(), 1e-10) << to_string(kind);
+    }
+}
+
+TEST(Solver, AutoPicksACholeskyBySize)
+{
+    EXPECT_EQ(resolve_solver(SolverKind::LU, 10), SolverKind::LU);
+    const SolverKind small = resolve_solver(SolverKind::Auto, kSupernodalThreshold - 1);
+    const SolverKind large = resolve_solver(SolverKind::Auto, kSupernodalThreshold);
+    if (solver_available(SolverKind::Cholmod))
+    {
+        EXPECT_EQ(small, SolverKind::CholmodSimplicial);
+        EXPECT_EQ(large, SolverKind::Cholmod);
+    }
+    else
+    {
+        EXPECT_EQ(small, SolverKind::Cholesky);
+        EXPECT_EQ(large, SolverKind::Cholesky);
+    }
+    LinearSolver solver(SolverKind::Auto);
+    solver.compute(path_matrix(5));
+    EXPECT_EQ(solver.kind(), small);
+}
+
+TEST(Solver, MissingBackEndOrOrderingIsInvalidInput)
+{
+    for (SolverKind kind : {SolverKind::Cholmod, SolverKind::CholmodSimplicial})
+    {
+        if (!solver_available(kind))
+        {
+            EXPECT_THROW(LinearSolver{kind}, InvalidInput) << to_string(kind);
+        }
+    }
+    EXPECT_THROW(LinearSolver(SolverKind::Cholesky, Ordering::METIS), InvalidInput);
+    EXPECT_THROW(LinearSolver(SolverKind::LU, Ordering::METIS), InvalidInput);
+}
+
+TEST(Solver, EveryCholeskyRefusesAnIndefiniteMatrix)
+{
+    SparseMatrix A(3, 3);
     A.insert(0, 0) = 1.0;
     A.insert(0, 1) = 2.0;
     A.insert(1, 0) = 2.0;
-    A.insert(1, 1) = 1.0;
+    A.insert(1, 1) = 1.0;  // the leading 2 × 2 block has eigenvalues 3 and −1
+    A.insert(2, 2) = 1.0;
     A.makeCompressed();
-    LinearSolver solver(SolverKind::Cholesky);
-    EXPECT_THROW(solver.compute(A), SolverError);
+    for (SolverKind kind : available_solvers())
+    {
+        if (kind == SolverKind::LU)
+            continue;  // LU factors indefinite matrices: that is what it is for
+        LinearSolver solver(kind);
+        try
+        {
+            solver.compute(A);
+            ADD_FAILURE() << to_string(kind) << " factored an indefinite matrix";
+        }
+        catch (const SolverError& e)
+        {
+            // Whatever the ordering, the failure is in the indefinite block, named in A's terms.
+            EXPECT_NE(std::string(e.what()).find("not positive definite"), std::string::npos)
+                << to_string(kind) << ": " << e.what();
+            EXPECT_TRUE(e.column() == 0 || e.column() == 1) << to_string(kind) << ": " << e.what();
+        }
+    }
 }
 
 TEST(Solver, SingularMatrixIsASolverError)
@@ -129,9 +206,8 @@ TEST(Solver, SingularMatrixIsASolverError)
     A.coeffRef(1, 1) = 2.0;
     Eigen::MatrixXd singular = Eigen::MatrixXd(A);
     ASSERT_NEAR(singular.determinant(), 0.0, kRoundoff);
-    for (SolverKind kind : {SolverKind::Cholesky, SolverKind::LU})
-        EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError)
-            << (kind == SolverKind::LU ? "LU" : "Cholesky");
+    for (SolverKind kind : available_solvers())
+        EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError) << to_string(kind);
 }
 
 }  // namespace

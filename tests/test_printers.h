@@ -13,5 +13,7 @@ inline void PrintTo(DistanceKind v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(FalloffKind v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(Interpolation v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(SolverKind v, std::ostream* os) { *os << to_string(v); }
+inline void PrintTo(Ordering v, std::ostream* os) { *os << to_string(v); }
+inline void PrintTo(ConstraintMode v, std::ostream* os) { *os << to_string(v); }
 
 }  // namespace lapdeform

@@ -3,6 +3,8 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
+#include <algorithm>
+#include <optional>
 #include <string>
 
 namespace lapdeform {
@@ -16,6 +18,7 @@ DeformationOptions DeformationOptions::report()
     o.strength.falloff.kind = FalloffKind::Linear;
     o.interpolation = Interpolation::MatrixBlend;
     o.solver = SolverKind::LU;
+    o.constraints = ConstraintMode::Soft;
     o.handle_weight = 1.0;
     o.fixed_weight = 1.0;
     return o;
@@ -27,27 +30,29 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 
 using detail::DisjointSets;
 
-// Throws unless every connected part of L's graph (edges with a non-zero weight in either
-// direction) holds a constrained vertex: otherwise LᵀL + C is singular on that part.
-void check_every_part_constrained(const SparseMatrix& L, const std::vector<double>& weight)
+constexpr int kUnknown = -1;  // Role::index of a vertex that is not held
+
+// Throws unless every connected part of K's graph (two points coupled by a non-zero entry of
+// KᵀK) holds a constrained point: otherwise the system is singular on that part.
+void check_every_part_constrained(const SparseMatrix& KtK, const std::vector<char>& constrained)
 {
-    const int n = static_cast<int>(L.rows());
+    const int n = static_cast<int>(KtK.rows());
     DisjointSets parts(n);
-    for (int j = 0; j < L.outerSize(); ++j)
-        for (SparseMatrix::InnerIterator it(L, j); it; ++it)
+    for (int j = 0; j < KtK.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(KtK, j); it; ++it)
             if (it.value() != 0.0)
-                parts.unite(static_cast<int>(it.row()), static_cast<int>(it.col()));
-    std::vector<char> constrained(n, 0);
-    for (int i = 0; i < n; ++i)
-        if (weight[i] > 0.0)
-            constrained[parts.find(i)] = 1;
+                parts.unite(static_cast<int>(it.row()), j);
+    std::vector<char> part_constrained(n, 0);
     std::vector<int> size(n, 0);
     for (int i = 0; i < n; ++i)
+    {
+        part_constrained[parts.find(i)] |= constrained[i];
         ++size[parts.find(i)];
+    }
     int free_parts = 0;
     int example = -1;
     for (int i = 0; i < n; ++i)
-        if (parts.find(i) == i && !constrained[i])
+        if (parts.find(i) == i && !part_constrained[i])
         {
             if (example < 0)
                 example = i;
@@ -86,6 +91,104 @@ void check_weight(double w, const char* which)
                            " is outside [1e-8, 1e8]");
 }
 
+// Where a point's position comes from in a solve.
+struct Role
+{
+    enum Kind : std::uint8_t
+    {
+        Free,        // an unknown without a constraint term
+        SoftHandle,  // an unknown pulled towards handle target `index`
+        SoftFixed,   // an unknown pulled towards fixed target `index`
+        HardHandle,  // held at handle target `index`
+        HardFixed,   // held at fixed target `index`
+        Rest,        // held at its rest position (pinned, or outside the region of interest)
+    };
+    Kind kind = Free;
+    int index = kUnknown;
+
+    bool held() const { return kind >= HardHandle; }
+};
+
+// The principal submatrix of the unknowns, with its diagonal always stored (constraint weights
+// are added there), and the coupling block (KᵀK)_UH, both assembled column by column.
+struct Blocks
+{
+    SparseMatrix unknown;   // |U| × |U|
+    SparseMatrix coupling;  // |U| × |H|
+};
+
+Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_index,
+                    const VertexIndices& unknowns, const VertexIndices& held)
+{
+    const auto u = static_cast<Eigen::Index>(unknowns.size());
+    Blocks b;
+    b.unknown.resize(u, u);
+    b.coupling.resize(u, static_cast<Eigen::Index>(held.size()));
+    auto fill = [&](SparseMatrix& block, const VertexIndices& columns, bool diagonal) {
+        Eigen::VectorXi count(block.cols());
+        for (Eigen::Index j = 0; j < block.cols(); ++j)
+        {
+            int c = diagonal ? 1 : 0;
+            for (SparseMatrix::InnerIterator it(KtK, columns[j]); it; ++it)
+                c += unknown_index[it.row()] >= 0 && it.row() != columns[j];
+            count(j) = c;
+        }
+        block.reserve(count);
+        for (Eigen::Index j = 0; j < block.cols(); ++j)
+        {
+            if (diagonal)
+                block.insert(j, j) = 0.0;
+            for (SparseMatrix::InnerIterator it(KtK, columns[j]); it; ++it)
+            {
+                const int i = unknown_index[it.row()];
+                if (i < 0)
+                    continue;
+                if (diagonal && i == j)
+                    block.coeffRef(j, j) = it.value();
+                else
+                    block.insert(i, j) = it.value();
+            }
+        }
+        block.makeCompressed();
+    };
+    fill(b.unknown, unknowns, true);
+    fill(b.coupling, held, false);
+    return b;
+}
+
+// A factorisation failure in the mesh's terms: the vertex, and what makes LᵀL + C lose
+// definiteness once every connected part is constrained (LᵀL is a Gram matrix, so only a
+// non-constant null vector of L, or round-off, can).
+std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
+                            const LaplacianMatrix& laplacian, const DeformationOptions& options)
+{
+    std::string where;
+    if (e.column() >= 0 && e.column() < static_cast<long>(unknowns.size()))
+        where = " at vertex " + std::to_string(unknowns[static_cast<std::size_t>(e.column())]);
+    std::string cause;
+    if (laplacian.negative_weights > 0)
+        cause = std::to_string(laplacian.negative_weights) +
+                " negative cotangent weights can cancel into a null vector of L (clamp them, or use intrinsic "
+                "Delaunay weights)";
+    else if (laplacian.degenerate_triangles > 0)
+        cause = std::to_string(laplacian.degenerate_triangles) +
+                " degenerate triangles leave vertices weakly coupled (uniform weights do not)";
+    else
+        cause = "the system is too ill-conditioned for double precision (constraint weights " +
+                std::to_string(options.handle_weight) + " and " +
+                std::to_string(options.fixed_weight) + ", or coordinates of very different scales)";
+    return "Deformer::set_constraints: the system is not positive definite" + where +
+           "; likely cause: " + cause + " [" + e.what() + "]";
+}
+
+// The pose basis of the matrix blend: x = U·Aᵀ + V + w·tᵀ on the #V output rows.
+struct PoseBasis
+{
+    Eigen::MatrixXd U;  // #V × 3
+    Eigen::MatrixXd V;  // #V × 3
+    Eigen::VectorXd w;  // #V
+};
+
 }  // namespace
 
 struct Deformer::Impl
@@ -93,18 +196,34 @@ struct Deformer::Impl
     Mesh mesh;
     DeformationOptions options;
     LaplacianMatrix laplacian;
-    SparseMatrix Lt;      // Lᵀ, stored: every right-hand side multiplies by it
-    SparseMatrix LtL;     // LᵀL, kept so a new constraint set only adds a diagonal
-    Positions rest;       // P
-    Positions delta;      // δ = L·P
+    Eigen::Index n = 0;  // output points: the mesh's vertices
+    // The energy operator K (here L) over the points, its rest coordinates K·P and Kᵀ, stored
+    // because every right-hand side multiplies by it, and KᵀK, kept so that a new constraint
+    // set only restricts it and adds a diagonal.
+    SparseMatrix K;
+    SparseMatrix Kt;
+    SparseMatrix KtK;
+    Positions rest;   // P
+    Positions delta;  // δ = K·P
+
+    // The constraint set.
     VertexIndices handle;
     VertexIndices fixed;
-    VertexIndices pinned;        // zero-row vertices in neither set: held at rest
-    std::vector<double> weight;  // #V diagonal of C
     StrengthField strength;
+    std::vector<Role> role;          // per point
+    std::vector<int> unknown_index;  // per point: its row among the unknowns, or -1 if held
+    VertexIndices unknowns;          // ascending
+    VertexIndices held;              // ascending
+    Eigen::VectorXd soft_weight;     // per unknown: the diagonal constraint weight
+    SparseMatrix coupling;           // (KᵀK)_UH
     LinearSolver solver;
+    VertexIndices analyzed;  // the unknowns `solver` was analysed for
+    std::optional<PoseBasis> basis;
 
-    Impl(const Mesh& m, const DeformationOptions& o) : mesh(m), options(o), solver(o.solver) {}
+    Impl(const Mesh& m, const DeformationOptions& o)
+        : mesh(m), options(o), solver(o.solver, o.ordering)
+    {
+    }
 
     void check_constrained() const
     {
@@ -113,18 +232,130 @@ struct Deformer::Impl
                                "or it failed)");
     }
 
-    // x from (LᵀL + C) x = Lᵀ δ' + C q.
+    // The right-hand side over the unknowns of the targets' part: C q for the soft
+    // constraints, −(KᵀK)_UH x_H for the held points.
+    Eigen::MatrixXd constraint_rhs(const Positions& handle_targets,
+                                   const Positions& fixed_targets) const
+    {
+        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(unknowns.size()), 3);
+        Positions x_held(static_cast<Eigen::Index>(held.size()), 3);
+        for (std::size_t k = 0; k < held.size(); ++k)
+            x_held.row(k) = held_position(held[k], handle_targets, fixed_targets);
+        for (std::size_t k = 0; k < unknowns.size(); ++k)
+        {
+            const Role r = role[unknowns[k]];
+            if (r.kind == Role::SoftHandle)
+                rhs.row(k) = soft_weight(k) * handle_targets.row(r.index);
+            else if (r.kind == Role::SoftFixed)
+                rhs.row(k) = soft_weight(k) * fixed_targets.row(r.index);
+        }
+        if (!held.empty())
+            rhs.noalias() -= coupling * x_held;
+        return rhs;
+    }
+
+    Eigen::RowVector3d held_position(int v, const Positions& handle_targets,
+                                     const Positions& fixed_targets) const
+    {
+        const Role r = role[v];
+        if (r.kind == Role::HardHandle)
+            return handle_targets.row(r.index);
+        if (r.kind == Role::HardFixed)
+            return fixed_targets.row(r.index);
+        return rest.row(v);
+    }
+
+    // (Kᵀ Y) restricted to the unknowns, for Y with one row per row of K.
+    Eigen::MatrixXd operator_rhs(const Eigen::MatrixXd& Y) const
+    {
+        const Eigen::MatrixXd full = Kt * Y;
+        Eigen::MatrixXd rhs(static_cast<Eigen::Index>(unknowns.size()), Y.cols());
+        for (std::size_t k = 0; k < unknowns.size(); ++k)
+            rhs.row(k) = full.row(unknowns[k]);
+        return rhs;
+    }
+
+    // The output positions for transformed coordinates δ' and the constraints' targets.
     Positions solve(const Positions& delta_prime, const Positions& handle_targets,
                     const Positions& fixed_targets) const
     {
-        Eigen::MatrixXd rhs = Lt * delta_prime;
-        for (std::size_t k = 0; k < handle.size(); ++k)
-            rhs.row(handle[k]) += weight[handle[k]] * handle_targets.row(k);
-        for (std::size_t k = 0; k < fixed.size(); ++k)
-            rhs.row(fixed[k]) += weight[fixed[k]] * fixed_targets.row(k);
-        for (int i : pinned)
-            rhs.row(i) += rest.row(i);
-        return solver.solve(rhs);
+        Eigen::MatrixXd x_unknown;
+        if (!unknowns.empty())
+            x_unknown = solver.solve(operator_rhs(delta_prime) +
+                                     constraint_rhs(handle_targets, fixed_targets));
+        Positions x(n, 3);
+        for (Eigen::Index v = 0; v < n; ++v)
+        {
+            const int k = unknown_index[v];
+            x.row(v) = k >= 0 ? Eigen::RowVector3d(x_unknown.row(k))
+                              : held_position(static_cast<int>(v), handle_targets, fixed_targets);
+        }
+        return x;
+    }
+
+    // Solves the seven columns of the matrix blend's basis (see `Deformer::deform`).
+    PoseBasis solve_basis() const
+    {
+        const auto rows = delta.rows();
+        const std::vector<double>& s = strength.strength;
+        Eigen::MatrixXd Y(rows, 6);  // [s∘δ | (1 − s)∘δ]
+        for (Eigen::Index r = 0; r < rows; ++r)
+        {
+            Y.row(r).head<3>() = s[r] * delta.row(r);
+            Y.row(r).tail<3>() = (1.0 - s[r]) * delta.row(r);
+        }
+        const auto u = static_cast<Eigen::Index>(unknowns.size());
+        Eigen::MatrixXd rhs(u, 7);
+        rhs.leftCols<6>() = operator_rhs(Y);
+        rhs.col(6).setZero();
+        // The targets: q = P_H·Aᵀ + 1·tᵀ on the handle (columns 0–2 and 6), rest elsewhere.
+        Eigen::MatrixXd x_held = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(held.size()), 7);
+        for (std::size_t k = 0; k < held.size(); ++k)
+        {
+            const int v = held[k];
+            if (role[v].kind == Role::HardHandle)
+            {
+                x_held.row(k).head<3>() = rest.row(v);
+                x_held(k, 6) = 1.0;
+            }
+            else
+                x_held.row(k).segment<3>(3) = rest.row(v);
+        }
+        for (Eigen::Index k = 0; k < u; ++k)
+        {
+            const int v = unknowns[k];
+            if (role[v].kind == Role::SoftHandle)
+            {
+                rhs.row(k).head<3>() += soft_weight(k) * rest.row(v);
+                rhs(k, 6) += soft_weight(k);
+            }
+            else if (role[v].kind == Role::SoftFixed)
+                rhs.row(k).segment<3>(3) += soft_weight(k) * rest.row(v);
+        }
+        if (!held.empty())
+            rhs.noalias() -= coupling * x_held;
+        const Eigen::MatrixXd solution = unknowns.empty() ? rhs : solver.solve(rhs);
+
+        PoseBasis b{Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3), Eigen::VectorXd(n)};
+        for (Eigen::Index v = 0; v < n; ++v)
+        {
+            const int k = unknown_index[v];
+            Eigen::Matrix<double, 1, 7> source;
+            if (k >= 0)
+                source = solution.row(k);
+            else
+                source = x_held.row(held_rank(v));
+            b.U.row(v) = source.head<3>();
+            b.V.row(v) = source.segment<3>(3);
+            b.w(v) = source(6);
+        }
+        return b;
+    }
+
+    // The position of held point v in `held`.
+    Eigen::Index held_rank(Eigen::Index v) const
+    {
+        return std::lower_bound(held.begin(), held.end(), static_cast<int>(v)) - held.begin();
     }
 };
 
@@ -137,72 +368,138 @@ Deformer::Deformer(const Mesh& mesh, const DeformationOptions& options)
     check_weight(options.fixed_weight, "fixed");
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
-    const SparseMatrix& L = d.laplacian.L;
-    d.Lt = L.transpose();
-    d.LtL = d.Lt * L;
+    d.n = static_cast<Eigen::Index>(mesh.n_vertices());
+    d.K = d.laplacian.L;
+    d.Kt = d.K.transpose();
+    d.KtK = d.Kt * d.K;
     d.rest = positions(mesh);
-    d.delta = L * d.rest;
-    // The diagonal of LᵀL is structurally present (L has a full diagonal), so adding constraint
-    // weights never changes the pattern: one symbolic analysis serves every constraint set.
-    d.solver.analyze(d.LtL);
+    d.delta = d.K * d.rest;
 }
 
 Deformer::~Deformer() = default;
 Deformer::Deformer(Deformer&&) noexcept = default;
 Deformer& Deformer::operator=(Deformer&&) noexcept = default;
 
-void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices& fixed)
+void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices& fixed,
+                               const VertexIndices& region)
 {
     Impl& d = *impl_;
-    const int n = static_cast<int>(d.mesh.n_vertices());
+    const int n = static_cast<int>(d.n);
+    const int points = static_cast<int>(d.KtK.rows());
     if (handle.empty())
         throw InvalidInput("Deformer::set_constraints: the handle is empty");
     std::vector<char> seen(n, 0);
     check_indices(handle, "handle", n, seen);
     check_indices(fixed, "fixed", n, seen);
+    std::vector<char> movable(points, region.empty() ? 1 : 0);
+    for (int i : region)
+    {
+        if (i < 0 || i >= n)
+            throw InvalidInput("Deformer::set_constraints: region vertex " + std::to_string(i) +
+                               " out of range (" + std::to_string(n) + " vertices)");
+        movable[i] = 1;
+    }
 
-    std::vector<double> weight(n, 0.0);
-    for (int i : handle)
-        weight[i] = d.options.handle_weight;
-    for (int i : fixed)
-        weight[i] = d.options.fixed_weight;
-    // Vertices outside the operator stay where they are; a unit weight pins them exactly.
-    VertexIndices pinned;
+    // Every point's role: the sets first, then the vertices outside the operator (all-zero
+    // rows: they stay where they are) and, the handle's excepted, outside the region.
+    const bool hard = d.options.constraints == ConstraintMode::Hard;
+    std::vector<Role> role(points);
+    for (std::size_t k = 0; k < handle.size(); ++k)
+        role[handle[k]] = {hard ? Role::HardHandle : Role::SoftHandle, static_cast<int>(k)};
+    for (std::size_t k = 0; k < fixed.size(); ++k)
+        role[fixed[k]] = {hard ? Role::HardFixed : Role::SoftFixed, static_cast<int>(k)};
     for (int i : d.laplacian.zero_rows)
         if (!seen[i])
+            role[i].kind = Role::Rest;
+    for (int i = 0; i < n; ++i)
+        if (!movable[i] && role[i].kind != Role::SoftHandle && role[i].kind != Role::HardHandle)
+            role[i].kind = Role::Rest;
+
+    std::vector<char> constrained(points, 0);
+    std::vector<int> unknown_index(points, kUnknown);
+    VertexIndices unknowns, held;
+    for (int i = 0; i < points; ++i)
+    {
+        constrained[i] = role[i].kind != Role::Free;
+        if (role[i].held())
+            held.push_back(i);
+        else
         {
-            weight[i] = 1.0;
-            pinned.push_back(i);
+            unknown_index[i] = static_cast<int>(unknowns.size());
+            unknowns.push_back(i);
         }
-    check_every_part_constrained(d.laplacian.L, weight);
+    }
+    check_every_part_constrained(d.KtK, constrained);
 
     StrengthField strength = strength_field(d.mesh, handle, d.options.strength, fixed);
 
-    SparseMatrix A = d.LtL;
-    for (int i = 0; i < n; ++i)
-        A.coeffRef(i, i) += weight[i];
+    Blocks blocks = split_blocks(d.KtK, unknown_index, unknowns, held);
+    Eigen::VectorXd soft_weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknowns.size()));
+    for (std::size_t k = 0; k < unknowns.size(); ++k)
+    {
+        const Role::Kind kind = role[unknowns[k]].kind;
+        if (kind == Role::SoftHandle || kind == Role::SoftFixed)
+        {
+            soft_weight(k) = kind == Role::SoftHandle ? d.options.handle_weight
+                                                      : d.options.fixed_weight;
+            blocks.unknown.coeffRef(k, k) += soft_weight(k);
+        }
+    }
+
     // A failed factorisation leaves no usable one: forget the old constraints with it, so that
     // deform() refuses instead of solving with a broken factor.
     d.handle.clear();
-    d.solver.factorize(A);
+    d.basis.reset();
+    if (!unknowns.empty())  // with every point held there is nothing to factor
+    {
+        if (unknowns != d.analyzed)
+        {
+            d.analyzed.clear();
+            d.solver.analyze(blocks.unknown);
+            d.analyzed = unknowns;
+        }
+        try
+        {
+            d.solver.factorize(blocks.unknown);
+        }
+        catch (const SolverError& e)
+        {
+            throw SolverError(explain_failure(e, unknowns, d.laplacian, d.options), e.column());
+        }
+    }
 
-    d.handle = handle;
     d.fixed = fixed;
-    d.pinned = std::move(pinned);
-    d.weight = std::move(weight);
     d.strength = std::move(strength);
+    d.role = std::move(role);
+    d.unknown_index = std::move(unknown_index);
+    d.unknowns = std::move(unknowns);
+    d.held = std::move(held);
+    d.soft_weight = std::move(soft_weight);
+    d.coupling = std::move(blocks.coupling);
+    if (d.options.interpolation == Interpolation::MatrixBlend)
+        d.basis = d.solve_basis();
+    d.handle = handle;
 }
 
 Positions Deformer::deform(const HandleTransform& transform) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    if (d.basis)
+    {
+        const Mat3 A = transform.linear();
+        const Vec3 t = transform.apply(Vec3::Zero());
+        Positions x = d.basis->V;
+        x.noalias() += d.basis->U * A.transpose();
+        x.noalias() += d.basis->w * t.transpose();
+        return x;
+    }
     // T_i δ_i row by row: no #V array of matrices on the per-pose path.
     const LinearBlend blend(transform, d.options.interpolation);
-    const auto n = d.rest.rows();
-    Positions delta_prime(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i)
-        delta_prime.row(i) = (blend(d.strength.strength[i]) * d.delta.row(i).transpose()).transpose();
+    const auto rows = d.delta.rows();
+    Positions delta_prime(rows, 3);
+    for (Eigen::Index r = 0; r < rows; ++r)
+        delta_prime.row(r) = d.delta.row(r) * blend(d.strength.strength[r]).transpose();
     Positions q(d.handle.size(), 3);
     for (std::size_t k = 0; k < d.handle.size(); ++k)
         q.row(k) = transform.apply(d.rest.row(d.handle[k]).transpose()).transpose();
@@ -217,16 +514,17 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
 {
     const Impl& d = *impl_;
     d.check_constrained();
-    const auto n = d.rest.rows();
+    const auto n = d.n;
     if (static_cast<Eigen::Index>(transforms.size()) != n ||
         handle_targets.rows() != static_cast<Eigen::Index>(d.handle.size()) ||
         fixed_targets.rows() != static_cast<Eigen::Index>(d.fixed.size()))
         throw InvalidInput("Deformer::deform: expected " + std::to_string(n) + " transforms, " +
                            std::to_string(d.handle.size()) + " handle and " +
                            std::to_string(d.fixed.size()) + " fixed targets");
-    Positions delta_prime(n, 3);
-    for (Eigen::Index i = 0; i < n; ++i)
-        delta_prime.row(i) = (transforms[i] * d.delta.row(i).transpose()).transpose();
+    const auto rows = d.delta.rows();
+    Positions delta_prime(rows, 3);
+    for (Eigen::Index r = 0; r < rows; ++r)
+        delta_prime.row(r) = d.delta.row(r) * transforms[r].transpose();
     return d.solve(delta_prime, handle_targets, fixed_targets);
 }
 
@@ -237,6 +535,8 @@ const Positions& Deformer::laplacian_coordinates() const { return impl_->delta; 
 const VertexIndices& Deformer::handle() const { return impl_->handle; }
 const VertexIndices& Deformer::fixed() const { return impl_->fixed; }
 const StrengthField& Deformer::strength() const { return impl_->strength; }
+Eigen::Index Deformer::unknowns() const { return static_cast<Eigen::Index>(impl_->unknowns.size()); }
+const LinearSolver& Deformer::solver() const { return impl_->solver; }
 
 Positions deform(const Mesh& mesh, const VertexIndices& handle, const VertexIndices& fixed,
                  const HandleTransform& transform, const DeformationOptions& options)

@@ -27,8 +27,14 @@ constexpr Table<FalloffKind, 4> falloff_names{{{FalloffKind::Linear, "linear"},
                                                {FalloffKind::None, "none"}}};
 constexpr Table<Interpolation, 2> interpolation_names{
     {{Interpolation::MatrixBlend, "blend"}, {Interpolation::Slerp, "slerp"}}};
-constexpr Table<SolverKind, 2> solver_names{
-    {{SolverKind::Cholesky, "cholesky"}, {SolverKind::LU, "lu"}}};
+constexpr Table<SolverKind, 5> solver_names{{{SolverKind::Auto, "auto"},
+                                             {SolverKind::Cholesky, "cholesky"},
+                                             {SolverKind::LU, "lu"},
+                                             {SolverKind::Cholmod, "cholmod"},
+                                             {SolverKind::CholmodSimplicial, "cholmod-simplicial"}}};
+constexpr Table<ConstraintMode, 2> constraint_names{
+    {{ConstraintMode::Soft, "soft"}, {ConstraintMode::Hard, "hard"}}};
+constexpr Table<Ordering, 2> ordering_names{{{Ordering::AMD, "amd"}, {Ordering::METIS, "metis"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -46,6 +52,10 @@ template <>
 constexpr auto& table<Interpolation>() { return interpolation_names; }
 template <>
 constexpr auto& table<SolverKind>() { return solver_names; }
+template <>
+constexpr auto& table<Ordering>() { return ordering_names; }
+template <>
+constexpr auto& table<ConstraintMode>() { return constraint_names; }
 
 template <class Enum>
 std::string_view name_in_table(Enum value)
@@ -65,6 +75,8 @@ std::string_view to_string(DistanceKind value) { return name_in_table(value); }
 std::string_view to_string(FalloffKind value) { return name_in_table(value); }
 std::string_view to_string(Interpolation value) { return name_in_table(value); }
 std::string_view to_string(SolverKind value) { return name_in_table(value); }
+std::string_view to_string(Ordering value) { return name_in_table(value); }
+std::string_view to_string(ConstraintMode value) { return name_in_table(value); }
 
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
@@ -91,6 +103,8 @@ template std::optional<DistanceKind> from_string<DistanceKind>(std::string_view)
 template std::optional<FalloffKind> from_string<FalloffKind>(std::string_view);
 template std::optional<Interpolation> from_string<Interpolation>(std::string_view);
 template std::optional<SolverKind> from_string<SolverKind>(std::string_view);
+template std::optional<Ordering> from_string<Ordering>(std::string_view);
+template std::optional<ConstraintMode> from_string<ConstraintMode>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
 template std::string names_of<DegenerateTriangles>();
@@ -98,5 +112,7 @@ template std::string names_of<DistanceKind>();
 template std::string names_of<FalloffKind>();
 template std::string names_of<Interpolation>();
 template std::string names_of<SolverKind>();
+template std::string names_of<Ordering>();
+template std::string names_of<ConstraintMode>();
 
 }  // namespace lapdeform

@@ -1,8 +1,13 @@
 #include <lapdeform/errors.h>
+#include <lapdeform/names.h>
 #include <lapdeform/solver.h>
 
-#include <Eigen/SparseCholesky>
+#if LAPDEFORM_HAS_CHOLMOD
+#include "detail/cholmod_factor.h"
+#endif
+
 #include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
 #include <cassert>
@@ -14,12 +19,12 @@ namespace lapdeform {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-using Cholesky = Eigen::SimplicialLDLT<SparseMatrix>;
+using EigenCholesky = Eigen::SimplicialLDLT<SparseMatrix>;
 // LU of the AMD-permuted matrix P⁻¹AP with SparseLU's natural column order (and its partial
 // pivoting): on the structurally symmetric deformation systems this fills in 40 % less than
 // SparseLU's own COLAMD and factors about 4× faster (tiger, LᵀL + SᵀS: 15 ms against 58 ms).
 // SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
-using LU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
+using EigenLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
 using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
 std::string describe(Eigen::ComputationInfo info)
@@ -38,32 +43,65 @@ std::string describe(Eigen::ComputationInfo info)
     return "unknown failure";
 }
 
-}  // namespace
-
-struct LinearSolver::Impl
+// Eigen's SparseLU behind the permutation it factors with.
+struct PermutedLU
 {
-    // Eigen's solvers are neither copyable nor movable: constructed in place, owned by pointer.
-    std::variant<Cholesky, LU> solver;
-    Permutation P, P_inverse;  // LU only: the fill-reducing symmetric permutation
-    Eigen::Index n = 0;
-    bool factorized = false;
+    EigenLU lu;
+    Permutation P, P_inverse;
 
-    // P⁻¹ A P, the matrix the LU factors.
     SparseMatrix permuted(const SparseMatrix& A) const
     {
         SparseMatrix PA;
         PA = A.twistedBy(P_inverse);
         return PA;
     }
-
-    explicit Impl(SolverKind kind)
-        : solver(kind == SolverKind::Cholesky ? decltype(solver)(std::in_place_type<Cholesky>)
-                                              : decltype(solver)(std::in_place_type<LU>))
-    {
-    }
 };
 
-LinearSolver::LinearSolver(SolverKind kind) : kind_(kind), impl_(std::make_unique<Impl>(kind)) {}
+#if LAPDEFORM_HAS_CHOLMOD
+using Cholmod = detail::CholmodFactor;
+#else
+struct Cholmod  // never constructed: `solver_available` refuses the CHOLMOD kinds first
+{
+};
+#endif
+
+}  // namespace
+
+bool solver_available(SolverKind kind)
+{
+    if (kind == SolverKind::Cholmod || kind == SolverKind::CholmodSimplicial)
+        return LAPDEFORM_HAS_CHOLMOD != 0;
+    return true;
+}
+
+SolverKind resolve_solver(SolverKind kind, Eigen::Index n)
+{
+    if (kind != SolverKind::Auto)
+        return kind;
+    if (!solver_available(SolverKind::Cholmod))
+        return SolverKind::Cholesky;
+    return n >= kSupernodalThreshold ? SolverKind::Cholmod : SolverKind::CholmodSimplicial;
+}
+
+struct LinearSolver::Impl
+{
+    // Eigen's solvers are neither copyable nor movable: constructed in place, owned by pointer.
+    std::variant<std::monostate, EigenCholesky, PermutedLU, Cholmod> backend;
+    Eigen::Index n = 0;
+    bool factorized = false;
+};
+
+LinearSolver::LinearSolver(SolverKind kind, Ordering ordering)
+    : requested_(kind), kind_(kind), ordering_(ordering), impl_(std::make_unique<Impl>())
+{
+    if (!solver_available(kind))
+        throw InvalidInput("LinearSolver: the " + std::string(to_string(kind)) +
+                           " solver needs a lapdeform built with SuiteSparse (libsuitesparse-dev)");
+    if (ordering == Ordering::METIS && (kind == SolverKind::Cholesky || kind == SolverKind::LU))
+        throw InvalidInput("LinearSolver: the metis ordering needs a CHOLMOD solver (" +
+                           std::string(to_string(kind)) + " orders by AMD)");
+}
+
 LinearSolver::~LinearSolver() = default;
 LinearSolver::LinearSolver(LinearSolver&&) noexcept = default;
 LinearSolver& LinearSolver::operator=(LinearSolver&&) noexcept = default;
@@ -73,40 +111,70 @@ Eigen::Index LinearSolver::size() const { return impl_->n; }
 void LinearSolver::analyze(const SparseMatrix& A)
 {
     assert(A.rows() == A.cols());
-    impl_->n = A.rows();
-    impl_->factorized = false;
-    if (auto* lu = std::get_if<LU>(&impl_->solver))
+    Impl& d = *impl_;
+    d.n = 0;
+    d.factorized = false;
+    kind_ = resolve_solver(requested_, A.rows());
+    switch (kind_)
     {
-        Eigen::AMDOrdering<int> amd;  // on the pattern of A + Aᵀ
-        amd(A, impl_->P);
-        impl_->P_inverse = impl_->P.inverse();
-        lu->analyzePattern(impl_->permuted(A));
+        case SolverKind::Cholesky:
+            d.backend.emplace<EigenCholesky>().analyzePattern(A);
+            break;
+        case SolverKind::LU:
+        {
+            auto& lu = d.backend.emplace<PermutedLU>();
+            Eigen::AMDOrdering<int> amd;  // on the pattern of A + Aᵀ
+            amd(A, lu.P);
+            lu.P_inverse = lu.P.inverse();
+            lu.lu.analyzePattern(lu.permuted(A));
+            break;
+        }
+        case SolverKind::Cholmod:
+        case SolverKind::CholmodSimplicial:
+#if LAPDEFORM_HAS_CHOLMOD
+            d.backend.emplace<Cholmod>(kind_ == SolverKind::Cholmod, ordering_).analyze(A);
+#endif
+            break;
+        case SolverKind::Auto:
+            assert(false && "resolve_solver never returns Auto");
     }
-    else
-        std::get<Cholesky>(impl_->solver).analyzePattern(A);
+    d.n = A.rows();
 }
 
 void LinearSolver::factorize(const SparseMatrix& A)
 {
-    assert(A.rows() == impl_->n && "analyze() first, with the same pattern");
-    impl_->factorized = false;
-    if (auto* lu = std::get_if<LU>(&impl_->solver))
-        lu->factorize(impl_->permuted(A));
-    else
-        std::get<Cholesky>(impl_->solver).factorize(A);
-    const Eigen::ComputationInfo info = std::visit([](auto& s) { return s.info(); }, impl_->solver);
-    if (info != Eigen::Success)
-        throw SolverError("LinearSolver::factorize: " + describe(info));
-    if (auto* ldlt = std::get_if<Cholesky>(&impl_->solver))
+    Impl& d = *impl_;
+    assert(A.rows() == d.n && "analyze() first, with the same pattern");
+    d.factorized = false;
+    if (auto* ldlt = std::get_if<EigenCholesky>(&d.backend))
     {
+        ldlt->factorize(A);
+        if (ldlt->info() != Eigen::Success)
+            throw SolverError("LinearSolver::factorize: " + describe(ldlt->info()));
         // LDLᵀ succeeds on indefinite matrices; positive pivots are what positive definite means.
+        // The first non-positive pivot, named by its column in A (D is in the AMD order).
         const Eigen::VectorXd& D = ldlt->vectorD();
-        Eigen::Index k = 0;
-        if (!(D.minCoeff(&k) > 0.0))
-            throw SolverError("LinearSolver::factorize: the matrix is not positive definite "
-                              "(pivot " + std::to_string(k) + " is " + std::to_string(D(k)) + ")");
+        for (Eigen::Index k = 0; k < D.size(); ++k)
+            if (!(D(k) > 0.0))
+            {
+                const long column = ldlt->permutationPinv().indices()(k);
+                throw SolverError("LinearSolver::factorize: the matrix is not positive definite "
+                                  "(column " + std::to_string(column) + " has pivot " +
+                                  std::to_string(D(k)) + ")",
+                                  column);
+            }
     }
-    impl_->factorized = true;
+    else if (auto* lu = std::get_if<PermutedLU>(&d.backend))
+    {
+        lu->lu.factorize(lu->permuted(A));
+        if (lu->lu.info() != Eigen::Success)
+            throw SolverError("LinearSolver::factorize: " + describe(lu->lu.info()));
+    }
+#if LAPDEFORM_HAS_CHOLMOD
+    else if (auto* cholmod = std::get_if<Cholmod>(&d.backend))
+        cholmod->factorize(A);
+#endif
+    d.factorized = true;
 }
 
 void LinearSolver::compute(const SparseMatrix& A)
@@ -117,26 +185,45 @@ void LinearSolver::compute(const SparseMatrix& A)
 
 Eigen::MatrixXd LinearSolver::solve(const Eigen::MatrixXd& B) const
 {
-    assert(impl_->factorized && "factorize() before solve()");
-    assert(B.rows() == impl_->n);
+    Impl& d = *impl_;
+    assert(d.factorized && "factorize() before solve()");
+    assert(B.rows() == d.n);
     Eigen::MatrixXd X;
-    Eigen::ComputationInfo info = Eigen::Success;
-    if (const auto* lu = std::get_if<LU>(&impl_->solver))
+    if (const auto* ldlt = std::get_if<EigenCholesky>(&d.backend))
     {
-        X = impl_->P * Eigen::MatrixXd(lu->solve(impl_->P_inverse * B));
-        info = lu->info();
+        X = ldlt->solve(B);
+        if (ldlt->info() != Eigen::Success)
+            throw SolverError("LinearSolver::solve: " + describe(ldlt->info()));
     }
-    else
+    else if (const auto* lu = std::get_if<PermutedLU>(&d.backend))
     {
-        const auto& ldlt = std::get<Cholesky>(impl_->solver);
-        X = ldlt.solve(B);
-        info = ldlt.info();
+        X = lu->P * Eigen::MatrixXd(lu->lu.solve(lu->P_inverse * B));
+        if (lu->lu.info() != Eigen::Success)
+            throw SolverError("LinearSolver::solve: " + describe(lu->lu.info()));
     }
-    if (info != Eigen::Success)
-        throw SolverError("LinearSolver::solve: " + describe(info));
+#if LAPDEFORM_HAS_CHOLMOD
+    else if (auto* cholmod = std::get_if<Cholmod>(&d.backend))
+        cholmod->solve(B, X);
+#endif
     if (!X.allFinite())
         throw SolverError("LinearSolver::solve: the solution is not finite (the system is singular)");
     return X;
+}
+
+double LinearSolver::factor_nonzeros() const
+{
+    const Impl& d = *impl_;
+    if (!d.factorized)
+        return 0.0;
+    if (const auto* ldlt = std::get_if<EigenCholesky>(&d.backend))
+        return static_cast<double>(ldlt->matrixL().nestedExpression().nonZeros());
+    if (const auto* lu = std::get_if<PermutedLU>(&d.backend))
+        return static_cast<double>(lu->lu.nnzL() + lu->lu.nnzU());
+#if LAPDEFORM_HAS_CHOLMOD
+    if (const auto* cholmod = std::get_if<Cholmod>(&d.backend))
+        return cholmod->factor_nonzeros();
+#endif
+    return 0.0;
 }
 
 Eigen::MatrixXd solve_once(const SparseMatrix& A, const Eigen::MatrixXd& B, SolverKind kind)

@@ -8,9 +8,13 @@
 ///
 ///     E(x) = Σ_i ‖(L x)_i − T_i δ_i‖² + w_H Σ_{i∈H} ‖x_i − q_i‖² + w_F Σ_{i∈F} ‖x_i − p_i‖²
 ///
-/// Its minimiser solves (LᵀL + C) x = Lᵀ δ' + C q, C the diagonal of constraint weights. The
-/// matrix depends on the mesh, the weights and which vertices are constrained, so it is factored
-/// once per constraint set; every pose is then a right-hand side and a back-substitution.
+/// Its minimiser solves (LᵀL + C) x = Lᵀ δ' + C q, C the diagonal of constraint weights. With
+/// hard constraints (and outside a region of interest) the held vertices are eliminated
+/// instead: the unknowns U solve (LᵀL)_UU x_U = (Lᵀ δ')_U − (LᵀL)_UH x_H. The matrix depends on
+/// the mesh, the weights and which vertices are constrained, so it is factored once per
+/// constraint set; a pose is then a right-hand side and a back-substitution — or, for the
+/// matrix blend, a fixed linear combination of seven solutions precomputed with the factor
+/// (see `Deformer::deform`).
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
@@ -23,6 +27,15 @@
 
 namespace lapdeform {
 
+/// How the handle and fixed sets hold.
+enum class ConstraintMode
+{
+    Soft,  ///< weighted least-squares terms w‖x_i − q_i‖² (the report's, with w = 1): the
+           ///< handle reaches its targets only approximately; the default
+    Hard,  ///< the handle exactly at its targets and the fixed set exactly at rest, eliminated
+           ///< from the system (a smaller factorisation; the weights are unused)
+};
+
 /// Options of a deformation. The defaults are the paper's choices; `report()` gives the
 /// reproduction report's system exactly.
 struct DeformationOptions
@@ -31,14 +44,16 @@ struct DeformationOptions
                                  ///< triangles skipped
     StrengthOptions strength;    ///< default: geodesic distance, smoothstep falloff
     Interpolation interpolation = Interpolation::Slerp;  ///< default: slerp
-    SolverKind solver = SolverKind::Cholesky;            ///< default: sparse Cholesky
+    SolverKind solver = SolverKind::Auto;  ///< default: the fastest Cholesky this build has
+    Ordering ordering = Ordering::AMD;     ///< fill-reducing ordering of the CHOLMOD back ends
+    ConstraintMode constraints = ConstraintMode::Soft;  ///< default: soft, as in the report
     double handle_weight = 1.0;  ///< w_H ∈ [1e-8, 1e8], soft-constraint weight of the handle;
                                  ///< default 1 (the report)
     double fixed_weight = 1.0;   ///< w_F ∈ [1e-8, 1e8], soft-constraint weight of the fixed set;
                                  ///< default 1
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
-    /// matrix blend, LU, handle weight 1.
+    /// matrix blend, LU, soft constraints of weight 1.
     static DeformationOptions report();
 };
 
@@ -61,17 +76,25 @@ class Deformer
     Deformer(Deformer&&) noexcept;
     Deformer& operator=(Deformer&&) noexcept;
 
-    /// Sets the handle and fixed sets: computes the handle's strength field and factors the
-    /// system. The only call that factorises.
+    /// Sets the handle and fixed sets, and optionally a region of interest: computes the
+    /// handle's strength field and factors the system. The only call that factorises; the
+    /// symbolic analysis is reused while the set of unknowns stays the same.
+    /// \param region the vertices that may move (the handle always may); the others stay at
+    ///        rest and are eliminated, so a local edit of a large mesh factors only its region.
+    ///        Empty: every vertex may move.
     /// \throw InvalidInput when the handle is empty, an index is out of range or repeated, the
-    ///        sets overlap, or a connected part of the mesh has no constrained vertex (the system
-    ///        would be singular).
+    ///        handle and fixed sets overlap, or a connected part of the mesh has no constrained
+    ///        vertex (the system would be singular).
     /// \throw SolverError when the factorisation fails; the session then has no constraints
     ///        until the next successful call.
-    void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {});
+    void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {},
+                         const VertexIndices& region = {});
 
     /// The deformed positions for a handle transform: T_i from the strength field and
     /// `options.interpolation`, q_i = transform.apply(p_i) on the handle, the fixed set at rest.
+    /// With the matrix blend, T_i = s_i·A + (1 − s_i)·I and q = A·p + t are linear in (A, t),
+    /// so x = U·Aᵀ + V + w·tᵀ for a basis (U, V, w) solved once per constraint set: a pose
+    /// costs a pass over #V × 3 numbers, not a back-substitution. Slerp back-substitutes.
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
     Positions deform(const HandleTransform& transform) const;
@@ -91,6 +114,8 @@ class Deformer
     const Positions& laplacian_coordinates() const; ///< δ = L·P, #V × 3
     const VertexIndices& handle() const;            ///< the current handle (empty before constraints)
     const VertexIndices& fixed() const;             ///< the current fixed set
+    Eigen::Index unknowns() const;                  ///< the order of the factored system
+    const LinearSolver& solver() const;             ///< the factorisation (its back end, size)
     const StrengthField& strength() const;          ///< the current handle's strength field
 
   private:

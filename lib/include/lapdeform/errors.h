@@ -33,7 +33,18 @@ class IoError : public Error
 class SolverError : public Error
 {
   public:
-    using Error::Error;
+    /// \param column the unknown (row and column of the original matrix, before any ordering)
+    ///        where a Cholesky factorisation met a non-positive pivot; −1 when not known
+    explicit SolverError(const std::string& what, long column = -1)
+        : Error(what), column_(column)
+    {
+    }
+
+    /// \return the unknown where positive definiteness failed, or −1.
+    long column() const { return column_; }
+
+  private:
+    long column_;
 };
 
 }  // namespace lapdeform

@@ -1,9 +1,11 @@
 #pragma once
 /// \file names.h
 /// The names of lapdeform's option enums, as the driver spells them and reports record them:
-/// `uniform|cotan|mean-value`, `hops|geodesic`, `linear|sigmoid|smoothstep|none`,
-/// `blend|slerp`, `cholesky|lu`, `none|row`, `skip|error`.
+/// `uniform|cotan|mean-value|intrinsic`, `hops|geodesic|harmonic`,
+/// `linear|sigmoid|smoothstep|none`, `blend|slerp`, `auto|cholesky|lu|cholmod|cholmod-simplicial`,
+/// `amd|metis`, `soft|hard`, `none|row`, `skip|error`.
 
+#include <lapdeform/deformation.h>
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
 #include <lapdeform/strength_field.h>
@@ -22,6 +24,8 @@ std::string_view to_string(DistanceKind value);
 std::string_view to_string(FalloffKind value);
 std::string_view to_string(Interpolation value);
 std::string_view to_string(SolverKind value);
+std::string_view to_string(Ordering value);
+std::string_view to_string(ConstraintMode value);
 
 /// The enum value called `name`, or nothing.
 /// \tparam Enum one of the enums above

@@ -3,6 +3,11 @@
 /// Sparse direct solvers behind one interface, split into symbolic analysis (depends on the
 /// pattern), numeric factorisation (depends on the values) and solves (depend on the right-hand
 /// side), so a deformation session pays each only when its input changes (METHOD.md §4).
+///
+/// Back ends: Eigen's SimplicialLDLT and SparseLU (always built), and CHOLMOD's simplicial and
+/// supernodal Cholesky when lapdeform is built with SuiteSparse (CMake option
+/// LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found). CHOLMOD's supernodal module is
+/// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -14,35 +19,64 @@ namespace lapdeform {
 /// The factorisation a `LinearSolver` uses.
 enum class SolverKind
 {
-    Cholesky,  ///< sparse LDLᵀ (Eigen SimplicialLDLT, AMD ordering): for symmetric positive
-               ///< definite systems; the default
-    LU,        ///< sparse LU (Eigen SparseLU, COLAMD ordering): the report's choice and a cross-check
+    Auto,      ///< the fastest Cholesky available for the system's size: CHOLMOD simplicial below
+               ///< `kSupernodalThreshold` unknowns, CHOLMOD supernodal from there; Eigen's
+               ///< SimplicialLDLT without CHOLMOD. The default.
+    Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
+    LU,        ///< Eigen SparseLU with partial pivoting on the AMD-permuted matrix: the report's
+               ///< choice, and an independent cross-check of the Cholesky back ends
+    Cholmod,   ///< CHOLMOD supernodal LLᵀ (dense BLAS kernels on supernodes): large systems
+    CholmodSimplicial,  ///< CHOLMOD simplicial LDLᵀ
 };
 
-/// A prefactored sparse linear system A·X = B.
+/// The fill-reducing ordering of the CHOLMOD back ends (Eigen's always use AMD).
+enum class Ordering
+{
+    AMD,    ///< approximate minimum degree: fast to compute; the default
+    METIS,  ///< METIS nested dissection: less fill and fewer flops on large meshes, but its
+            ///< analysis costs about as much as the factorisation saves (armadillo 233k:
+            ///< 25 % fewer non-zeros in L, analysis 6× longer)
+};
+
+/// From `Auto`, the CHOLMOD supernodal back end serves systems of this order and above.
+inline constexpr Eigen::Index kSupernodalThreshold = 20000;
+
+/// Whether this build of lapdeform has the back end (`Cholmod` and `CholmodSimplicial` need
+/// SuiteSparse; the others are always there).
+bool solver_available(SolverKind kind);
+
+/// The back end `kind` stands for on a system of order n: `kind` itself unless it is `Auto`.
+SolverKind resolve_solver(SolverKind kind, Eigen::Index n);
+
+/// A prefactored sparse symmetric linear system A·X = B.
 ///
-///     LinearSolver solver(SolverKind::Cholesky);
+///     LinearSolver solver(SolverKind::Auto);
 ///     solver.compute(A);        // analyze + factorize
 ///     X = solver.solve(B);      // as often as needed
 ///
-/// The Eigen solver type is hidden; copying is disabled, moving is cheap.
+/// The back end's types are hidden; copying is disabled, moving is cheap. One solver must not
+/// be used from several threads at once (CHOLMOD keeps workspace between solves).
 class LinearSolver
 {
   public:
-    explicit LinearSolver(SolverKind kind = SolverKind::Cholesky);
+    /// \throw InvalidInput when this build lacks the back end (see `solver_available`) or the
+    ///        ordering is METIS and the back end is Eigen's.
+    explicit LinearSolver(SolverKind kind = SolverKind::Auto, Ordering ordering = Ordering::AMD);
     ~LinearSolver();
     LinearSolver(LinearSolver&&) noexcept;
     LinearSolver& operator=(LinearSolver&&) noexcept;
     LinearSolver(const LinearSolver&) = delete;
     LinearSolver& operator=(const LinearSolver&) = delete;
 
-    /// Symbolic analysis (fill-reducing ordering, elimination tree) of A's pattern.
-    /// \pre A is square and compressed
+    /// Symbolic analysis (fill-reducing ordering, elimination tree) of A's pattern; `Auto`
+    /// picks its back end here, by A's order.
+    /// \pre A is square, compressed and symmetric (both triangles stored)
     void analyze(const Eigen::SparseMatrix<double>& A);
 
     /// Numeric factorisation of A, which must have the pattern last given to `analyze`.
-    /// \throw SolverError when the factorisation fails or, for Cholesky, a pivot is not positive
-    ///        (A is not positive definite: typically a part of the mesh with no constraint).
+    /// \throw SolverError when the factorisation fails or, for the Cholesky back ends, A is not
+    ///        positive definite (the message names the column: typically a part of the mesh
+    ///        with no constraint, or weights that cancel).
     void factorize(const Eigen::SparseMatrix<double>& A);
 
     /// `analyze(A)` then `factorize(A)`.
@@ -54,21 +88,26 @@ class LinearSolver
     /// \pre `factorize` succeeded
     Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
-    /// \return the factorisation this solver uses.
+    /// \return the back end: the one given, or for `Auto` the one `analyze` picked.
     SolverKind kind() const { return kind_; }
 
     /// \return the order n of the factored system, 0 before `analyze`.
     Eigen::Index size() const;
 
+    /// \return the number of non-zeros of the factor (L, or L and U), 0 before `factorize`.
+    double factor_nonzeros() const;
+
   private:
     struct Impl;
+    SolverKind requested_;
     SolverKind kind_;
+    Ordering ordering_;
     std::unique_ptr<Impl> impl_;
 };
 
 /// Solves A·X = B once.
 /// \throw SolverError as `LinearSolver::factorize` and `LinearSolver::solve` do.
 Eigen::MatrixXd solve_once(const Eigen::SparseMatrix<double>& A, const Eigen::MatrixXd& B,
-                           SolverKind kind = SolverKind::Cholesky);
+                           SolverKind kind = SolverKind::Auto);
 
 }  // namespace lapdeform

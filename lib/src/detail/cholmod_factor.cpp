@@ -1,0 +1,144 @@
+#include "cholmod_factor.h"
+
+#include <lapdeform/errors.h>
+
+#include <suitesparse/cholmod.h>
+
+#include <string>
+
+namespace lapdeform::detail {
+
+namespace {
+
+// A view of A as CHOLMOD's symmetric matrix of its lower triangle (no copy; CHOLMOD reads only).
+cholmod_sparse view_lower(const Eigen::SparseMatrix<double>& A)
+{
+    cholmod_sparse s{};
+    s.nrow = static_cast<std::size_t>(A.rows());
+    s.ncol = static_cast<std::size_t>(A.cols());
+    s.nzmax = static_cast<std::size_t>(A.nonZeros());
+    s.p = const_cast<int*>(A.outerIndexPtr());
+    s.i = const_cast<int*>(A.innerIndexPtr());
+    s.x = const_cast<double*>(A.valuePtr());
+    s.stype = -1;
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+}
+
+cholmod_dense view(const Eigen::MatrixXd& B)
+{
+    cholmod_dense d{};
+    d.nrow = static_cast<std::size_t>(B.rows());
+    d.ncol = static_cast<std::size_t>(B.cols());
+    d.nzmax = d.nrow * d.ncol;
+    d.d = d.nrow;
+    d.x = const_cast<double*>(B.data());
+    d.xtype = CHOLMOD_REAL;
+    d.dtype = CHOLMOD_DOUBLE;
+    return d;
+}
+
+}  // namespace
+
+struct CholmodFactor::State
+{
+    cholmod_common common{};
+    cholmod_factor* factor = nullptr;
+    // Workspace of cholmod_solve2, kept so a pose allocates nothing (first-touch page faults
+    // cost more than the solve's arithmetic on large meshes).
+    cholmod_dense* x = nullptr;
+    cholmod_dense* y = nullptr;
+    cholmod_dense* e = nullptr;
+
+    State() { cholmod_start(&common); }
+    ~State()
+    {
+        release_workspace();
+        cholmod_free_factor(&factor, &common);
+        cholmod_finish(&common);
+    }
+    void release_workspace()
+    {
+        cholmod_free_dense(&x, &common);
+        cholmod_free_dense(&y, &common);
+        cholmod_free_dense(&e, &common);
+    }
+};
+
+CholmodFactor::CholmodFactor(bool supernodal, Ordering ordering) : state_(std::make_unique<State>())
+{
+    cholmod_common& c = state_->common;
+    c.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
+    c.final_ll = supernodal ? 1 : 0;  // simplicial: LDLᵀ, no square roots
+    c.nmethods = 1;
+    c.method[0].ordering = ordering == Ordering::METIS ? CHOLMOD_METIS : CHOLMOD_AMD;
+    c.postorder = 1;
+    c.print = 0;  // failures are reported by status and thrown, never printed
+}
+
+CholmodFactor::~CholmodFactor() = default;
+
+void CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
+{
+    State& s = *state_;
+    s.release_workspace();
+    cholmod_free_factor(&s.factor, &s.common);
+    cholmod_sparse a = view_lower(A);
+    s.factor = cholmod_analyze(&a, &s.common);
+    if (s.factor == nullptr || s.common.status < CHOLMOD_OK)
+        throw SolverError("LinearSolver::analyze: CHOLMOD failed (status " +
+                          std::to_string(s.common.status) +
+                          (s.common.status == CHOLMOD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
+}
+
+void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
+{
+    State& s = *state_;
+    cholmod_sparse a = view_lower(A);
+    cholmod_factorize(&a, s.factor, &s.common);
+    // CHOLMOD's supernodal LLᵀ stops at a non-positive pivot; its simplicial LDLᵀ factors
+    // indefinite matrices too, so its D is checked here: its diagonal leads each column of L.
+    std::size_t minor = s.factor->minor;
+    if (s.common.status == CHOLMOD_OK && !s.factor->is_super && !s.factor->is_ll)
+    {
+        const auto* p = static_cast<const int*>(s.factor->p);
+        const auto* x = static_cast<const double*>(s.factor->x);
+        for (std::size_t j = 0; j < s.factor->n && minor == s.factor->n; ++j)
+            if (!(x[p[j]] > 0.0))
+                minor = j;
+    }
+    if (s.common.status == CHOLMOD_NOT_POSDEF || minor < s.factor->n)
+    {
+        // L's column `minor` is A's column Perm[minor] (CHOLMOD factors the permuted matrix).
+        const auto* perm = static_cast<const int*>(s.factor->Perm);
+        const long column = perm != nullptr ? perm[minor] : static_cast<long>(minor);
+        throw SolverError("LinearSolver::factorize: the matrix is not positive definite "
+                          "(column " + std::to_string(column) + ")",
+                          column);
+    }
+    if (s.common.status < CHOLMOD_OK)
+        throw SolverError("LinearSolver::factorize: CHOLMOD failed (status " +
+                          std::to_string(s.common.status) +
+                          (s.common.status == CHOLMOD_OUT_OF_MEMORY ? ": out of memory)" : ")"));
+}
+
+void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
+{
+    State& s = *state_;
+    cholmod_dense b = view(B);
+    if (!cholmod_solve2(CHOLMOD_A, s.factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
+        throw SolverError("LinearSolver::solve: CHOLMOD failed (status " +
+                          std::to_string(s.common.status) + ")");
+    X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(s.x->x), B.rows(), B.cols());
+}
+
+double CholmodFactor::factor_nonzeros() const
+{
+    return state_->factor != nullptr ? state_->common.lnz : 0.0;
+}
+
+}  // namespace lapdeform::detail

@@ -1,0 +1,35 @@
+#pragma once
+// A CHOLMOD factorisation of a symmetric positive definite matrix, owned RAII-style: its own
+// cholmod_common, the symbolic and numeric factor, and the workspace kept between solves.
+
+#include <lapdeform/solver.h>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <memory>
+
+namespace lapdeform::detail {
+
+class CholmodFactor
+{
+  public:
+    CholmodFactor(bool supernodal, Ordering ordering);
+    ~CholmodFactor();
+    CholmodFactor(const CholmodFactor&) = delete;
+    CholmodFactor& operator=(const CholmodFactor&) = delete;
+
+    /// Symbolic analysis of A's lower triangle (A stored in full; the upper triangle is ignored).
+    void analyze(const Eigen::SparseMatrix<double>& A);
+    /// \throw SolverError naming the failing column when A is not positive definite.
+    void factorize(const Eigen::SparseMatrix<double>& A);
+    /// X = A⁻¹ B.
+    void solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
+    double factor_nonzeros() const;
+
+  private:
+    struct State;
+    std::unique_ptr<State> state_;
+};
+
+}  // namespace lapdeform::detail

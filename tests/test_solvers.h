@@ -1,0 +1,21 @@
+#pragma once
+// The solver back ends this build of lapdeform has, for tests that run on each of them.
+
+#include <lapdeform/solver.h>
+
+#include <vector>
+
+namespace lapdeform {
+
+/// Every concrete back end this build has (not `Auto`, which resolves to one of them).
+inline std::vector<SolverKind> available_solvers()
+{
+    std::vector<SolverKind> kinds;
+    for (SolverKind k : {SolverKind::Cholesky, SolverKind::LU, SolverKind::Cholmod,
+                         SolverKind::CholmodSimplicial})
+        if (solver_available(k))
+            kinds.push_back(k);
+    return kinds;
+}
+
+}  // namespace lapdeform
