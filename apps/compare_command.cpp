@@ -232,7 +232,7 @@ void run(const CompareArguments& a, const CLI::App& command)
     if (!a.csv.empty())
     {
         const std::string text = csv(rows);
-        write_atomically(outputs.stage(a.csv), [&](std::ostream& out) { out << text; });
+        outputs.write(a.csv, [&](const auto& to) { write_atomically(to, [&](std::ostream& out) { out << text; }); });
     }
     if (!a.json.empty())
     {
@@ -250,7 +250,7 @@ void run(const CompareArguments& a, const CLI::App& command)
                                  {"metrics", metrics_json(r.metrics)},
                                  {"timings_ms", {{"setup", r.setup_ms}, {"pose", r.pose_ms}}}});
         const std::string text = j.dump(2) + "\n";
-        write_atomically(outputs.stage(a.json), [&](std::ostream& out) { out << text; });
+        outputs.write(a.json, [&](const auto& to) { write_atomically(to, [&](std::ostream& out) { out << text; }); });
     }
     if (!a.out_dir.empty())
     {
@@ -258,7 +258,8 @@ void run(const CompareArguments& a, const CLI::App& command)
         for (const Row& r : rows)
         {
             set_positions(result, r.x);
-            write_mesh(outputs.stage(mesh_path(r.scheme, r.interpolation)), result, edit.file.groups);
+            outputs.write(mesh_path(r.scheme, r.interpolation),
+                          [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
         }
     }
     outputs.commit();

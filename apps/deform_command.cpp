@@ -106,15 +106,12 @@ void run(const DeformArguments& a, const CLI::App& command)
              std::string(to_string(deformer.solver().kind())) + " factorisation of " +
              std::to_string(deformer.unknowns()) + " unknowns in " + format_ms(setup_ms));
     const auto& lap = deformer.laplacian();
-    if (lap.degenerate_triangles > 0)
-        Log::warning(std::to_string(lap.degenerate_triangles) +
-                     " degenerate triangle(s) contribute no weight");
     if (deformer.strength().unreachable > 0)
         Log::warning(std::to_string(deformer.strength().unreachable) +
                      " vertices cannot be reached from the handle: strength 0 there");
 
     if (!a.field_out.empty())
-        write_field(outputs.stage(a.field_out), mesh, deformer.strength());
+        outputs.write(a.field_out, [&](const auto& to) { write_field(to, mesh, deformer.strength()); });
 
     std::vector<double> pose_ms;
     double write_ms = 0.0;
@@ -129,7 +126,7 @@ void run(const DeformArguments& a, const CLI::App& command)
         pose_ms.push_back(milliseconds_since(start));
         start = Clock::now();
         set_positions(result, x);
-        write_mesh(outputs.stage(frames[k]), result, edit.file.groups);
+        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
         write_ms += milliseconds_since(start);
         if (a.frames <= 10)
             log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(a.frames) +
@@ -175,7 +172,7 @@ void run(const DeformArguments& a, const CLI::App& command)
             {"metrics", metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
         };
         const std::string text = report.dump(2) + "\n";
-        write_atomically(outputs.stage(a.report), [&](std::ostream& out) { out << text; });
+        outputs.write(a.report, [&](const auto& to) { write_atomically(to, [&](std::ostream& out) { out << text; }); });
     }
     outputs.commit();
     if (!a.report.empty())

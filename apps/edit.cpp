@@ -5,6 +5,7 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
+#include <lapdeform/validation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -172,6 +173,14 @@ Edit load_edit(const EditArguments& a, const Log& log)
     read.non_manifold = a.non_manifold == "refuse" ? NonManifoldPolicy::Refuse : NonManifoldPolicy::Split;
     edit.file = read_mesh(a.input, read);
     edit.load_ms = milliseconds_since(start);
+    // What `lapdeform check` would say, before anything is solved: errors refuse the mesh,
+    // warnings (each handled by a documented policy) are printed once everything is checked.
+    ValidationOptions validation;
+    validation.degenerate = a.degenerate == "error" ? DegenerateTriangles::Error : DegenerateTriangles::Skip;
+    const MeshReport report = validate_mesh(edit.file, validation);
+    for (const Finding& f : report.findings)
+        if (f.severity == Severity::Error)
+            throw InvalidInput(a.input + ": " + f.message);
 
     edit.handle = union_of(a.handle, edit.file, "--handle");
     edit.fixed = union_of(a.fixed, edit.file, "--fixed");
@@ -192,6 +201,9 @@ Edit load_edit(const EditArguments& a, const Log& log)
 
     for (const auto& notice : edit.file.notices)
         log.line("note: " + notice);
+    for (const Finding& f : report.findings)
+        if (f.severity == Severity::Warning)
+            Log::warning(f.message);
     log.line("load     " + std::to_string(edit.file.mesh.n_vertices()) + " vertices, " +
              std::to_string(edit.file.mesh.n_faces()) + " faces from " + a.input + " in " +
              format_ms(edit.load_ms) + "; " + std::to_string(edit.handle.size()) + " handle, " +

@@ -46,7 +46,7 @@ void run(const FieldArguments& a, const CLI::App& command)
     if (field.unreachable > 0)
         Log::warning(std::to_string(field.unreachable) +
                      " vertices cannot be reached from the handle: strength 0 there");
-    write_field(outputs.stage(a.output), edit.file.mesh, field);
+    outputs.write(a.output, [&](const auto& to) { write_field(to, edit.file.mesh, field); });
     outputs.commit();
     log.line("write    " + a.output + " (quality = strength; viridis colours, 0 purple to 1 yellow)");
 }

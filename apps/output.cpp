@@ -110,6 +110,27 @@ fs::path Outputs::stage(const fs::path& target)
     return temp;
 }
 
+void Outputs::write(const fs::path& target, const std::function<void(const fs::path&)>& writer)
+{
+    const fs::path temp = stage(target);
+    try
+    {
+        writer(temp);
+    }
+    catch (const IoError& e)
+    {
+        // The user named the target; the temporary file is an implementation detail.
+        std::string message = e.what();
+        const std::string hidden = temp.string();
+        for (auto at = message.find(hidden); at != std::string::npos; at = message.find(hidden, at))
+        {
+            message.replace(at, hidden.size(), target.string());
+            at += target.string().size();
+        }
+        throw IoError(message);
+    }
+}
+
 void Outputs::commit()
 {
     for (auto it = staged_.begin(); it != staged_.end();)

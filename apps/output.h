@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,8 +29,8 @@ std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& outp
 /// The files one command writes, checked before any work and written all or none.
 ///
 /// `add` checks a target: not the input (also through links and `..`), not a directory, in an
-/// existing directory, not named twice. `stage` gives the hidden temporary file beside a target
-/// that the command writes instead; `commit` renames every staged file over its target. Files
+/// existing directory, not named twice. `write` writes a target's content into a hidden
+/// temporary file beside it; `commit` renames every written file over its target. Files
 /// staged but not committed are removed when the object goes, so a failure half-way leaves the
 /// previous outputs as they were.
 class Outputs
@@ -44,14 +45,19 @@ class Outputs
     /// \throw InvalidInput naming `option` and `target`.
     void add(const std::filesystem::path& target, const char* option, bool mesh);
 
-    /// \return where to write `target` (which `add` accepted) until `commit`.
-    std::filesystem::path stage(const std::filesystem::path& target);
+    /// Writes `target` (which `add` accepted) until `commit`: `writer` is given the temporary
+    /// file to write instead.
+    /// \throw IoError as `writer` does, naming `target` rather than the temporary file.
+    void write(const std::filesystem::path& target,
+               const std::function<void(const std::filesystem::path&)>& writer);
 
     /// Renames every staged file over its target.
     /// \throw IoError naming the target a rename fails for.
     void commit();
 
   private:
+    std::filesystem::path stage(const std::filesystem::path& target);
+
     std::filesystem::path input_;
     std::vector<std::filesystem::path> targets_;
     std::vector<std::pair<std::filesystem::path, std::filesystem::path>> staged_;  // temp, target

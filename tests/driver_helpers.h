@@ -44,11 +44,13 @@ inline void write_text(const std::filesystem::path& p, const std::string& text)
 
 /// Runs the driver with `args` (already shell-quoted where needed) in `dir`, stdin from
 /// /dev/null, capturing stdout and stderr.
-inline Outcome run_driver(const std::filesystem::path& dir, const std::string& args)
+/// \param shell shell commands run first, in the same shell (e.g. limits: `ulimit -f 8 &&`)
+inline Outcome run_driver(const std::filesystem::path& dir, const std::string& args,
+                          const std::string& shell = "")
 {
     const std::filesystem::path out = dir / "stdout.txt";
     const std::filesystem::path err = dir / "stderr.txt";
-    const std::string command = "cd '" + dir.string() + "' && '" + LAPDEFORM_DRIVER + "' " + args +
+    const std::string command = "cd '" + dir.string() + "' && " + shell + " '" + LAPDEFORM_DRIVER + "' " + args +
                                 " > '" + out.string() + "' 2> '" + err.string() + "' < /dev/null";
     const int status = std::system(command.c_str());
     Outcome r;

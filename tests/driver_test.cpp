@@ -299,6 +299,41 @@ TEST_F(Driver, BadInputIsRefusedWithOneLineAndNoOutput)
     EXPECT_EQ(read_mesh(creature_).mesh.n_vertices(), make_creature().mesh.n_vertices());
 }
 
+TEST_F(Driver, WarnsWhatCheckWouldFindBeforeDeforming)
+{
+    // Two triangles and a vertex no face uses: deformable, with one warning per finding.
+    write_text(dir_ / "loose.obj",
+               "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 0 0\nv 6 0 0\nv 5 1 0\nv 9 9 9\n"
+               "f 1 2 3\nf 4 5 6\n");
+    const Outcome r = run("deform loose.obj -o out.obj --handle ids:h.txt --fixed ids:f.txt");
+    ASSERT_EQ(r.exit_code, 1) << "ids files are missing: refused";
+    write_text(dir_ / "h.txt", "0\n");
+    write_text(dir_ / "f.txt", "4\n");
+    const Outcome ok = run("deform loose.obj -o out.obj --handle ids:h.txt --fixed ids:f.txt --rotate z:10");
+    EXPECT_EQ(ok.exit_code, 0) << ok.err;
+    EXPECT_NE(ok.err.find("warning: 1 vertex"), std::string::npos) << ok.err;
+    EXPECT_NE(ok.err.find("referenced by no face"), std::string::npos) << ok.err;
+    EXPECT_NE(ok.err.find("warning: 2 connected parts"), std::string::npos) << ok.err;
+    EXPECT_TRUE(fs::exists(dir_ / "out.obj"));
+}
+
+TEST_F(Driver, FullDiskIsOneLineAndLosesNothing)
+{
+    // A file-size limit makes every write past 4 KiB fail as a full disk does (EFBIG; SIGXFSZ
+    // ignored, as a full disk sends no signal).
+    write_text(dir_ / "out.obj", "previous result\n");
+    const Outcome r = test::run_driver(dir_, "deform creature.obj -o out.obj --handle group:head --quiet",
+                                       "trap '' XFSZ && ulimit -f 8 &&");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("out.obj: cannot write: File too large"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find(".lapdeform-"), std::string::npos) << "names the temporary file: " << r.err;
+    EXPECT_EQ(read_text(dir_ / "out.obj"), "previous result\n");
+    for (const auto& entry : fs::directory_iterator(dir_))
+        EXPECT_TRUE(entry.path().filename() == "out.obj" || entry.path().filename() == "creature.obj")
+            << "left behind: " << entry.path();
+}
+
 TEST_F(Driver, FailedRunLeavesAnExistingOutputUntouched)
 {
     write_text(dir_ / "out.obj", "previous result\n");
