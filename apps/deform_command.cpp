@@ -182,7 +182,8 @@ void add_deform_command(CLI::App& app)
         "deform", "Deform a mesh: move a handle, keep the details (Laplacian coordinates).");
     cmd->footer(
         "Selections (SEL): group:NAME (an OBJ g/o group), ids:FILE (0-based vertex indices, "
-        "'#' comments), sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1, all.\n"
+        "'#' comments), sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1, slab:AXIS,T0,T1 (the fraction "
+        "[T0, T1] of the bounding box along x, y, z or longest), all.\n"
         "Defaults are the paper's choices: cotan weights (row-normalised), geodesic distance, "
         "smoothstep falloff, slerp interpolation, cholesky. --preset report gives the report's "
         "system exactly (uniform weights, hops, linear falloff, matrix blend, LU); options given "

@@ -1,5 +1,5 @@
-// libFuzzer target: the selection parser (`group:`, `ids:`, `sphere:`, `box:`, `all`) and the
-// resolution of what it accepts (except ids:, which reads a file) on a small mesh.
+// libFuzzer target: the selection parser (`group:`, `ids:`, `sphere:`, `box:`, `slab:`, `all`)
+// and the resolution of what it accepts (except ids:, which reads a file) on a small mesh.
 
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>

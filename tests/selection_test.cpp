@@ -43,6 +43,11 @@ TEST(ParseSelection, EveryKind)
     const auto box = as<BoxSelection>(parse_selection("box:0,0,0,1,2,3"));
     EXPECT_EQ(box.lower, Vec3(0, 0, 0));
     EXPECT_EQ(box.upper, Vec3(1, 2, 3));
+    const auto slab = as<SlabSelection>(parse_selection("slab:longest,0.9,1"));
+    EXPECT_EQ(slab.axis, SlabAxis::Longest);
+    EXPECT_EQ(slab.lower, 0.9);
+    EXPECT_EQ(slab.upper, 1.0);
+    EXPECT_EQ(as<SlabSelection>(parse_selection("slab:y,0,0")).axis, SlabAxis::Y);
     EXPECT_TRUE(std::holds_alternative<AllSelection>(parse_selection("all")));
 }
 
@@ -50,11 +55,22 @@ TEST(ParseSelection, MalformedSpecsNameThemselves)
 {
     for (const char* spec : {"head", "grup:x", "group:", "ids:", "sphere:1,2,3", "sphere:1,2,3,-1",
                              "sphere:1,2,x,1", "sphere:1,2,3,nan", "box:0,0,0,1,1", "box:1,0,0,0,1,1",
-                             "sphere:1,,3,1", "box:0,0,0,1,1,1,"})
+                             "sphere:1,,3,1", "box:0,0,0,1,1,1,", "slab:", "slab:w,0,1", "slab:x",
+                             "slab:x,0", "slab:x,0,1,1", "slab:X,0,1", "slab:x,-0.1,1", "slab:x,0,1.5",
+                             "slab:x,0.6,0.4", "slab:x,0,nan", "slab:longest,0,x", "slab:,0,1"})
     {
         const std::string m = message_of([&] { parse_selection(spec); });
         EXPECT_NE(m.find(spec), std::string::npos) << spec << " → " << m;
     }
+}
+
+TEST(ParseSelection, SlabErrorsSayWhatIsWrong)
+{
+    EXPECT_NE(message_of([] { parse_selection("slab:w,0,1"); }).find("not x, y, z or longest"),
+              std::string::npos);
+    EXPECT_NE(message_of([] { parse_selection("slab:x,0,1.5"); }).find("[0, 1]"), std::string::npos);
+    EXPECT_NE(message_of([] { parse_selection("slab:x,0.6,0.4"); }).find("exceeds"), std::string::npos);
+    EXPECT_NE(message_of([] { parse_selection("slab:x,0"); }).find("expected 2"), std::string::npos);
 }
 
 TEST(ReadVertexIds, CommentsWhitespaceAndRepeats)
@@ -82,6 +98,42 @@ TEST(SelectVertices, SphereBoxAll)
     EXPECT_EQ(select_vertices("sphere:0,0,0,1", grid), (VertexIndices{0, 1, 5}));
     EXPECT_EQ(select_vertices("box:3,3,-1,4,4,1", grid), (VertexIndices{18, 19, 23, 24}));
     EXPECT_EQ(select_vertices("all", grid).size(), 25u);
+}
+
+TEST(SelectVertices, SlabIsAFractionOfTheBoundingBox)
+{
+    const Mesh grid = make_grid(4, 2);  // points (i, j, 0), i ≤ 4, j ≤ 2, index j·5 + i
+    // Fractions of [0, 4] along x, the longest axis; the boundary is included.
+    EXPECT_EQ(select_vertices("slab:longest,0.25,0.5", grid), (VertexIndices{1, 2, 6, 7, 11, 12}));
+    EXPECT_EQ(select_vertices("slab:x,0.25,0.5", grid), (VertexIndices{1, 2, 6, 7, 11, 12}));
+    EXPECT_EQ(select_vertices("slab:y,0,0", grid), (VertexIndices{0, 1, 2, 3, 4}));
+    EXPECT_EQ(select_vertices("slab:y,0.75,1", grid), (VertexIndices{10, 11, 12, 13, 14}));
+    // A flat box along z: every vertex lies on both its faces.
+    EXPECT_EQ(select_vertices("slab:z,1,1", grid).size(), 15u);
+    // A tie between x and y picks x.
+    EXPECT_EQ(select_vertices("slab:longest,1,1", make_grid(2, 2)), (VertexIndices{2, 5, 8}));
+    EXPECT_THROW(select_vertices("slab:x,0.3,0.4", grid), InvalidInput);  // between x = 1 and x = 2
+}
+
+TEST(SelectVertices, SlabsAreTheBarsEnds)
+{
+    // Rings every 0.25 along the 10-long x axis: the last tenth holds rings 36…40 (16 vertices
+    // each) and the cap's 3 × 3 interior vertices, exactly the benchmarks' handle.
+    const int rings = 41, across = 5;
+    const Shape bar = make_bar(10.0, 1.0, rings, across);
+    const std::size_t per_ring = 4 * (across - 1), cap = (across - 2) * (across - 2);
+    const VertexIndices top = select_vertices("slab:longest,0.9,1", bar.mesh);
+    const VertexIndices bottom = select_vertices("slab:longest,0,0.1", bar.mesh);
+    EXPECT_EQ(top.size(), 5 * per_ring + cap);
+    EXPECT_EQ(bottom.size(), 5 * per_ring + cap);
+    for (int v : top)
+        EXPECT_GE(bar.mesh.point(Mesh::VertexHandle(v))[0], 9.0);
+    for (int v : bottom)
+        EXPECT_LE(bar.mesh.point(Mesh::VertexHandle(v))[0], 1.0);
+    EXPECT_EQ(select_vertices("slab:x,0,1", bar.mesh).size(), bar.mesh.n_vertices());
+    // The cross-section's rows lie at y = −0.5, −0.25, 0, 0.25, 0.5: the upper half (y ≥ 0) holds
+    // 5 + 2 + 2 of each ring's vertices and 2 rows of 3 of each cap's interior ones.
+    EXPECT_EQ(select_vertices("slab:y,0.5,1", bar.mesh).size(), rings * 9u + 2u * 2u * 3u);
 }
 
 TEST(SelectVertices, EmptyMatchAndMissingGroupsAreInvalidInput)

@@ -1,10 +1,13 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <vector>
 
@@ -44,6 +47,20 @@ std::vector<double> parse_numbers(std::string_view spec, std::string_view text, 
     return values;
 }
 
+constexpr std::string_view kSlabAxisNames[] = {"x", "y", "z", "longest"};
+
+std::string_view slab_axis_name(SlabAxis axis) { return kSlabAxisNames[static_cast<int>(axis)]; }
+
+// The coordinate index a slab measures along in `mesh` (0, 1 or 2).
+int slab_coordinate(SlabAxis axis, const Eigen::AlignedBox<double, 3>& box)
+{
+    if (axis != SlabAxis::Longest)
+        return static_cast<int>(axis);
+    int longest = 0;
+    box.sizes().maxCoeff(&longest);  // the first maximum on a tie
+    return longest;
+}
+
 VertexIndices sorted_unique(VertexIndices v)
 {
     std::sort(v.begin(), v.end());
@@ -59,6 +76,10 @@ std::string describe(const Selection& selection)
         std::string operator()(const IdsSelection& s) const { return "ids:" + s.file.string(); }
         std::string operator()(const SphereSelection&) const { return "sphere"; }
         std::string operator()(const BoxSelection&) const { return "box"; }
+        std::string operator()(const SlabSelection& s) const
+        {
+            return "slab:" + std::string(slab_axis_name(s.axis));
+        }
         std::string operator()(const AllSelection&) const { return "all"; }
     };
     return std::visit(Describe{}, selection);
@@ -72,7 +93,8 @@ Selection parse_selection(std::string_view spec)
         return AllSelection{};
     const std::size_t colon = spec.find(':');
     if (colon == std::string_view::npos)
-        fail(spec, "expected group:NAME, ids:FILE, sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1 or all");
+        fail(spec, "expected group:NAME, ids:FILE, sphere:X,Y,Z,R, box:X0,Y0,Z0,X1,Y1,Z1, "
+                   "slab:AXIS,T0,T1 or all");
     const std::string_view kind = spec.substr(0, colon);
     const std::string_view rest = spec.substr(colon + 1);
     if (kind == "group")
@@ -103,8 +125,24 @@ Selection parse_selection(std::string_view spec)
             fail(spec, "the box's lower corner exceeds its upper corner");
         return BoxSelection{lower, upper};
     }
+    if (kind == "slab")
+    {
+        const std::size_t comma = rest.find(',');
+        const std::string_view axis_name = rest.substr(0, comma);
+        const auto* name = std::find(std::begin(kSlabAxisNames), std::end(kSlabAxisNames), axis_name);
+        if (name == std::end(kSlabAxisNames))
+            fail(spec, "the axis '" + std::string(axis_name) + "' is not x, y, z or longest");
+        if (comma == std::string_view::npos)
+            fail(spec, "expected slab:AXIS,T0,T1");
+        const auto t = parse_numbers(spec, rest.substr(comma + 1), 2);
+        if (t[0] < 0.0 || t[1] > 1.0)
+            fail(spec, "the fractions must lie in [0, 1]");
+        if (t[0] > t[1])
+            fail(spec, "the slab's lower fraction exceeds its upper one");
+        return SlabSelection{static_cast<SlabAxis>(name - std::begin(kSlabAxisNames)), t[0], t[1]};
+    }
     fail(spec, "unknown kind '" + std::string(kind) +
-                   "' (expected group, ids, sphere, box or all)");
+                   "' (expected group, ids, sphere, box, slab or all)");
 }
 
 VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::size_t n_vertices)
@@ -167,6 +205,17 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
         pick([&](const Vec3& p) {
             return (p.array() >= s->lower.array()).all() && (p.array() <= s->upper.array()).all();
         });
+    else if (const auto* s = std::get_if<SlabSelection>(&selection))
+    {
+        Eigen::AlignedBox<double, 3> box;
+        for (auto v : mesh.vertices())
+            box.extend(point(mesh, v));
+        const int c = slab_coordinate(s->axis, box);
+        // (1 − t)·m + t·M is m at t = 0 and M at t = 1 exactly, so `slab:x,0,1` is every vertex.
+        const double lo = (1.0 - s->lower) * box.min()[c] + s->lower * box.max()[c];
+        const double hi = (1.0 - s->upper) * box.min()[c] + s->upper * box.max()[c];
+        pick([&](const Vec3& p) { return p[c] >= lo && p[c] <= hi; });
+    }
     else
         pick([](const Vec3&) { return true; });
 
