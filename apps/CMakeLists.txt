@@ -12,6 +12,7 @@ add_executable(lapdeform_driver
   edit.cpp
   generate_command.cpp
   check_command.cpp
+  bench_command.cpp
 )
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE

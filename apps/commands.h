@@ -32,6 +32,10 @@ struct ExitStatus
     int code;
 };
 
+/// `lapdeform bench INPUT --handle … [--poses P] [--repetitions R]`: setup and pose times and the
+/// peak memory of one configuration.
+void add_bench_command(CLI::App& app);
+
 /// `lapdeform generate creature|bar -o OUTPUT`: the meshes that meshes/ ships.
 void add_generate_command(CLI::App& app);
 

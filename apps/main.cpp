@@ -16,6 +16,7 @@ int main(int argc, char** argv)
     lapdeform::cli::add_compare_command(app);
     lapdeform::cli::add_field_command(app);
     lapdeform::cli::add_check_command(app);
+    lapdeform::cli::add_bench_command(app);
     lapdeform::cli::add_generate_command(app);
     try
     {

@@ -13,6 +13,7 @@ add_executable(lapdeform_tests
   mesh_io_test.cpp
   shapes_test.cpp
   driver_test.cpp
+  bench_driver_test.cpp
   meshes_test.cpp
   names_test.cpp
   readme_test.cpp

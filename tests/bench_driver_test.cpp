@@ -1,0 +1,152 @@
+// `lapdeform bench` end to end: the figures it prints and records, on the creature meshes/ ships.
+// What is checked is the shape of the output and the counts, never a time.
+
+#include "driver_helpers.h"
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/names.h>
+#include <lapdeform/selection.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace lapdeform {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Outcome;
+
+class BenchDriver : public ::testing::Test
+{
+  protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() /
+               ("lapdeform_bench_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        fs::copy_file(fs::path(LAPDEFORM_SOURCE_DIR) / "meshes/creature.obj", dir_ / "creature.obj");
+    }
+
+    void TearDown() override { fs::remove_all(dir_); }
+
+    Outcome run(const std::string& args) const { return test::run_driver(dir_, args); }
+
+    fs::path dir_;
+};
+
+// The benchmarks' edit: the top tenth of the longest axis bent about another axis, the bottom
+// tenth fixed.
+const std::string kEdit = "bench creature.obj --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 "
+                          "--rotate x:30 --pivot centroid";
+
+// The configuration line `lapdeform bench` prints for `o`.
+std::string configuration(const DeformationOptions& o)
+{
+    return "weights " + std::string(to_string(o.laplacian.weighting)) + ", distance " +
+           std::string(to_string(o.strength.distance)) + ", falloff " +
+           std::string(to_string(o.strength.falloff.kind)) + ", interp " +
+           std::string(to_string(o.interpolation)) + ", solver " + std::string(to_string(o.solver));
+}
+
+// "name value" per line → {name: value}; every name once.
+std::map<std::string, std::string> figures(const std::string& out)
+{
+    std::map<std::string, std::string> result;
+    std::istringstream lines(out);
+    for (std::string line; std::getline(lines, line);)
+    {
+        const std::size_t space = line.find(' ');
+        const std::size_t value = line.find_first_not_of(' ', space);
+        EXPECT_NE(value, std::string::npos) << line;
+        const bool fresh = result.emplace(line.substr(0, space), line.substr(value)).second;
+        EXPECT_TRUE(fresh) << "repeated: " << line;
+    }
+    return result;
+}
+
+TEST_F(BenchDriver, PrintsOneLinePerFigureAndTheSameAsJson)
+{
+    const Outcome r = run(kEdit + " --poses 3 --repetitions 2 --json bench.json --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+
+    const MeshFile creature = read_mesh(dir_ / "creature.obj");
+    const std::size_t handle = select_vertices("slab:longest,0.9,1", creature.mesh).size();
+    const std::size_t fixed = select_vertices("slab:longest,0,0.1", creature.mesh).size();
+
+    const auto f = figures(r.out);
+    for (const char* name :
+         {"input", "vertices", "faces", "handle", "fixed", "longest_axis", "configuration",
+          "repetitions", "poses", "load_ms", "setup_median_ms", "setup_min_ms", "setup_max_ms",
+          "pose_median_ms", "pose_min_ms", "pose_max_ms", "peak_rss_mib", "loaded_rss_mib",
+          "peak_above_loaded_mib"})
+        EXPECT_EQ(f.count(name), 1u) << name;
+    EXPECT_EQ(f.size(), 19u);
+    EXPECT_EQ(f.at("vertices"), std::to_string(creature.mesh.n_vertices()));
+    EXPECT_EQ(f.at("faces"), std::to_string(creature.mesh.n_faces()));
+    EXPECT_EQ(f.at("handle"), std::to_string(handle));
+    EXPECT_EQ(f.at("fixed"), std::to_string(fixed));
+    EXPECT_EQ(f.at("longest_axis"), "z");  // the creature is longest from tail to snout
+    EXPECT_EQ(f.at("configuration"), configuration(DeformationOptions{}));
+
+    const auto j = nlohmann::json::parse(test::read_text(dir_ / "bench.json"));
+    EXPECT_EQ(j.at("vertices").get<std::size_t>(), creature.mesh.n_vertices());
+    EXPECT_EQ(j.at("handle_count").get<std::size_t>(), handle);
+    EXPECT_EQ(j.at("fixed_count").get<std::size_t>(), fixed);
+    EXPECT_EQ(j.at("repetitions"), 2);
+    EXPECT_EQ(j.at("poses"), 3);
+    const auto& t = j.at("timings_ms");
+    EXPECT_EQ(t.at("setup").size(), 2u);
+    EXPECT_EQ(t.at("pose").size(), 6u);  // every pose of every repetition
+    for (const char* name : {"load", "setup_median", "setup_min", "setup_max", "pose_median",
+                             "pose_min", "pose_max"})
+        EXPECT_TRUE(t.at(name).is_number()) << name;
+    EXPECT_LE(t.at("setup_min").get<double>(), t.at("setup_median").get<double>());
+    EXPECT_LE(t.at("setup_median").get<double>(), t.at("setup_max").get<double>());
+    EXPECT_LE(t.at("pose_min").get<double>(), t.at("pose_median").get<double>());
+    EXPECT_LE(t.at("pose_median").get<double>(), t.at("pose_max").get<double>());
+    const auto& m = j.at("memory_mib");
+    EXPECT_GE(m.at("peak_rss").get<double>(), m.at("loaded_rss").get<double>());
+    EXPECT_EQ(j.at("configuration").at("solver"), to_string(DeformationOptions{}.solver));
+    EXPECT_EQ(j.at("arguments").at("--rotate"), nlohmann::json::array({"x:30"}));
+    EXPECT_EQ(j.at("arguments").at("--pivot"), nlohmann::json::array({"centroid"}));
+}
+
+TEST_F(BenchDriver, TakesTheEditsDeformationOptions)
+{
+    const Outcome r = run(kEdit + " --poses 1 --repetitions 1 --preset report --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(figures(r.out).at("configuration"), configuration(DeformationOptions::report()));
+    const Outcome lu = run(kEdit + " --poses 1 --repetitions 1 --solver lu --interp blend --quiet");
+    ASSERT_EQ(lu.exit_code, 0) << lu.err;
+    DeformationOptions explicit_options;
+    explicit_options.solver = SolverKind::LU;
+    explicit_options.interpolation = Interpolation::MatrixBlend;
+    EXPECT_EQ(figures(lu.out).at("configuration"), configuration(explicit_options));
+}
+
+TEST_F(BenchDriver, BadArgumentsAreRefusedWithOneLine)
+{
+    for (const std::string& args :
+         {kEdit + " --poses 0", kEdit + " --repetitions 0", kEdit + " --solver qr",
+          kEdit + " --weights cotan,uniform", kEdit + " --json creature.obj",
+          std::string("bench creature.obj --handle slab:longest,0.9,2")})
+    {
+        SCOPED_TRACE(args);
+        const Outcome r = run(args + " --quiet");
+        EXPECT_NE(r.exit_code, 0);
+        EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+        EXPECT_TRUE(r.out.empty()) << r.out;
+    }
+    EXPECT_TRUE(fs::exists(dir_ / "creature.obj"));
+}
+
+}  // namespace
+}  // namespace lapdeform
