@@ -10,6 +10,7 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/names.h>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
