@@ -136,7 +136,7 @@ void run(const BenchArguments& a, const CLI::App& command)
         Deformer deformer(mesh, options);
         try
         {
-            deformer.set_constraints(edit.handle, edit.fixed);
+            deformer.set_constraints(edit.handle, edit.fixed, edit.region);
         }
         catch (const InvalidInput& e)
         {
@@ -216,7 +216,7 @@ void run(const BenchArguments& a, const CLI::App& command)
              {{"peak_rss", peak_mib}, {"loaded_rss", loaded_mib}, {"peak_above_loaded", peak_mib - loaded_mib}}},
         };
         const std::string text = record.dump(2) + "\n";
-        write_atomically(outputs.stage(a.json), [&](std::ostream& out) { out << text; });
+        outputs.write(a.json, [&](const auto& to) { write_atomically(to, [&](std::ostream& out) { out << text; }); });
     }
     outputs.commit();
 }
