@@ -12,6 +12,8 @@ add_executable(lapdeform_driver
   edit.cpp
   generate_command.cpp
   check_command.cpp
+  graph_command.cpp
+  graph_options.cpp
 )
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE

@@ -17,6 +17,7 @@ int main(int argc, char** argv)
     lapdeform::cli::add_field_command(app);
     lapdeform::cli::add_check_command(app);
     lapdeform::cli::add_generate_command(app);
+    lapdeform::cli::add_graph_command(app);
     try
     {
         app.parse(argc, argv);

@@ -13,6 +13,8 @@ add_library(lapdeform
   src/names.cpp
   src/colormap.cpp
   src/validation.cpp
+  src/bvh.cpp
+  src/volumetric_graph.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)
 target_include_directories(lapdeform PUBLIC

@@ -20,6 +20,9 @@ add_executable(lapdeform_tests
   validation_test.cpp
   check_test.cpp
   shared_meshes_test.cpp
+  bvh_test.cpp
+  volumetric_graph_test.cpp
+  graph_driver_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 target_compile_definitions(lapdeform_tests PRIVATE

@@ -27,6 +27,7 @@ TEST(Names, EveryEnumRoundTrips)
                       "linear|sigmoid|smoothstep|none");
     expect_round_trip({Interpolation::MatrixBlend, Interpolation::Slerp}, "blend|slerp");
     expect_round_trip({SolverKind::Cholesky, SolverKind::LU}, "cholesky|lu");
+    expect_round_trip({GraphWeighting::InverseLength, GraphWeighting::Uniform}, "inverse-length|uniform");
 }
 
 }  // namespace

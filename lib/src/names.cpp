@@ -29,6 +29,8 @@ constexpr Table<Interpolation, 2> interpolation_names{
     {{Interpolation::MatrixBlend, "blend"}, {Interpolation::Slerp, "slerp"}}};
 constexpr Table<SolverKind, 2> solver_names{
     {{SolverKind::Cholesky, "cholesky"}, {SolverKind::LU, "lu"}}};
+constexpr Table<GraphWeighting, 2> graph_weighting_names{
+    {{GraphWeighting::InverseLength, "inverse-length"}, {GraphWeighting::Uniform, "uniform"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -46,6 +48,8 @@ template <>
 constexpr auto& table<Interpolation>() { return interpolation_names; }
 template <>
 constexpr auto& table<SolverKind>() { return solver_names; }
+template <>
+constexpr auto& table<GraphWeighting>() { return graph_weighting_names; }
 
 template <class Enum>
 std::string_view name_in_table(Enum value)
@@ -65,6 +69,7 @@ std::string_view to_string(DistanceKind value) { return name_in_table(value); }
 std::string_view to_string(FalloffKind value) { return name_in_table(value); }
 std::string_view to_string(Interpolation value) { return name_in_table(value); }
 std::string_view to_string(SolverKind value) { return name_in_table(value); }
+std::string_view to_string(GraphWeighting value) { return name_in_table(value); }
 
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
@@ -91,6 +96,7 @@ template std::optional<DistanceKind> from_string<DistanceKind>(std::string_view)
 template std::optional<FalloffKind> from_string<FalloffKind>(std::string_view);
 template std::optional<Interpolation> from_string<Interpolation>(std::string_view);
 template std::optional<SolverKind> from_string<SolverKind>(std::string_view);
+template std::optional<GraphWeighting> from_string<GraphWeighting>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
 template std::string names_of<DegenerateTriangles>();
@@ -98,5 +104,6 @@ template std::string names_of<DistanceKind>();
 template std::string names_of<FalloffKind>();
 template std::string names_of<Interpolation>();
 template std::string names_of<SolverKind>();
+template std::string names_of<GraphWeighting>();
 
 }  // namespace lapdeform

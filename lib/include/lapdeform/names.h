@@ -2,12 +2,13 @@
 /// \file names.h
 /// The names of lapdeform's option enums, as the driver spells them and reports record them:
 /// `uniform|cotan|mean-value`, `hops|geodesic`, `linear|sigmoid|smoothstep|none`,
-/// `blend|slerp`, `cholesky|lu`, `none|row`, `skip|error`.
+/// `blend|slerp`, `cholesky|lu`, `none|row`, `skip|error`, `inverse-length|uniform`.
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
 #include <lapdeform/strength_field.h>
 #include <lapdeform/transform.h>
+#include <lapdeform/volumetric_graph.h>
 
 #include <optional>
 #include <string>
@@ -22,6 +23,7 @@ std::string_view to_string(DistanceKind value);
 std::string_view to_string(FalloffKind value);
 std::string_view to_string(Interpolation value);
 std::string_view to_string(SolverKind value);
+std::string_view to_string(GraphWeighting value);
 
 /// The enum value called `name`, or nothing.
 /// \tparam Enum one of the enums above

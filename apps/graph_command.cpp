@@ -1,0 +1,127 @@
+// `lapdeform graph`: the volumetric graph of a closed mesh, as OBJ points and lines.
+
+#include "commands.h"
+#include "edit.h"
+#include "graph_options.h"
+#include "output.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/names.h>
+#include <lapdeform/volumetric_graph.h>
+
+#include <charconv>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+
+namespace lapdeform::cli {
+
+namespace {
+
+struct GraphArguments
+{
+    std::string input;
+    std::string output;
+    VolumetricGraphOptions options;
+    bool quiet = false;
+};
+
+void write_number(std::ostream& out, double x)
+{
+    char chars[32];
+    const auto result = std::to_chars(chars, chars + sizeof chars, x);
+    out.write(chars, result.ptr - chars);
+}
+
+// OBJ: one `v` per point in graph order, one `l` per edge (1-based), the kinds' ranges in comments.
+void write_graph(std::ostream& out, const VolumetricGraph& graph)
+{
+    const GraphStatistics& s = graph.statistics;
+    out << "# lapdeform volumetric graph: " << graph.points.rows() << " points, " << graph.edges.size()
+        << " edges\n";
+    int first = 1;
+    for (const auto& [name, count] : {std::pair{"surface", s.surface_points}, std::pair{"inner shell", s.inner_points},
+                                      std::pair{"outer shell", s.outer_points}, std::pair{"lattice", s.lattice_points}})
+    {
+        if (count > 0)
+            out << "# points " << first << ".." << first + count - 1 << ": " << name << '\n';
+        first += count;
+    }
+    for (Eigen::Index i = 0; i < graph.points.rows(); ++i)
+    {
+        out << 'v';
+        for (int k = 0; k < 3; ++k)
+        {
+            out << ' ';
+            write_number(out, graph.points(i, k));
+        }
+        out << '\n';
+    }
+    for (const auto& e : graph.edges)
+        out << "l " << e[0] + 1 << ' ' << e[1] + 1 << '\n';
+}
+
+std::string reached(const OffsetReached& r)
+{
+    char text[128];
+    std::snprintf(text, sizeof text, "%.2f / %.2f / %.2f of the target (mean target %.4g)", r.min, r.mean, r.max,
+                  r.target_mean);
+    return text;
+}
+
+void run(const GraphArguments& a)
+{
+    const Log log(a.quiet);
+    Outputs outputs(a.input);
+    outputs.add(a.output, "--output", true);
+    if (std::filesystem::path(a.output).extension() != ".obj")
+        throw InvalidInput("--output '" + a.output + "': the graph is written as OBJ points and lines (.obj)");
+    const auto start = Clock::now();
+    const MeshFile file = read_mesh(a.input);
+    const double load_ms = milliseconds_since(start);
+    VolumetricGraph graph;
+    try
+    {
+        graph = volumetric_graph(file.mesh, a.options);
+    }
+    catch (const InvalidInput& e)
+    {
+        throw InvalidInput(a.input + ": " + e.what());
+    }
+    // Printed only now, so that a refused mesh prints one line.
+    log.line("load     " + std::to_string(file.mesh.n_vertices()) + " vertices, " +
+             std::to_string(file.mesh.n_faces()) + " faces from " + a.input + " in " + format_ms(load_ms));
+    const GraphStatistics& s = graph.statistics;
+    log.line("graph    " + std::to_string(s.surface_points) + " surface, " + std::to_string(s.inner_points) +
+             " inner-shell, " + std::to_string(s.lattice_points) + " lattice, " + std::to_string(s.outer_points) +
+             " outer-shell points; " + std::to_string(s.edges) + " edges; " + std::to_string(s.components) +
+             (s.components == 1 ? " component" : " components") + "; built in " + format_ms(s.build_ms));
+    log.line("inner    offset reached " + reached(s.inner) + "; " + std::to_string(s.undone_steps) +
+             " steps undone");
+    if (s.outer_points > 0)
+        log.line("outer    offset reached " + reached(s.outer));
+    char spacing[64];
+    std::snprintf(spacing, sizeof spacing, "%.4g", s.lattice_spacing);
+    log.line("lattice  BCC spacing " + std::string(spacing) + ", " + std::string(to_string(a.options.weighting)) +
+             " weights");
+    write_atomically(outputs.stage(a.output), [&](std::ostream& out) { write_graph(out, graph); });
+    outputs.commit();
+    log.line("write    " + a.output);
+}
+
+}  // namespace
+
+void add_graph_command(CLI::App& app)
+{
+    auto args = std::make_shared<GraphArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "graph", "Build the volumetric graph of a closed mesh (Zhou et al. 2005) and write it as OBJ points and lines.");
+    cmd->add_option("input", args->input, "Closed triangle mesh (.obj, .off, .ply, .stl)")->required();
+    cmd->add_option("-o,--output", args->output, "Output OBJ: one v per graph point, one l per edge")->required();
+    cmd->add_flag("-q,--quiet", args->quiet, "No progress lines");
+    add_graph_options(*cmd, args->options);
+    cmd->callback([args] { run(*args); });
+}
+
+}  // namespace lapdeform::cli

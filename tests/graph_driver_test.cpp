@@ -1,0 +1,95 @@
+// `lapdeform graph` end to end: a generated sphere's graph as OBJ points and lines, and the
+// inputs it refuses.
+
+#include "driver_helpers.h"
+
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+namespace lapdeform {
+namespace {
+
+namespace fs = std::filesystem;
+
+class GraphDriver : public ::testing::Test
+{
+  protected:
+    void SetUp() override
+    {
+        dir_ = fs::temp_directory_path() /
+               ("lapdeform_graph_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        write_mesh(dir_ / "sphere.obj", make_icosphere(2));
+        write_mesh(dir_ / "sheet.obj", make_grid(4, 4));
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    test::Outcome run(const std::string& args) const { return test::run_driver(dir_, args); }
+
+    fs::path dir_;
+};
+
+TEST_F(GraphDriver, WritesPointsAndEdgesAndPrintsStatistics)
+{
+    const test::Outcome r = run("graph sphere.obj -o graph.obj --graph-weights uniform");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const char* word : {"surface", "inner-shell", "lattice", "outer-shell", "edges", "offset reached", "built in"})
+        EXPECT_NE(r.err.find(word), std::string::npos) << word << " in\n" << r.err;
+    std::istringstream in(test::read_text(dir_ / "graph.obj"));
+    std::string line;
+    int vertices = 0, lines = 0;
+    while (std::getline(in, line))
+    {
+        if (line.rfind("v ", 0) == 0)
+            ++vertices;
+        else if (line.rfind("l ", 0) == 0)
+        {
+            std::istringstream l(line.substr(2));
+            int a = 0, b = 0;
+            l >> a >> b;
+            EXPECT_GE(a, 1);
+            EXPECT_LT(a, b);  // 1-based, i < j
+            ++lines;
+        }
+    }
+    // 162 surface vertices, their two shells, and a lattice; the counts match the statistics.
+    EXPECT_GT(vertices, 3 * 162);
+    EXPECT_NE(r.err.find(std::to_string(lines) + " edges"), std::string::npos) << r.err;
+    const std::string head = test::read_text(dir_ / "graph.obj").substr(0, 200);
+    EXPECT_NE(head.find(std::to_string(vertices) + " points"), std::string::npos) << head;
+}
+
+TEST_F(GraphDriver, RefusesOpenMeshesInOneLine)
+{
+    const test::Outcome r = run("graph sheet.obj -o graph.obj");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("sheet.obj"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("open"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "graph.obj"));
+}
+
+TEST_F(GraphDriver, RefusesBadOptionsAndOutputs)
+{
+    test::Outcome r = run("graph sphere.obj -o graph.obj --inner-fraction -1");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("--inner-fraction"), std::string::npos) << r.err;
+    r = run("graph sphere.obj -o graph.obj --graph-weights cotan");
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    r = run("graph sphere.obj -o graph.ply");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_NE(r.err.find(".obj"), std::string::npos) << r.err;
+    r = run("graph sphere.obj -o sphere.obj");  // never the input
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "graph.obj"));
+    EXPECT_FALSE(fs::exists(dir_ / "graph.ply"));
+}
+
+}  // namespace
+}  // namespace lapdeform

@@ -1,0 +1,345 @@
+// The volumetric graph: where its points lie (winding numbers), that its shells do not
+// intersect, its edges and connectivity, its Laplacian, and the awkward inputs.
+
+#include "test_meshes.h"
+#include "test_paths.h"
+
+#include <lapdeform/bvh.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
+#include <lapdeform/volumetric_graph.h>
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <set>
+
+namespace lapdeform {
+namespace {
+
+constexpr double winding_tol = 1e-6;  // a point inside has winding number 1 up to rounding
+constexpr double tight = 1e-12;
+
+// The connected part of each point, as its smallest point (by union–find with path halving).
+std::vector<int> parts_of(Eigen::Index size, const std::vector<std::array<int, 2>>& edges)
+{
+    std::vector<int> parent(size);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int i) {
+        while (parent[i] != i)
+            i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (const auto& [i, j] : edges)
+    {
+        const int a = find(i), b = find(j);
+        parent[std::max(a, b)] = std::min(a, b);
+    }
+    for (int i = 0; i < static_cast<int>(size); ++i)
+        parent[i] = find(i);
+    return parent;
+}
+
+// The graph's points of one kind, as rows of positions (shells: in vertex order).
+Positions points_of(const VolumetricGraph& graph, GraphPointKind kind)
+{
+    std::vector<int> rows;
+    for (int i = 0; i < static_cast<int>(graph.kinds.size()); ++i)
+        if (graph.kinds[i] == kind)
+            rows.push_back(i);
+    Positions x(rows.size(), 3);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        x.row(k) = graph.points.row(rows[k]);
+    return x;
+}
+
+Mesh flipped(const Mesh& mesh)
+{
+    Mesh out;
+    for (const auto v : mesh.vertices())
+        out.add_vertex(mesh.point(v));
+    for (const Triangle& t : triangles_of(mesh))
+        out.add_face(Mesh::VertexHandle(t[0]), Mesh::VertexHandle(t[2]), Mesh::VertexHandle(t[1]));
+    return out;
+}
+
+// Two unit spheres, 3 apart along x, as one mesh.
+Mesh two_spheres()
+{
+    const Mesh sphere = make_icosphere(2);
+    std::vector<Vec3> points;
+    std::vector<std::array<int, 3>> faces;
+    for (int copy = 0; copy < 2; ++copy)
+    {
+        const int base = static_cast<int>(points.size());
+        for (const auto v : sphere.vertices())
+            points.push_back(point(sphere, v) + Vec3(3.0 * copy, 0, 0));
+        for (const Triangle& t : triangles_of(sphere))
+            faces.push_back({base + t[0], base + t[1], base + t[2]});
+    }
+    return test::make_mesh(points, faces);
+}
+
+// What every graph must satisfy, whatever the mesh.
+void expect_well_formed(const Mesh& mesh, const VolumetricGraph& graph, int components)
+{
+    const Eigen::Index n = mesh.n_vertices(), total = graph.points.rows();
+    ASSERT_EQ(graph.surface_count(), n);
+    ASSERT_EQ(static_cast<Eigen::Index>(graph.kinds.size()), total);
+    ASSERT_EQ(static_cast<Eigen::Index>(graph.anchor.size()), total);
+    EXPECT_TRUE(graph.points.allFinite());
+    EXPECT_EQ(graph.points.topRows(n), positions(mesh));
+    const GraphStatistics& s = graph.statistics;
+    EXPECT_EQ(s.surface_points + s.inner_points + s.lattice_points + s.outer_points, total);
+    EXPECT_EQ(s.edges, static_cast<int>(graph.edges.size()));
+    EXPECT_EQ(s.components, components);
+    for (Eigen::Index i = 0; i < total; ++i)
+    {
+        const GraphPointKind expected = i < n         ? GraphPointKind::Surface
+                                        : i < 2 * n   ? GraphPointKind::InnerShell
+                                        : i < 2 * n + s.outer_points ? GraphPointKind::OuterShell
+                                                                     : GraphPointKind::Lattice;
+        EXPECT_EQ(graph.kinds[i], expected) << i;
+        if (i < n + s.inner_points + s.outer_points)
+        {
+            EXPECT_EQ(graph.anchor[i], i % n) << "a surface point or a twin: its own vertex";
+        }
+    }
+    // Edges: i < j, unique, sorted.
+    EXPECT_TRUE(std::is_sorted(graph.edges.begin(), graph.edges.end()));
+    EXPECT_EQ(std::adjacent_find(graph.edges.begin(), graph.edges.end()), graph.edges.end());
+    for (const auto& [i, j] : graph.edges)
+    {
+        EXPECT_LT(i, j);
+        EXPECT_GE(i, 0);
+        EXPECT_LT(j, total);
+    }
+    // Connected: one part per mesh component.
+    const std::vector<int> part = parts_of(total, graph.edges);
+    const std::set<int> roots(part.begin(), part.end());
+    EXPECT_EQ(static_cast<int>(roots.size()), components);
+    // Every mesh edge, every twin edge.
+    std::set<std::array<int, 2>> edges(graph.edges.begin(), graph.edges.end());
+    for (const auto e : mesh.edges())
+    {
+        const auto h = mesh.halfedge_handle(e, 0);
+        const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
+        EXPECT_TRUE(edges.count({std::min(a, b), std::max(a, b)}));
+        EXPECT_TRUE(edges.count({static_cast<int>(n) + std::min(a, b), static_cast<int>(n) + std::max(a, b)}));
+    }
+    for (int v = 0; v < n; ++v)
+        EXPECT_TRUE(edges.count({v, static_cast<int>(n) + v}));
+    // Lattice anchors: the nearest surface vertex of the node's part.
+    for (Eigen::Index i = 0; i < total; ++i)
+        if (graph.kinds[i] == GraphPointKind::Lattice)
+        {
+            const int a = graph.anchor[i];
+            ASSERT_GE(a, 0);
+            ASSERT_LT(a, n);
+            EXPECT_EQ(part[a], part[i]) << "anchored in its own component";
+        }
+}
+
+// The inner shell lies inside the surface, does not intersect itself or the surface; the
+// lattice lies inside the inner shell; the outer shell outside the surface.
+void expect_points_placed(const Mesh& mesh, const VolumetricGraph& graph)
+{
+    const Positions surface = positions(mesh);
+    const std::vector<Triangle> triangles = triangles_of(mesh);
+    const Positions inner = points_of(graph, GraphPointKind::InnerShell);
+    const double orientation = winding_number(mesh, inner.row(0).transpose()) > 0 ? 1.0 : -1.0;
+    for (Eigen::Index v = 0; v < inner.rows(); ++v)
+        if (inner.row(v) != surface.row(v))  // a vertex that could not move stays on the surface
+        {
+            EXPECT_NEAR(orientation * winding_number(surface, triangles, inner.row(v).transpose()), 1.0, winding_tol)
+                << "inner " << v;
+        }
+    const Positions lattice = points_of(graph, GraphPointKind::Lattice);
+    for (Eigen::Index k = 0; k < lattice.rows(); ++k)
+    {
+        EXPECT_NEAR(orientation * winding_number(inner, triangles, lattice.row(k).transpose()), 1.0, winding_tol);
+        EXPECT_NEAR(orientation * winding_number(surface, triangles, lattice.row(k).transpose()), 1.0, winding_tol);
+    }
+    const Positions outer = points_of(graph, GraphPointKind::OuterShell);
+    for (Eigen::Index v = 0; v < outer.rows(); ++v)
+        if (outer.row(v) != surface.row(v))
+        {
+            EXPECT_NEAR(winding_number(surface, triangles, outer.row(v).transpose()), 0.0, winding_tol) << "outer " << v;
+        }
+
+    // No intersections, by all pairs: the shell with itself (shared indices), with the surface
+    // (a shell vertex still on the surface is that surface vertex).
+    const int n = static_cast<int>(surface.rows());
+    for (const Positions* shell : {&inner, &outer})
+    {
+        if (shell->rows() == 0)
+            continue;
+        const TriangleBvh s(*shell, triangles), m(surface, triangles);
+        auto id = [&](int v) { return shell->row(v) == surface.row(v) ? v : n + v; };
+        for (std::size_t f = 0; f < triangles.size(); ++f)
+        {
+            const Triangle& t = triangles[f];
+            const Triangle ids{id(t[0]), id(t[1]), id(t[2])};
+            for (std::size_t g = 0; g < triangles.size(); ++g)
+            {
+                if (g > f)
+                {
+                    ASSERT_FALSE(triangles_intersect_apart_from_shared(t, s.corners(f), triangles[g], s.corners(g)))
+                        << "shell triangles " << f << ", " << g;
+                }
+                if (ids != t)
+                {
+                    ASSERT_FALSE(triangles_intersect_apart_from_shared(ids, s.corners(f), triangles[g], m.corners(g)))
+                        << "shell triangle " << f << " and surface triangle " << g;
+                }
+            }
+        }
+    }
+}
+
+TEST(VolumetricGraph, SphereShellsLatticeAndEdges)
+{
+    const Mesh sphere = make_icosphere(3);
+    const VolumetricGraph graph = volumetric_graph(sphere);
+    expect_well_formed(sphere, graph, 1);
+    expect_points_placed(sphere, graph);
+    const GraphStatistics& s = graph.statistics;
+    EXPECT_GT(s.lattice_points, 0);
+    EXPECT_EQ(s.outer_points, s.surface_points);
+    // A sphere is convex and thick: every vertex reaches its target, which is the cap (3 % of
+    // the diagonal 2√3) — the thickness (the diameter 2) and the curvature bound are larger.
+    const double cap = 0.03 * 2.0 * std::sqrt(3.0);
+    EXPECT_NEAR(s.inner.min, 1.0, tight);
+    EXPECT_NEAR(s.inner.target_mean, cap, 1e-2 * cap);
+    const Positions inner = points_of(graph, GraphPointKind::InnerShell);
+    for (Eigen::Index v = 0; v < inner.rows(); ++v)
+        EXPECT_NEAR(inner.row(v).norm(), 1.0 - cap, 2e-2 * cap);
+    // The graph Laplacian of the volume has rows that sum to zero, a unit diagonal, constants
+    // in its null space and one off-diagonal entry per edge direction.
+    for (GraphWeighting w : {GraphWeighting::InverseLength, GraphWeighting::Uniform})
+    {
+        const Eigen::SparseMatrix<double> L = graph_laplacian(graph, w);
+        ASSERT_EQ(L.rows(), graph.points.rows());
+        EXPECT_EQ(L.nonZeros(), L.rows() + 2 * static_cast<Eigen::Index>(graph.edges.size()));
+        EXPECT_LT((L * Eigen::VectorXd::Ones(L.cols())).cwiseAbs().maxCoeff(), tight);
+        for (Eigen::Index i = 0; i < L.rows(); ++i)
+            EXPECT_EQ(L.coeff(i, i), 1.0);
+        const auto& [i, j] = graph.edges[graph.edges.size() / 2];
+        EXPECT_LT(L.coeff(i, j), 0.0);
+        EXPECT_LT(L.coeff(j, i), 0.0);
+    }
+    // Uniform: −1/degree; inverse length: −(1/|e|)/Σ.
+    const Eigen::SparseMatrix<double> U = graph_laplacian(graph, GraphWeighting::Uniform);
+    const Eigen::SparseMatrix<double> W = graph_laplacian(graph, GraphWeighting::InverseLength);
+    std::vector<int> degree(graph.points.rows(), 0);
+    std::vector<double> inverse_sum(graph.points.rows(), 0.0);
+    for (const auto& [i, j] : graph.edges)
+    {
+        ++degree[i], ++degree[j];
+        const double w = 1.0 / (graph.points.row(i) - graph.points.row(j)).norm();
+        inverse_sum[i] += w, inverse_sum[j] += w;
+    }
+    for (const auto& [i, j] : graph.edges)
+    {
+        EXPECT_NEAR(U.coeff(i, j), -1.0 / degree[i], tight);
+        EXPECT_NEAR(W.coeff(j, i), -1.0 / (graph.points.row(i) - graph.points.row(j)).norm() / inverse_sum[j], tight);
+    }
+}
+
+TEST(VolumetricGraph, BarWithSharpEdgesAndLatticeInside)
+{
+    const Shape bar = make_bar(6.0, 1.0, 25, 5);
+    const VolumetricGraph graph = volumetric_graph(bar.mesh);
+    expect_well_formed(bar.mesh, graph, 1);
+    expect_points_placed(bar.mesh, graph);
+    EXPECT_GT(graph.statistics.lattice_points, 0);
+    EXPECT_GT(graph.statistics.inner.mean, 0.5) << "most of the shell reaches its target";
+    // The lattice is connected to the shell and through it to the surface, in one part.
+    int lattice_to_shell = 0;
+    for (const auto& [i, j] : graph.edges)
+        lattice_to_shell += graph.kinds[i] == GraphPointKind::InnerShell && graph.kinds[j] == GraphPointKind::Lattice;
+    EXPECT_GT(lattice_to_shell, 0);
+}
+
+TEST(VolumetricGraph, FlippedMeshGivesTheSameGraph)
+{
+    const Mesh sphere = make_icosphere(2);
+    const Mesh inward = flipped(sphere);
+    const VolumetricGraph a = volumetric_graph(sphere), b = volumetric_graph(inward);
+    ASSERT_EQ(a.points.rows(), b.points.rows());
+    EXPECT_LT((a.points - b.points).cwiseAbs().maxCoeff(), tight);
+    EXPECT_EQ(a.kinds, b.kinds);
+    EXPECT_EQ(a.edges, b.edges);
+    EXPECT_EQ(a.anchor, b.anchor);
+    expect_points_placed(inward, b);
+}
+
+TEST(VolumetricGraph, SeveralComponentsGetGraphsOfTheirOwn)
+{
+    const Mesh mesh = two_spheres();
+    const VolumetricGraph graph = volumetric_graph(mesh);
+    expect_well_formed(mesh, graph, 2);
+    expect_points_placed(mesh, graph);
+    // No edge joins the two spheres (x < 1.5 and x > 1.5).
+    for (const auto& [i, j] : graph.edges)
+        EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(j, 0) < 1.5) << i << ' ' << j;
+    for (Eigen::Index i = 0; i < graph.points.rows(); ++i)
+        EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(graph.anchor[i], 0) < 1.5) << i;
+}
+
+TEST(VolumetricGraph, WithoutOuterShell)
+{
+    const Mesh sphere = make_icosphere(2);
+    VolumetricGraphOptions options;
+    options.outer_max_offset = 0.0;
+    const VolumetricGraph graph = volumetric_graph(sphere, options);
+    EXPECT_EQ(graph.statistics.outer_points, 0);
+    expect_well_formed(sphere, graph, 1);
+}
+
+TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
+{
+    try
+    {
+        volumetric_graph(make_grid(3, 3));
+        FAIL() << "an open mesh must be refused";
+    }
+    catch (const InvalidInput& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("open"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("volumetric_graph"), std::string::npos) << e.what();
+    }
+    VolumetricGraphOptions options;
+    options.inner_thickness_fraction = -0.1;
+    EXPECT_THROW(volumetric_graph(make_icosphere(1), options), InvalidInput);
+    options = {};
+    options.offset_steps = 0;
+    EXPECT_THROW(volumetric_graph(make_icosphere(1), options), InvalidInput);
+    Mesh with_isolated = make_icosphere(1);
+    with_isolated.add_vertex(Mesh::Point(5, 5, 5));
+    EXPECT_THROW(volumetric_graph(with_isolated), InvalidInput);
+}
+
+TEST(VolumetricGraph, TigerIsConnectedAndItsShellsInside)
+{
+    const auto path = shared_mesh("tiger.obj");
+    if (!path)
+        GTEST_SKIP() << shared_meshes_hint;
+    const MeshFile file = read_mesh(*path);
+    const VolumetricGraph graph = volumetric_graph(file.mesh);
+    expect_well_formed(file.mesh, graph, 1);
+    // A sample of the points (the whole check is quadratic): winding numbers.
+    const Positions surface = positions(file.mesh);
+    const std::vector<Triangle> triangles = triangles_of(file.mesh);
+    for (Eigen::Index i = 0; i < graph.points.rows(); i += 97)
+    {
+        if (graph.kinds[i] == GraphPointKind::Surface || graph.points.row(i) == surface.row(graph.anchor[i]))
+            continue;
+        const double w = winding_number(surface, triangles, graph.points.row(i).transpose());
+        EXPECT_NEAR(w, graph.kinds[i] == GraphPointKind::OuterShell ? 0.0 : 1.0, winding_tol) << i;
+    }
+}
+
+}  // namespace
+}  // namespace lapdeform
