@@ -35,6 +35,8 @@ constexpr Table<SolverKind, 5> solver_names{{{SolverKind::Auto, "auto"},
 constexpr Table<ConstraintMode, 2> constraint_names{
     {{ConstraintMode::Soft, "soft"}, {ConstraintMode::Hard, "hard"}}};
 constexpr Table<Ordering, 2> ordering_names{{{Ordering::AMD, "amd"}, {Ordering::METIS, "metis"}}};
+constexpr Table<GraphWeighting, 2> graph_weighting_names{
+    {{GraphWeighting::InverseLength, "inverse-length"}, {GraphWeighting::Uniform, "uniform"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -56,6 +58,7 @@ template <>
 constexpr auto& table<Ordering>() { return ordering_names; }
 template <>
 constexpr auto& table<ConstraintMode>() { return constraint_names; }
+constexpr auto& table<GraphWeighting>() { return graph_weighting_names; }
 
 template <class Enum>
 std::string_view name_in_table(Enum value)
@@ -77,6 +80,7 @@ std::string_view to_string(Interpolation value) { return name_in_table(value); }
 std::string_view to_string(SolverKind value) { return name_in_table(value); }
 std::string_view to_string(Ordering value) { return name_in_table(value); }
 std::string_view to_string(ConstraintMode value) { return name_in_table(value); }
+std::string_view to_string(GraphWeighting value) { return name_in_table(value); }
 
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
@@ -105,6 +109,7 @@ template std::optional<Interpolation> from_string<Interpolation>(std::string_vie
 template std::optional<SolverKind> from_string<SolverKind>(std::string_view);
 template std::optional<Ordering> from_string<Ordering>(std::string_view);
 template std::optional<ConstraintMode> from_string<ConstraintMode>(std::string_view);
+template std::optional<GraphWeighting> from_string<GraphWeighting>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
 template std::string names_of<DegenerateTriangles>();
@@ -114,5 +119,6 @@ template std::string names_of<Interpolation>();
 template std::string names_of<SolverKind>();
 template std::string names_of<Ordering>();
 template std::string names_of<ConstraintMode>();
+template std::string names_of<GraphWeighting>();
 
 }  // namespace lapdeform
