@@ -3,6 +3,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "edit.h"
+#include "graph_options.h"
 #include "output.h"
 #include "report.h"
 
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace lapdeform::cli {
@@ -35,6 +37,7 @@ struct CompareArguments
     EditArguments edit;
     std::string schemes = "uniform,cotan,mean-value";
     std::string interps;
+    std::string methods;
     std::string csv, json, out_dir;
 };
 
@@ -79,23 +82,37 @@ struct Row
 {
     std::string scheme;
     Interpolation interpolation = Interpolation::Slerp;
+    Method method = Method::Surface;
     double setup_ms = 0.0;
     double pose_ms = 0.0;
     DeformationMetrics metrics;
     Positions x;
 };
 
-Row run_row(const Edit& edit, const Scheme& scheme, Interpolation interpolation,
-            DeformationOptions options, const Positions& targets)
+// The row's session: on the graph built once for every vgl row (its build time is reported
+// apart, so setup_ms compares like with like).
+Deformer make_deformer(const Edit& edit, const DeformationOptions& options,
+                       const std::optional<VolumetricGraph>& graph)
+{
+    if (options.method == Method::Volumetric)
+        return Deformer(edit.file.mesh, *graph, options);
+    return Deformer(edit.file.mesh, options);
+}
+
+Row run_row(const Edit& edit, const Scheme& scheme, Interpolation interpolation, Method method,
+            DeformationOptions options, const Positions& targets,
+            const std::optional<VolumetricGraph>& graph)
 {
     options.laplacian.weighting = scheme.weighting;
     options.laplacian.clamp_negative = scheme.clamp;
     options.interpolation = interpolation;
+    options.method = method;
     Row row;
     row.scheme = scheme.name;
     row.interpolation = interpolation;
+    row.method = method;
     auto start = Clock::now();
-    Deformer deformer(edit.file.mesh, options);
+    Deformer deformer = make_deformer(edit, options, graph);
     deformer.set_constraints(edit.handle, edit.fixed, edit.region);
     row.setup_ms = milliseconds_since(start);
     std::vector<double> times;
@@ -113,16 +130,16 @@ Row run_row(const Edit& edit, const Scheme& scheme, Interpolation interpolation,
 std::string markdown(const std::vector<Row>& rows)
 {
     std::ostringstream t;
-    t << "| scheme | interp |";
+    t << "| scheme | interp | method |";
     for (const auto& c : metric_columns())
         t << ' ' << c.name << " |";
-    t << " setup_ms | pose_ms |\n|---|---|";
+    t << " setup_ms | pose_ms |\n|---|---|---|";
     for (std::size_t k = 0; k < metric_columns().size() + 2; ++k)
         t << "---:|";
     t << '\n';
     for (const Row& r : rows)
     {
-        t << "| " << r.scheme << " | " << to_string(r.interpolation) << " |";
+        t << "| " << r.scheme << " | " << to_string(r.interpolation) << " | " << to_string(r.method) << " |";
         for (const auto& c : metric_columns())
             t << ' ' << cell(c.value(r.metrics)) << " |";
         t << ' ' << cell(r.setup_ms) << " | " << cell(r.pose_ms) << " |\n";
@@ -133,14 +150,14 @@ std::string markdown(const std::vector<Row>& rows)
 std::string csv(const std::vector<Row>& rows)
 {
     std::ostringstream t;
-    t << "scheme,interp";
+    t << "scheme,interp,method";
     for (const auto& c : metric_columns())
         t << ',' << c.name;
     t << ",setup_ms,pose_ms\n";
     t.precision(10);
     for (const Row& r : rows)
     {
-        t << r.scheme << ',' << to_string(r.interpolation);
+        t << r.scheme << ',' << to_string(r.interpolation) << ',' << to_string(r.method);
         for (const auto& c : metric_columns())
         {
             const double v = c.value(r.metrics);
@@ -162,15 +179,20 @@ void run(const CompareArguments& a, const CLI::App& command)
     for (const std::string& name : a.interps.empty() ? std::vector<std::string>{std::string(to_string(options.interpolation))}
                                                      : split(a.interps))
         interps.push_back(parse_enum<Interpolation>("--interp", name));
+    std::vector<Method> methods;
+    for (const std::string& name : a.methods.empty() ? std::vector<std::string>{std::string(to_string(options.method))}
+                                                     : split(a.methods))
+        methods.push_back(parse_enum<Method>("--method", name));
 
     Outputs outputs(a.edit.input);
     if (!a.csv.empty())
         outputs.add(a.csv, "--csv", false);
     if (!a.json.empty())
         outputs.add(a.json, "--json", false);
-    const auto mesh_path = [&](const std::string& scheme, Interpolation interpolation) {
+    const auto mesh_path = [&](const std::string& scheme, Interpolation interpolation, Method method) {
         return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + scheme + "_" +
-                                      std::string(to_string(interpolation)) + ".obj");
+                                      std::string(to_string(interpolation)) + "_" +
+                                      std::string(to_string(method)) + ".obj");
     };
     if (!a.out_dir.empty())
     {
@@ -179,7 +201,8 @@ void run(const CompareArguments& a, const CLI::App& command)
             throw InvalidInput("--out-dir '" + a.out_dir + "': is not a directory");
         for (const Scheme& s : schemes)
             for (Interpolation i : interps)
-                outputs.add(mesh_path(s.name, i), "--out-dir", true);
+                for (Method m : methods)
+                    outputs.add(mesh_path(s.name, i, m), "--out-dir", true);
     }
 
     const Edit edit = load_edit(a.edit, log);
@@ -190,6 +213,20 @@ void run(const CompareArguments& a, const CLI::App& command)
     for (std::size_t k = 0; k < edit.handle.size(); ++k)
         targets.row(k) = edit.transform.apply(point(edit.file.mesh, Mesh::VertexHandle(edit.handle[k]))).transpose();
 
+    std::optional<VolumetricGraph> graph;
+    if (std::find(methods.begin(), methods.end(), Method::Volumetric) != methods.end())
+    {
+        try
+        {
+            graph = volumetric_graph(edit.file.mesh, options.graph);
+        }
+        catch (const InvalidInput& e)
+        {
+            throw InvalidInput("--method vgl: " + a.edit.input + ": " + e.what());
+        }
+        log.line("graph    " + graph_summary(graph->statistics));
+    }
+
     // Equal constraint strength: soft constraints, with the weight raised tenfold until every
     // row's handle RMS error is within kHandleAgreement of the others'.
     std::vector<Row> rows;
@@ -198,16 +235,17 @@ void run(const CompareArguments& a, const CLI::App& command)
         rows.clear();
         for (const Scheme& s : schemes)
             for (Interpolation i : interps)
-            {
-                try
+                for (Method m : methods)
                 {
-                    rows.push_back(run_row(edit, s, i, options, targets));
+                    try
+                    {
+                        rows.push_back(run_row(edit, s, i, m, options, targets, graph));
+                    }
+                    catch (const InvalidInput& e)
+                    {
+                        throw InvalidInput("--handle/--fixed: " + std::string(e.what()));
+                    }
                 }
-                catch (const InvalidInput& e)
-                {
-                    throw InvalidInput("--handle/--fixed: " + std::string(e.what()));
-                }
-            }
         double lo = rows.front().metrics.handle_error_rms, hi = lo;
         for (const Row& r : rows)
         {
@@ -243,10 +281,12 @@ void run(const CompareArguments& a, const CLI::App& command)
                             {"distance", to_string(options.strength.distance)},
                             {"falloff", falloff_name(options.strength.falloff)},
                             {"handle_weight", options.handle_weight},
+                            {"graph", graph ? graph_json(graph->statistics) : nlohmann::json()},
                             {"rows", nlohmann::json::array()}};
         for (const Row& r : rows)
             j["rows"].push_back({{"scheme", r.scheme},
                                  {"interp", to_string(r.interpolation)},
+                                 {"method", to_string(r.method)},
                                  {"metrics", metrics_json(r.metrics)},
                                  {"timings_ms", {{"setup", r.setup_ms}, {"pose", r.pose_ms}}}});
         const std::string text = j.dump(2) + "\n";
@@ -258,7 +298,7 @@ void run(const CompareArguments& a, const CLI::App& command)
         for (const Row& r : rows)
         {
             set_positions(result, r.x);
-            outputs.write(mesh_path(r.scheme, r.interpolation),
+            outputs.write(mesh_path(r.scheme, r.interpolation, r.method),
                           [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
         }
     }
@@ -282,11 +322,13 @@ void add_compare_command(CLI::App& app)
         ->description("Comma-separated schemes: " + names_of<Weighting>() +
                       "|cotan-clamped (default uniform,cotan,mean-value)");
     cmd->get_option("--interp")->description("Comma-separated: " + names_of<Interpolation>());
+    cmd->get_option("--method")->description("Comma-separated: " + names_of<Method>());
     cmd->callback([args, cmd] {
         CompareArguments a = *args;
         if (!args->edit.weights.empty())
             a.schemes = args->edit.weights;
         a.interps = args->edit.interp;
+        a.methods = args->edit.method;
         run(a, *cmd);
     });
     cmd->add_option("--csv", args->csv, "Write the table as CSV");

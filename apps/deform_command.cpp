@@ -3,6 +3,7 @@
 #include "arguments.h"
 #include "commands.h"
 #include "edit.h"
+#include "graph_options.h"
 #include "output.h"
 #include "report.h"
 
@@ -47,6 +48,8 @@ nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& 
         {"solver", to_string(o.solver)},
         {"ordering", to_string(o.ordering)},
         {"constraints", to_string(o.constraints)},
+        {"method", to_string(o.method)},
+        {"graph_weight", o.graph_weight},
         {"roi", a.edit.region},
         {"handle_weight", o.handle_weight},
         {"fixed_weight", o.fixed_weight},
@@ -65,7 +68,8 @@ void run(const DeformArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit, command);
-    for (const auto& [name, value] : {std::pair{"--weights", a.edit.weights}, std::pair{"--interp", a.edit.interp}})
+    for (const auto& [name, value] : {std::pair{"--weights", a.edit.weights}, std::pair{"--interp", a.edit.interp},
+                                      std::pair{"--method", a.edit.method}})
         if (value.find(',') != std::string::npos)
             throw InvalidInput(std::string(name) + " '" + value + "': deform takes one value "
                                "(compare takes several)");
@@ -105,6 +109,8 @@ void run(const DeformArguments& a, const CLI::App& command)
              falloff_name(options.strength.falloff) + " strength, " +
              std::string(to_string(deformer.solver().kind())) + " factorisation of " +
              std::to_string(deformer.unknowns()) + " unknowns in " + format_ms(setup_ms));
+    if (const VolumetricGraph* graph = deformer.graph())
+        log.line("graph    " + graph_summary(graph->statistics));
     const auto& lap = deformer.laplacian();
     if (deformer.strength().unreachable > 0)
         Log::warning(std::to_string(deformer.strength().unreachable) +
@@ -155,6 +161,7 @@ void run(const DeformArguments& a, const CLI::App& command)
             {"fixed_count", edit.fixed.size()},
             {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
             {"options", options_json(options, a, edit.transform)},
+            {"graph", deformer.graph() ? graph_json(deformer.graph()->statistics) : nlohmann::json()},
             {"solver",
              {{"backend", to_string(deformer.solver().kind())},
               {"unknowns", deformer.unknowns()},

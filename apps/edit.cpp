@@ -1,6 +1,7 @@
 #include "edit.h"
 
 #include "arguments.h"
+#include "graph_options.h"
 #include "output.h"
 
 #include <lapdeform/errors.h>
@@ -62,6 +63,13 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
         cmd.add_option("--constraints", a.constraints,
                        names_of<ConstraintMode>() + ": weighted terms, or the handle and fixed set "
                                                     "held exactly (default soft)");
+        cmd.add_option("--method", a.method,
+                       names_of<Method>() + ": the surface Laplacian alone, or with the volumetric "
+                                            "graph's term (default surface)");
+        cmd.add_option("--graph-weight", a.graph_weight,
+                       "vgl: weight a0 of the graph term, alpha = a0 |M|/|G|, in [1e-8, 1e8]")
+            ->capture_default_str();
+        add_graph_options(cmd, a.graph);
         cmd.add_option("--roi", a.region,
                        "Region of interest SEL: only it (and the handle) moves; repeatable")
             ->expected(1)
@@ -107,6 +115,11 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
         o.solver = parse_enum<SolverKind>("--solver", a.solver);
     if (given("--ordering"))
         o.ordering = parse_enum<Ordering>("--ordering", a.ordering);
+    if (given("--method") && a.method.find(',') == std::string::npos)
+        o.method = parse_enum<Method>("--method", a.method);
+    o.graph = a.graph;
+    if (given("--graph-weight"))
+        o.graph_weight = a.graph_weight;
     if (given("--constraints"))
         o.constraints = parse_enum<ConstraintMode>("--constraints", a.constraints);
     if (!solver_available(o.solver))
@@ -117,7 +130,8 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
     if (given("--fixed-weight"))
         o.fixed_weight = a.fixed_weight;
     for (const auto& [name, w] : {std::pair{"--handle-weight", o.handle_weight},
-                                  std::pair{"--fixed-weight", o.fixed_weight}})
+                                  std::pair{"--fixed-weight", o.fixed_weight},
+                                  std::pair{"--graph-weight", o.graph_weight}})
         if (!(w >= 1e-8 && w <= 1e8))
             throw InvalidInput(std::string(name) + ": must be in [1e-8, 1e8]");
     return o;

@@ -25,6 +25,9 @@ struct EditArguments
     std::string preset;
     std::string weights, normalization, degenerate, distance, falloff, interp, solver, ordering;
     std::string constraints;
+    std::string method;
+    VolumetricGraphOptions graph;
+    double graph_weight = 1.0;
     std::string non_manifold = "split";
     bool clamp = false;
     double handle_weight = 1.0;
@@ -38,15 +41,16 @@ struct EditOptionSet
     bool transform = true;  ///< --rotate, --pivot, --translate
     bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
     bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
-                            ///< --handle-weight, --fixed-weight, --preset
+                            ///< --handle-weight, --fixed-weight, --preset, --method and the
+                            ///< volumetric graph's options
 };
 
 /// Adds the input positional and the edit options to `command`.
 void add_edit_options(CLI::App& command, EditArguments& arguments, const EditOptionSet& set = {});
 
 /// The deformation options an edit asks for: the defaults or `--preset report`, then every option
-/// given explicitly. `--weights` and `--interp` are read only when they name one value (compare
-/// takes lists of them).
+/// given explicitly. `--weights`, `--interp` and `--method` are read only when they name one
+/// value (compare takes lists of them).
 /// \throw InvalidInput naming the option on a bad value.
 DeformationOptions deformation_options(const EditArguments& arguments, const CLI::App& command);
 

@@ -93,10 +93,7 @@ void run(const GraphArguments& a)
     log.line("load     " + std::to_string(file.mesh.n_vertices()) + " vertices, " +
              std::to_string(file.mesh.n_faces()) + " faces from " + a.input + " in " + format_ms(load_ms));
     const GraphStatistics& s = graph.statistics;
-    log.line("graph    " + std::to_string(s.surface_points) + " surface, " + std::to_string(s.inner_points) +
-             " inner-shell, " + std::to_string(s.lattice_points) + " lattice, " + std::to_string(s.outer_points) +
-             " outer-shell points; " + std::to_string(s.edges) + " edges; " + std::to_string(s.components) +
-             (s.components == 1 ? " component" : " components") + "; built in " + format_ms(s.build_ms));
+    log.line("graph    " + graph_summary(s));
     log.line("inner    offset reached " + reached(s.inner) + "; " + std::to_string(s.undone_steps) +
              " steps undone");
     if (s.outer_points > 0)
@@ -105,7 +102,9 @@ void run(const GraphArguments& a)
     std::snprintf(spacing, sizeof spacing, "%.4g", s.lattice_spacing);
     log.line("lattice  BCC spacing " + std::string(spacing) + ", " + std::string(to_string(a.options.weighting)) +
              " weights");
-    write_atomically(outputs.stage(a.output), [&](std::ostream& out) { write_graph(out, graph); });
+    outputs.write(a.output, [&](const auto& to) {
+        write_atomically(to, [&](std::ostream& out) { write_graph(out, graph); });
+    });
     outputs.commit();
     log.line("write    " + a.output);
 }

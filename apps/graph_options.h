@@ -4,6 +4,9 @@
 #include <lapdeform/volumetric_graph.h>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <string>
 
 namespace lapdeform::cli {
 
@@ -11,5 +14,11 @@ namespace lapdeform::cli {
 /// `options`, whose values are the defaults shown in the help. Values out of range are parse
 /// errors naming the option.
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options);
+
+/// "N surface, N inner-shell, N lattice, N outer-shell points; E edges; C components; built in T".
+std::string graph_summary(const GraphStatistics& statistics);
+
+/// The statistics as a report's JSON object.
+nlohmann::json graph_json(const GraphStatistics& statistics);
 
 }  // namespace lapdeform::cli

@@ -22,6 +22,7 @@ add_executable(lapdeform_tests
   shared_meshes_test.cpp
   bvh_test.cpp
   volumetric_graph_test.cpp
+  volumetric_deformation_test.cpp
   graph_driver_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)

@@ -177,7 +177,7 @@ TEST_F(Driver, CompareMeasuresEverySchemeOnTheSameEdit)
         EXPECT_GT(row["metrics"]["volume"].get<double>(), 0.9);  // closed creature: a ratio
         EXPECT_TRUE(fs::exists(dir_ / "rows" /
                                ("creature_" + row["scheme"].get<std::string>() + "_" +
-                                row["interp"].get<std::string>() + ".obj")));
+                                row["interp"].get<std::string>() + "_" + row["method"].get<std::string>() + ".obj")));
     }
     EXPECT_LE(hi - lo, 1e-3) << "equal constraint strength across rows";
     const std::string table = read_text(dir_ / "table.csv");

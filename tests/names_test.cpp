@@ -31,6 +31,7 @@ TEST(Names, EveryEnumRoundTrips)
                       "auto|cholesky|lu|cholmod|cholmod-simplicial");
     expect_round_trip({Ordering::AMD, Ordering::METIS}, "amd|metis");
     expect_round_trip({ConstraintMode::Soft, ConstraintMode::Hard}, "soft|hard");
+    expect_round_trip({Method::Surface, Method::Volumetric}, "surface|vgl");
     expect_round_trip({GraphWeighting::InverseLength, GraphWeighting::Uniform}, "inverse-length|uniform");
 }
 

@@ -15,5 +15,6 @@ inline void PrintTo(Interpolation v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(SolverKind v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(Ordering v, std::ostream* os) { *os << to_string(v); }
 inline void PrintTo(ConstraintMode v, std::ostream* os) { *os << to_string(v); }
+inline void PrintTo(Method v, std::ostream* os) { *os << to_string(v); }
 
 }  // namespace lapdeform

@@ -4,6 +4,8 @@
 #include <lapdeform/errors.h>
 
 #include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <optional>
 #include <string>
 
@@ -189,6 +191,23 @@ struct PoseBasis
     Eigen::VectorXd w;  // #V
 };
 
+// The volumetric method's operator: L over the surface columns, then √α·L_G over all points.
+SparseMatrix stack_operators(const SparseMatrix& L, const SparseMatrix& LG, double alpha)
+{
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(static_cast<std::size_t>(L.nonZeros() + LG.nonZeros()));
+    for (int j = 0; j < L.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(L, j); it; ++it)
+            entries.emplace_back(static_cast<int>(it.row()), j, it.value());
+    const double root = std::sqrt(alpha);
+    for (int j = 0; j < LG.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(LG, j); it; ++it)
+            entries.emplace_back(static_cast<int>(L.rows() + it.row()), j, root * it.value());
+    SparseMatrix K(L.rows() + LG.rows(), LG.cols());
+    K.setFromTriplets(entries.begin(), entries.end());
+    return K;
+}
+
 }  // namespace
 
 struct Deformer::Impl
@@ -196,15 +215,17 @@ struct Deformer::Impl
     Mesh mesh;
     DeformationOptions options;
     LaplacianMatrix laplacian;
+    std::optional<VolumetricGraph> graph;
     Eigen::Index n = 0;  // output points: the mesh's vertices
-    // The energy operator K (here L) over the points, its rest coordinates K·P and Kᵀ, stored
-    // because every right-hand side multiplies by it, and KᵀK, kept so that a new constraint
-    // set only restricts it and adds a diagonal.
+    // The energy operator K over the points (L, or L stacked on √α·L_G), its rest coordinates
+    // K·P and Kᵀ, stored because every right-hand side multiplies by it, and KᵀK, kept so that
+    // a new constraint set only restricts it and adds a diagonal.
     SparseMatrix K;
     SparseMatrix Kt;
     SparseMatrix KtK;
-    Positions rest;   // P
-    Positions delta;  // δ = K·P
+    Positions rest;                // P: the mesh's vertices, then the graph's other points
+    Positions delta;               // δ = K·P
+    std::vector<int> row_vertex;   // per row of K: the vertex whose strength sets its transform
 
     // The constraint set.
     VertexIndices handle;
@@ -297,12 +318,12 @@ struct Deformer::Impl
     PoseBasis solve_basis() const
     {
         const auto rows = delta.rows();
-        const std::vector<double>& s = strength.strength;
         Eigen::MatrixXd Y(rows, 6);  // [s∘δ | (1 − s)∘δ]
         for (Eigen::Index r = 0; r < rows; ++r)
         {
-            Y.row(r).head<3>() = s[r] * delta.row(r);
-            Y.row(r).tail<3>() = (1.0 - s[r]) * delta.row(r);
+            const double s = strength.strength[row_vertex[r]];
+            Y.row(r).head<3>() = s * delta.row(r);
+            Y.row(r).tail<3>() = (1.0 - s) * delta.row(r);
         }
         const auto u = static_cast<Eigen::Index>(unknowns.size());
         Eigen::MatrixXd rhs(u, 7);
@@ -360,19 +381,57 @@ struct Deformer::Impl
 };
 
 Deformer::Deformer(const Mesh& mesh, const DeformationOptions& options)
+    : Deformer(mesh,
+               options.method == Method::Volumetric
+                   ? std::optional<VolumetricGraph>(volumetric_graph(mesh, options.graph))
+                   : std::nullopt,
+               options)
+{
+}
+
+Deformer::Deformer(const Mesh& mesh, VolumetricGraph graph, const DeformationOptions& options)
+    : Deformer(mesh, std::optional<VolumetricGraph>(std::move(graph)), options)
+{
+}
+
+Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
+                   const DeformationOptions& options)
     : impl_(std::make_unique<Impl>(mesh, options))
 {
     if (mesh.n_vertices() == 0)
         throw InvalidInput("Deformer: the mesh has no vertex");
     check_weight(options.handle_weight, "handle");
     check_weight(options.fixed_weight, "fixed");
+    check_weight(options.graph_weight, "graph");
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
     d.n = static_cast<Eigen::Index>(mesh.n_vertices());
-    d.K = d.laplacian.L;
+    d.row_vertex.resize(static_cast<std::size_t>(d.n));
+    std::iota(d.row_vertex.begin(), d.row_vertex.end(), 0);
+    if (options.method == Method::Volumetric)
+    {
+        if (!graph || graph->surface_count() != d.n ||
+            graph->points.rows() != static_cast<Eigen::Index>(graph->anchor.size()) ||
+            graph->points.topRows(d.n) != positions(mesh))
+            throw InvalidInput("Deformer: the volumetric graph is not this mesh's (its first " +
+                               std::to_string(d.n) + " points must be the mesh's vertices)");
+        d.graph = std::move(graph);
+        const SparseMatrix LG = graph_laplacian(*d.graph, options.graph.weighting);
+        const double alpha = options.graph_weight * static_cast<double>(d.n) /
+                             static_cast<double>(LG.rows());
+        d.K = stack_operators(d.laplacian.L, LG, alpha);
+        d.rest = d.graph->points;
+        d.row_vertex.insert(d.row_vertex.end(), d.graph->anchor.begin(), d.graph->anchor.end());
+    }
+    else
+    {
+        if (graph)
+            throw InvalidInput("Deformer: a volumetric graph was given for the surface method");
+        d.K = d.laplacian.L;
+        d.rest = positions(mesh);
+    }
     d.Kt = d.K.transpose();
     d.KtK = d.Kt * d.K;
-    d.rest = positions(mesh);
     d.delta = d.K * d.rest;
 }
 
@@ -399,6 +458,8 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
                                " out of range (" + std::to_string(n) + " vertices)");
         movable[i] = 1;
     }
+    for (int i = n; i < points; ++i)  // a graph point moves with the vertex it takes after
+        movable[i] = movable[d.graph->anchor[i]];
 
     // Every point's role: the sets first, then the vertices outside the operator (all-zero
     // rows: they stay where they are) and, the handle's excepted, outside the region.
@@ -411,7 +472,7 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
     for (int i : d.laplacian.zero_rows)
         if (!seen[i])
             role[i].kind = Role::Rest;
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < points; ++i)
         if (!movable[i] && role[i].kind != Role::SoftHandle && role[i].kind != Role::HardHandle)
             role[i].kind = Role::Rest;
 
@@ -499,7 +560,7 @@ Positions Deformer::deform(const HandleTransform& transform) const
     const auto rows = d.delta.rows();
     Positions delta_prime(rows, 3);
     for (Eigen::Index r = 0; r < rows; ++r)
-        delta_prime.row(r) = d.delta.row(r) * blend(d.strength.strength[r]).transpose();
+        delta_prime.row(r) = d.delta.row(r) * blend(d.strength.strength[d.row_vertex[r]]).transpose();
     Positions q(d.handle.size(), 3);
     for (std::size_t k = 0; k < d.handle.size(); ++k)
         q.row(k) = transform.apply(d.rest.row(d.handle[k]).transpose()).transpose();
@@ -524,7 +585,7 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
     const auto rows = d.delta.rows();
     Positions delta_prime(rows, 3);
     for (Eigen::Index r = 0; r < rows; ++r)
-        delta_prime.row(r) = d.delta.row(r) * transforms[r].transpose();
+        delta_prime.row(r) = d.delta.row(r) * transforms[d.row_vertex[r]].transpose();
     return d.solve(delta_prime, handle_targets, fixed_targets);
 }
 
@@ -537,6 +598,7 @@ const VertexIndices& Deformer::fixed() const { return impl_->fixed; }
 const StrengthField& Deformer::strength() const { return impl_->strength; }
 Eigen::Index Deformer::unknowns() const { return static_cast<Eigen::Index>(impl_->unknowns.size()); }
 const LinearSolver& Deformer::solver() const { return impl_->solver; }
+const VolumetricGraph* Deformer::graph() const { return impl_->graph ? &*impl_->graph : nullptr; }
 
 Positions deform(const Mesh& mesh, const VertexIndices& handle, const VertexIndices& fixed,
                  const HandleTransform& transform, const DeformationOptions& options)

@@ -32,6 +32,7 @@ constexpr Table<SolverKind, 5> solver_names{{{SolverKind::Auto, "auto"},
                                              {SolverKind::LU, "lu"},
                                              {SolverKind::Cholmod, "cholmod"},
                                              {SolverKind::CholmodSimplicial, "cholmod-simplicial"}}};
+constexpr Table<Method, 2> method_names{{{Method::Surface, "surface"}, {Method::Volumetric, "vgl"}}};
 constexpr Table<ConstraintMode, 2> constraint_names{
     {{ConstraintMode::Soft, "soft"}, {ConstraintMode::Hard, "hard"}}};
 constexpr Table<Ordering, 2> ordering_names{{{Ordering::AMD, "amd"}, {Ordering::METIS, "metis"}}};
@@ -58,6 +59,9 @@ template <>
 constexpr auto& table<Ordering>() { return ordering_names; }
 template <>
 constexpr auto& table<ConstraintMode>() { return constraint_names; }
+template <>
+constexpr auto& table<Method>() { return method_names; }
+template <>
 constexpr auto& table<GraphWeighting>() { return graph_weighting_names; }
 
 template <class Enum>
@@ -80,6 +84,7 @@ std::string_view to_string(Interpolation value) { return name_in_table(value); }
 std::string_view to_string(SolverKind value) { return name_in_table(value); }
 std::string_view to_string(Ordering value) { return name_in_table(value); }
 std::string_view to_string(ConstraintMode value) { return name_in_table(value); }
+std::string_view to_string(Method value) { return name_in_table(value); }
 std::string_view to_string(GraphWeighting value) { return name_in_table(value); }
 
 template <class Enum>
@@ -109,6 +114,7 @@ template std::optional<Interpolation> from_string<Interpolation>(std::string_vie
 template std::optional<SolverKind> from_string<SolverKind>(std::string_view);
 template std::optional<Ordering> from_string<Ordering>(std::string_view);
 template std::optional<ConstraintMode> from_string<ConstraintMode>(std::string_view);
+template std::optional<Method> from_string<Method>(std::string_view);
 template std::optional<GraphWeighting> from_string<GraphWeighting>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
@@ -119,6 +125,7 @@ template std::string names_of<Interpolation>();
 template std::string names_of<SolverKind>();
 template std::string names_of<Ordering>();
 template std::string names_of<ConstraintMode>();
+template std::string names_of<Method>();
 template std::string names_of<GraphWeighting>();
 
 }  // namespace lapdeform

@@ -3,7 +3,7 @@
 /// Laplacian surface deformation (METHOD.md §1 and §2): the Laplacian, strength-field, transform
 /// and solver modules composed into an interactive session.
 ///
-/// The energy, for positions x (#V × 3), Laplacian L, rest coordinates δ = L·P, per-vertex
+/// The surface energy, for positions x (#V × 3), Laplacian L, rest coordinates δ = L·P, per-vertex
 /// transforms T_i, handle H with targets q, fixed set F at rest:
 ///
 ///     E(x) = Σ_i ‖(L x)_i − T_i δ_i‖² + w_H Σ_{i∈H} ‖x_i − q_i‖² + w_F Σ_{i∈F} ‖x_i − p_i‖²
@@ -14,18 +14,30 @@
 /// the mesh, the weights and which vertices are constrained, so it is factored once per
 /// constraint set; a pose is then a right-hand side and a back-substitution — or, for the
 /// matrix blend, a fixed linear combination of seven solutions precomputed with the factor
-/// (see `Deformer::deform`).
+/// (see `Deformer::deform`). The volumetric method stacks the graph's rows √α·L_G under L:
+/// the unknowns are then the graph's points, of which the surface vertices are the output.
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
 #include <lapdeform/strength_field.h>
 #include <lapdeform/transform.h>
 #include <lapdeform/types.h>
+#include <lapdeform/volumetric_graph.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace lapdeform {
+
+/// The energy a deformation minimises.
+enum class Method
+{
+    Surface,     ///< the surface Laplacian term alone (the report's); the default
+    Volumetric,  ///< the Volumetric Graph Laplacian (METHOD.md §2): the surface term plus
+                 ///< α Σ_{i∈G} ‖(L_G x)_i − T_i δ_i‖² over the points G of a volumetric graph
+                 ///< (closed meshes only), which resists volume loss under large edits
+};
 
 /// How the handle and fixed sets hold.
 enum class ConstraintMode
@@ -43,6 +55,11 @@ struct DeformationOptions
     LaplacianOptions laplacian;  ///< default: cotangent, row-normalised, unclamped, degenerate
                                  ///< triangles skipped
     StrengthOptions strength;    ///< default: geodesic distance, smoothstep falloff
+    Method method = Method::Surface;  ///< default: the surface Laplacian alone
+    VolumetricGraphOptions graph;     ///< the graph of `Method::Volumetric` and its L_G weights
+    double graph_weight = 1.0;  ///< α₀ ∈ [1e-8, 1e8]: the graph term's weight is
+                                ///< α = α₀·|M|/|G| (surface vertices over graph points), so
+                                ///< α₀ = 1 weighs both terms alike per point; default 1
     Interpolation interpolation = Interpolation::Slerp;  ///< default: slerp
     SolverKind solver = SolverKind::Auto;  ///< default: the fastest Cholesky this build has
     Ordering ordering = Ordering::AMD;     ///< fill-reducing ordering of the CHOLMOD back ends
@@ -68,10 +85,17 @@ struct DeformationOptions
 class Deformer
 {
   public:
-    /// Copies the mesh (its connectivity and rest positions serve every later strength field).
+    /// Copies the mesh (its connectivity and rest positions serve every later strength field);
+    /// builds the volumetric graph for `Method::Volumetric`.
     /// \throw InvalidInput when the mesh has no vertex, a weight is out of range, or as
-    ///        `laplacian_matrix` does.
+    ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
+
+    /// The volumetric method on a graph built beforehand (shared by several sessions, or
+    /// edited by hand).
+    /// \throw InvalidInput when `options.method` is not `Method::Volumetric` or the graph's
+    ///        first #V points are not the mesh's vertices; otherwise as the constructor above.
+    Deformer(const Mesh& mesh, VolumetricGraph graph, const DeformationOptions& options);
     ~Deformer();
     Deformer(Deformer&&) noexcept;
     Deformer& operator=(Deformer&&) noexcept;
@@ -115,10 +139,13 @@ class Deformer
     const VertexIndices& handle() const;            ///< the current handle (empty before constraints)
     const VertexIndices& fixed() const;             ///< the current fixed set
     Eigen::Index unknowns() const;                  ///< the order of the factored system
+    const VolumetricGraph* graph() const;           ///< the volumetric graph, or nullptr
     const LinearSolver& solver() const;             ///< the factorisation (its back end, size)
     const StrengthField& strength() const;          ///< the current handle's strength field
 
   private:
+    Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph, const DeformationOptions& options);
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };

@@ -1,0 +1,182 @@
+// The Volumetric Graph Laplacian as a deformation: the same invariants as the surface method,
+// and the volume it is for.
+
+#include "test_printers.h"
+#include "test_solvers.h"
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/metrics.h>
+#include <lapdeform/shapes.h>
+
+#include <gtest/gtest.h>
+
+namespace lapdeform {
+namespace {
+
+constexpr double kExact = 1e-9;  // relative to the bounding-box diagonal
+
+double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
+
+double max_distance(const Positions& A, const Positions& B) { return (A - B).rowwise().norm().maxCoeff(); }
+
+// A bar along x (10 × 1 × 1), handle = its right end, fixed = its left end.
+struct BarCase
+{
+    Mesh mesh = make_bar(10.0, 1.0, 30, 4).mesh;
+    VertexIndices handle, fixed;
+
+    BarCase()
+    {
+        for (auto v : mesh.vertices())
+        {
+            if (point(mesh, v).x() > 9.0)
+                handle.push_back(v.idx());
+            else if (point(mesh, v).x() < 1.0)
+                fixed.push_back(v.idx());
+        }
+    }
+
+    Vec3 handle_centroid() const
+    {
+        Vec3 c = Vec3::Zero();
+        for (int i : handle)
+            c += point(mesh, Mesh::VertexHandle(i));
+        return c / static_cast<double>(handle.size());
+    }
+};
+
+DeformationOptions volumetric(Interpolation interpolation = Interpolation::Slerp)
+{
+    DeformationOptions o;
+    o.method = Method::Volumetric;
+    o.interpolation = interpolation;
+    return o;
+}
+
+TEST(Volumetric, IdentityReturnsTheInput)
+{
+    const BarCase bar;
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        const Positions x = deform(bar.mesh, bar.handle, bar.fixed, HandleTransform{}, volumetric(i));
+        EXPECT_LT(max_distance(x, positions(bar.mesh)), kExact * diagonal(x)) << to_string(i);
+    }
+}
+
+TEST(Volumetric, RigidMotionOfEveryConstraintIsReproducedExactly)
+{
+    // The graph's interior points take the rotation too: every term vanishes at the rigid motion.
+    const BarCase bar;
+    for (ConstraintMode mode : {ConstraintMode::Soft, ConstraintMode::Hard})
+    {
+        DeformationOptions o = volumetric();
+        o.constraints = mode;
+        Deformer deformer(bar.mesh, o);
+        deformer.set_constraints(bar.handle, bar.fixed);
+        const auto motion = HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5});
+        const Positions P = positions(bar.mesh);
+        Positions expected(P.rows(), 3);
+        for (Eigen::Index i = 0; i < P.rows(); ++i)
+            expected.row(i) = motion.apply(P.row(i).transpose()).transpose();
+        Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
+        for (std::size_t k = 0; k < bar.handle.size(); ++k)
+            q.row(k) = expected.row(bar.handle[k]);
+        for (std::size_t k = 0; k < bar.fixed.size(); ++k)
+            f.row(k) = expected.row(bar.fixed[k]);
+        const std::vector<Mat3> R(P.rows(), motion.linear());
+        EXPECT_LT(max_distance(deformer.deform(R, q, f), expected), kExact * diagonal(P)) << to_string(mode);
+    }
+}
+
+TEST(Volumetric, EveryBackEndAndPosePathAgree)
+{
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        DeformationOptions o = volumetric(i);
+        o.solver = SolverKind::LU;
+        const Positions reference = deform(bar.mesh, bar.handle, bar.fixed, bend, o);
+        for (SolverKind s : available_solvers())
+        {
+            o.solver = s;
+            Deformer deformer(bar.mesh, o);
+            deformer.set_constraints(bar.handle, bar.fixed);
+            EXPECT_LT(max_distance(deformer.deform(bend), reference), kExact * diagonal(reference))
+                << to_string(s) << ", " << to_string(i);
+            // The general solve, with the per-vertex transforms the pose path used.
+            const auto T = propagate(bend, deformer.strength().strength, i);
+            Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
+            for (std::size_t k = 0; k < bar.handle.size(); ++k)
+                q.row(k) = bend.apply(point(bar.mesh, Mesh::VertexHandle(bar.handle[k]))).transpose();
+            for (std::size_t k = 0; k < bar.fixed.size(); ++k)
+                f.row(k) = point(bar.mesh, Mesh::VertexHandle(bar.fixed[k])).transpose();
+            EXPECT_LT(max_distance(deformer.deform(T, q, f), reference), kExact * diagonal(reference))
+                << to_string(s) << ", " << to_string(i);
+        }
+    }
+}
+
+TEST(Volumetric, KeepsMoreVolumeThanTheSurfaceOnABend)
+{
+    // The 90° bend the method is for: the surface alone loses volume where the bar turns.
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
+    DeformationOptions surface;
+    const Positions xs = deform(bar.mesh, bar.handle, bar.fixed, bend, surface);
+    const Positions xv = deform(bar.mesh, bar.handle, bar.fixed, bend, volumetric());
+    const auto volume = [&](const Positions& x) {
+        return *measure_deformation(bar.mesh, x, {}, Positions(0, 3)).volume_ratio;
+    };
+    const double vs = volume(xs);
+    const double vv = volume(xv);
+    EXPECT_LT(vs, 0.95) << "the surface method should lose volume on this bend";
+    constexpr double kMargin = 0.02;  // vgl must be closer to 1 by at least this much
+    EXPECT_LT(std::abs(vv - 1.0) + kMargin, std::abs(vs - 1.0)) << "surface " << vs << ", vgl " << vv;
+}
+
+TEST(Volumetric, TheGraphIsBuiltOnceAndCanBeShared)
+{
+    const BarCase bar;
+    const DeformationOptions o = volumetric();
+    const VolumetricGraph graph = volumetric_graph(bar.mesh, o.graph);
+    Deformer shared(bar.mesh, graph, o);
+    Deformer own(bar.mesh, o);
+    ASSERT_NE(own.graph(), nullptr);
+    EXPECT_EQ(own.graph()->points, graph.points);
+    shared.set_constraints(bar.handle, bar.fixed);
+    own.set_constraints(bar.handle, bar.fixed);
+    EXPECT_EQ(own.unknowns(), graph.points.rows());  // soft constraints: every point is unknown
+    const auto bend = HandleTransform::rotation_about({0, 1, 0}, 45, bar.handle_centroid());
+    EXPECT_EQ(shared.deform(bend), own.deform(bend));
+    // Only the surface is the output.
+    EXPECT_EQ(own.deform(bend).rows(), static_cast<Eigen::Index>(bar.mesh.n_vertices()));
+}
+
+TEST(Volumetric, AGraphOfAnotherMeshOrMethodIsInvalidInput)
+{
+    const BarCase bar;
+    const VolumetricGraph sphere_graph = volumetric_graph(make_icosphere(2));
+    EXPECT_THROW(Deformer(bar.mesh, sphere_graph, volumetric()), InvalidInput);
+    EXPECT_THROW(Deformer(bar.mesh, volumetric_graph(bar.mesh), DeformationOptions{}), InvalidInput);
+    DeformationOptions heavy = volumetric();
+    heavy.graph_weight = 0.0;
+    EXPECT_THROW(Deformer(bar.mesh, heavy), InvalidInput);
+}
+
+TEST(Volumetric, AnOpenMeshIsRefusedWithTheReason)
+{
+    try
+    {
+        Deformer(make_grid(4, 4), volumetric());
+        FAIL() << "an open mesh has no inside";
+    }
+    catch (const InvalidInput& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("open"), std::string::npos) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace lapdeform
