@@ -13,6 +13,8 @@ add_executable(lapdeform_driver
   generate_command.cpp
   check_command.cpp
   bench_command.cpp
+  graph_command.cpp
+  graph_options.cpp
 )
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE
