@@ -17,6 +17,7 @@ option(LAPDEFORM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL
 option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
 option(LAPDEFORM_BUILD_FUZZ  "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
+option(LAPDEFORM_BUILD_RENDER "Build lapdeform::render, offscreen pictures (when EGL, OpenGL and libpng are found)" ON)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
 add_library(lapdeform_warnings INTERFACE)
@@ -27,6 +28,16 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMesh REQUIRED)   # Debian's package ships no version file
 
 add_subdirectory(lib)
+if(LAPDEFORM_BUILD_RENDER)
+  set(OpenGL_GL_PREFERENCE GLVND)
+  find_package(OpenGL COMPONENTS OpenGL EGL)
+  find_package(PNG)
+  if(OpenGL_OpenGL_FOUND AND OpenGL_EGL_FOUND AND PNG_FOUND)
+    add_subdirectory(render)
+  else()
+    message(STATUS "EGL, OpenGL or libpng not found: lapdeform::render, `lapdeform render` and --picture are skipped")
+  endif()
+endif()
 if(LAPDEFORM_BUILD_APPS)
   add_subdirectory(apps)
 endif()

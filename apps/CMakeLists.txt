@@ -13,6 +13,13 @@ add_executable(lapdeform_driver
   generate_command.cpp
   check_command.cpp
 )
+# Pictures when lapdeform::render was built; otherwise the same functions fail with one line.
+if(TARGET lapdeform_render)
+  target_sources(lapdeform_driver PRIVATE picture.cpp render_command.cpp)
+  target_link_libraries(lapdeform_driver PRIVATE lapdeform::render)
+else()
+  target_sources(lapdeform_driver PRIVATE picture_unavailable.cpp)
+endif()
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE
   lapdeform::lapdeform CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)

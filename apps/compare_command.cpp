@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "edit.h"
 #include "output.h"
+#include "picture.h"
 #include "report.h"
 
 #include <lapdeform/deformation.h>
@@ -36,6 +37,8 @@ struct CompareArguments
     std::string schemes = "uniform,cotan,mean-value";
     std::string interps;
     std::string csv, json, out_dir;
+    std::string picture;
+    PictureArguments picture_arguments;
 };
 
 // A row's weighting: the Laplacian's weights and whether negative cotangents are clamped.
@@ -168,6 +171,13 @@ void run(const CompareArguments& a, const CLI::App& command)
         outputs.add(a.csv, "--csv", false);
     if (!a.json.empty())
         outputs.add(a.json, "--json", false);
+    if (!a.picture.empty())
+    {
+        outputs.add(a.picture, "--picture", false);
+        if (fs::path(a.picture).extension() != ".png")
+            throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
+        check_picture(a.picture_arguments, "--picture");
+    }
     const auto mesh_path = [&](const std::string& scheme, Interpolation interpolation) {
         return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + scheme + "_" +
                                       std::string(to_string(interpolation)) + ".obj");
@@ -261,6 +271,16 @@ void run(const CompareArguments& a, const CLI::App& command)
             write_mesh(outputs.stage(mesh_path(r.scheme, r.interpolation)), result, edit.file.groups);
         }
     }
+    if (!a.picture.empty())
+    {
+        // One panel per row, the handle in orange.
+        Picture picture;
+        picture.arguments = a.picture_arguments;
+        for (const Row& r : rows)
+            picture.panels.push_back({&edit.file.mesh, r.x, {}, edit.handle,
+                                      r.scheme + " " + std::string(to_string(r.interpolation))});
+        write_picture(outputs.stage(a.picture), picture);
+    }
     outputs.commit();
 }
 
@@ -291,6 +311,7 @@ void add_compare_command(CLI::App& app)
     cmd->add_option("--csv", args->csv, "Write the table as CSV");
     cmd->add_option("--json", args->json, "Write the rows as JSON");
     cmd->add_option("--out-dir", args->out_dir, "Write each row's deformed mesh into this directory");
+    add_picture_options(*cmd, args->picture, args->picture_arguments);
 }
 
 }  // namespace lapdeform::cli

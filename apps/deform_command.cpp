@@ -4,6 +4,7 @@
 #include "commands.h"
 #include "edit.h"
 #include "output.h"
+#include "picture.h"
 #include "report.h"
 
 #include <lapdeform/deformation.h>
@@ -29,6 +30,8 @@ struct DeformArguments
     int frames = 1;
     std::string report;
     std::string field_out;
+    std::string picture;
+    PictureArguments picture_arguments;
 };
 
 nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& a,
@@ -82,6 +85,13 @@ void run(const DeformArguments& a, const CLI::App& command)
         if (std::filesystem::path(a.field_out).extension() != ".ply")
             throw InvalidInput("--field-out '" + a.field_out + "': the field is written as PLY (.ply)");
     }
+    if (!a.picture.empty())
+    {
+        outputs.add(a.picture, "--picture", false);
+        if (std::filesystem::path(a.picture).extension() != ".png")
+            throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
+        check_picture(a.picture_arguments, "--picture");
+    }
 
     Edit edit = load_edit(a.edit, log);
     const Mesh& mesh = edit.file.mesh;
@@ -132,6 +142,16 @@ void run(const DeformArguments& a, const CLI::App& command)
                      " in " + format_ms(pose_ms.back()) + " -> " + frames[k].string());
     }
     const double median_ms = median(pose_ms);
+    if (!a.picture.empty())
+    {
+        // Before, coloured by the strength field; after (the last pose), with the handle in orange.
+        Picture picture;
+        picture.arguments = a.picture_arguments;
+        picture.panels = {{&mesh, positions(mesh), deformer.strength().strength, {}, "before"},
+                          {&mesh, last, {}, edit.handle, "after"}};
+        picture.label = "strength";
+        write_picture(outputs.stage(a.picture), picture);
+    }
     if (a.frames > 10)
         log.line("deform   " + std::to_string(a.frames) + " poses, median " + format_ms(median_ms) +
                  " -> " + frames.front().string() + " … " + frames.back().string());
@@ -202,6 +222,7 @@ void add_deform_command(CLI::App& app)
                     "Write a JSON report of counts, options, timings and the last pose's metrics");
     cmd->add_option("--field-out", args->field_out,
                     "Write the strength field as PLY vertex colours and quality");
+    add_picture_options(*cmd, args->picture, args->picture_arguments);
     cmd->callback([args, cmd] { run(*args, *cmd); });
 }
 

@@ -1,6 +1,7 @@
 // lapdeform: the command-line driver of the lapdeform library.
 
 #include "commands.h"
+#include "picture.h"
 
 #include <lapdeform/errors.h>
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv)
     lapdeform::cli::add_field_command(app);
     lapdeform::cli::add_check_command(app);
     lapdeform::cli::add_generate_command(app);
+    lapdeform::cli::add_render_command(app);
     try
     {
         app.parse(argc, argv);

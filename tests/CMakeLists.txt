@@ -28,6 +28,10 @@ target_compile_definitions(lapdeform_tests PRIVATE
 if(TARGET lapdeform_driver)
   add_dependencies(lapdeform_tests lapdeform_driver)
 endif()
+if(TARGET lapdeform_render)
+  target_sources(lapdeform_tests PRIVATE render_test.cpp)
+  target_link_libraries(lapdeform_tests PRIVATE lapdeform::render)
+endif()
 
 # LAPDEFORM_MESHES names the directory of real test meshes (e.g. ../shared/meshes); tests that need
 # one skip with a message when it is unset or the file is missing. Set at configure time it is

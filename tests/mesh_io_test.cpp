@@ -2,6 +2,7 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
 #include <lapdeform/types.h>
 
 #include <gtest/gtest.h>
@@ -942,4 +943,24 @@ TEST(MeshIo, SharedIgea)
     const MeshFile file = lapdeform::read_mesh(*path);
     EXPECT_EQ(file.mesh.n_vertices(), 134345u);
     EXPECT_EQ(file.mesh.n_faces(), 268686u);
+}
+
+TEST(MeshIo, PlyQualityIsReadBack)
+{
+    TempDir dir;
+    const Mesh mesh = lapdeform::make_icosphere(1);
+    lapdeform::VertexField field;
+    for (std::size_t v = 0; v < mesh.n_vertices(); ++v)
+        field.quality.push_back(0.1 * static_cast<double>(v) - 1.0 / 3.0);
+    lapdeform::write_mesh_with_field(dir / "field.ply", mesh, field);
+    EXPECT_EQ(lapdeform::read_mesh(dir / "field.ply").quality, field.quality);  // doubles: exact
+    // ASCII, a float quality after the coordinates; and none at all.
+    const std::string header = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                               "property float y\nproperty float z\n";
+    const std::string face = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    write_file(dir / "ascii.ply", header + "property float quality\n" + face +
+                                      "0 0 0 0.25\n1 0 0 0.5\n0 1 0 1\n3 0 1 2\n");
+    EXPECT_EQ(lapdeform::read_mesh(dir / "ascii.ply").quality, (std::vector<double>{0.25, 0.5, 1.0}));
+    write_file(dir / "plain.ply", header + face + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    EXPECT_TRUE(lapdeform::read_mesh(dir / "plain.ply").quality.empty());
 }

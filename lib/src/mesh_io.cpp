@@ -763,8 +763,11 @@ struct PlyLayout
 {
     const PlyElement* vertex = nullptr;
     const PlyElement* face = nullptr;
-    std::vector<int> axis;   // per vertex property: 0, 1, 2 for x, y, z, −1 for the others
+    std::vector<int> axis;   // per vertex property: 0, 1, 2 for x, y, z, 3 for quality, −1 for
+                             // the others
     std::size_t indices = 0; // position of the vertex index list among the face properties
+
+    bool has_quality() const { return std::find(axis.begin(), axis.end(), 3) != axis.end(); }
 };
 
 PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
@@ -796,6 +799,10 @@ PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
             fail(name, std::string("vertex element has no scalar property '") + axes[c] + "'");
         layout.axis[static_cast<std::size_t>(it - vertex_props.begin())] = c;
     }
+    const auto quality = std::find_if(vertex_props.begin(), vertex_props.end(), [](const PlyProperty& p)
+                                      { return p.name == "quality" && !p.count_type; });
+    if (quality != vertex_props.end())
+        layout.axis[static_cast<std::size_t>(quality - vertex_props.begin())] = 3;
 
     const auto& props = layout.face->properties;
     const auto it = std::find_if(
@@ -817,7 +824,7 @@ PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
 }
 
 void read_ply_binary(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
-                     ByteCursor in, Mesh& mesh, RawFaces& raw)
+                     ByteCursor in, Mesh& mesh, RawFaces& raw, std::vector<double>& quality)
 {
     for (const auto& e : header.elements)
     {
@@ -831,19 +838,21 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
             mesh.reserve(plausible_count, 0, 0);
             for (std::uint64_t k = 0; k < e.count; ++k)
             {
-                double xyz[3] = {0.0, 0.0, 0.0};
+                double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
                 for (std::size_t j = 0; j < e.properties.size(); ++j)
                 {
                     if (layout.axis[j] >= 0)
-                        xyz[layout.axis[j]] = in.real(e.properties[j].type);
+                        xyzq[layout.axis[j]] = in.real(e.properties[j].type);
                     else
                         in.skip(e.properties[j]);
                 }
                 if (!in.ok())
                     fail_truncated(name, e, k);
-                if (!std::isfinite(xyz[0]) || !std::isfinite(xyz[1]) || !std::isfinite(xyz[2]))
+                if (!std::isfinite(xyzq[0]) || !std::isfinite(xyzq[1]) || !std::isfinite(xyzq[2]))
                     fail(name, "vertex " + std::to_string(k) + ": non-finite coordinate");
-                mesh.add_vertex(Mesh::Point(xyz[0], xyz[1], xyz[2]));
+                mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
+                if (layout.has_quality())
+                    quality.push_back(xyzq[3]);
             }
         }
         else if (&e == layout.face)
@@ -918,7 +927,7 @@ void skip_ascii(const std::string& name, TextCursor& in, const PlyElement& e, st
 }
 
 void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
-                    TextCursor& in, Mesh& mesh, RawFaces& raw)
+                    TextCursor& in, Mesh& mesh, RawFaces& raw, std::vector<double>& quality)
 {
     for (const auto& e : header.elements)
     {
@@ -931,7 +940,7 @@ void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyL
             mesh.reserve(plausible_count, 0, 0);
             for (std::uint64_t k = 0; k < e.count; ++k)
             {
-                double xyz[3] = {0.0, 0.0, 0.0};
+                double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
                 for (std::size_t j = 0; j < e.properties.size(); ++j)
                 {
                     if (layout.axis[j] < 0)
@@ -939,11 +948,13 @@ void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyL
                         skip_ascii(name, in, e, k, e.properties[j]);
                         continue;
                     }
-                    xyz[layout.axis[j]] = ascii_real(name, in, e, k);
-                    if (!std::isfinite(xyz[layout.axis[j]]))
+                    xyzq[layout.axis[j]] = ascii_real(name, in, e, k);
+                    if (layout.axis[j] < 3 && !std::isfinite(xyzq[layout.axis[j]]))
                         fail_at(name, in.line(), "non-finite coordinate");
                 }
-                mesh.add_vertex(Mesh::Point(xyz[0], xyz[1], xyz[2]));
+                mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
+                if (layout.has_quality())
+                    quality.push_back(xyzq[3]);
             }
         }
         else if (&e == layout.face)
@@ -981,21 +992,22 @@ void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyL
     }
 }
 
-RawFaces parse_ply(const std::string& name, std::string_view text, Mesh& mesh)
+RawFaces parse_ply(const std::string& name, std::string_view text, Mesh& mesh,
+                   std::vector<double>& quality)
 {
     TextCursor in(text, false);
     const PlyHeader header = parse_ply_header(name, in);
     const PlyLayout layout = ply_layout(name, header);
     RawFaces raw;
     if (header.format == PlyFormat::Ascii)
-        read_ply_ascii(name, header, layout, in, mesh, raw);
+        read_ply_ascii(name, header, layout, in, mesh, raw, quality);
     else
     {
         const bool file_little = header.format == PlyFormat::BinaryLittleEndian;
         read_ply_binary(name, header, layout,
                         ByteCursor(in.position(), text.data() + text.size(),
                                    file_little != host_is_little_endian()),
-                        mesh, raw);
+                        mesh, raw, quality);
     }
     return raw;
 }
@@ -1519,13 +1531,16 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
     else if (extension == ".off")
         faces = parse_off(name, FileText(path, name).view(), result.mesh);
     else if (extension == ".ply")
-        faces = parse_ply(name, FileText(path, name).view(), result.mesh);
+        faces = parse_ply(name, FileText(path, name).view(), result.mesh, result.quality);
     else if (extension == ".stl")
         faces = read_stl(path, name, result.mesh);
     else
         fail(name, "unknown extension '" + path.extension().string() +
                        "' (expected .obj, .off, .ply or .stl)");
     add_faces(name, faces, options, result);
+    if (!result.quality.empty())
+        for (const int original : result.split_from)
+            result.quality.push_back(result.quality[static_cast<std::size_t>(original)]);
     return result;
 }
 

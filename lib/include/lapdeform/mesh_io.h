@@ -61,6 +61,9 @@ struct MeshFile
     std::vector<int> split_from;   ///< for mesh vertex `file_vertices + k`, the file vertex it copies
     std::vector<std::string> notices;  ///< one line each: polygons triangulated, faces split or
                                        ///< dropped, and how many
+    std::vector<double> quality;       ///< a PLY file's scalar vertex property `quality` (what
+                                       ///< `write_mesh_with_field` writes), one value per mesh
+                                       ///< vertex (split copies repeat theirs); empty otherwise
 };
 
 /// \return true when the extension of `path` (any case) is one `read_mesh` and `write_mesh` know.
@@ -75,7 +78,8 @@ bool has_mesh_extension(const std::filesystem::path& path);
 /// the ST, C, N prefixes; each vertex is read from its own line, whatever follows x y z on it
 /// is ignored, and so is a face's colour. PLY ascii, binary_little_endian and
 /// binary_big_endian: x, y, z of a `vertex` element (any scalar type) and the
-/// `vertex_indices` (or `vertex_index`) list of a `face` element; other properties and
+/// `vertex_indices` (or `vertex_index`) list of a `face` element, and a scalar vertex property
+/// `quality` when there is one (into `MeshFile::quality`, unchecked); other properties and
 /// elements are skipped. STL goes through OpenMesh's reader, which merges equal corner points
 /// into shared vertices and skips faces whose corners merge.
 ///

@@ -1,0 +1,159 @@
+#pragma once
+/// \file render.h
+/// Offscreen pictures of meshes: panels side by side under one camera, shaded by OpenGL through
+/// EGL without a display (Mesa's llvmpipe renders on a machine without a GPU or an X server),
+/// with per-vertex scalars in viridis and a colour bar, highlighted vertices and wireframe.
+///
+/// This is the optional `lapdeform::render` library; the core library never links OpenGL.
+
+#include <lapdeform/colormap.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/types.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lapdeform {
+
+/// No OpenGL context could be made (no EGL device or display, no OpenGL 3.3 core profile), or
+/// OpenGL failed while drawing.
+class RenderError : public Error
+{
+  public:
+    using Error::Error;
+};
+
+/// Triangles as rows of three vertex indices (#F × 3).
+using Triangles = Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+/// \return the triangles of `mesh`, each face's vertices in its half-edge order.
+/// \pre every face of `mesh` is a triangle
+Triangles triangles(const Mesh& mesh);
+
+/// An RGBA picture, 8 bits a channel, rows from the top.
+struct Image
+{
+    int width = 0;
+    int height = 0;
+    std::vector<std::uint8_t> rgba;  ///< width × height × 4 bytes
+
+    /// \return the colour at column `x`, row `y` (0 is the top row), without its alpha.
+    /// \pre 0 ≤ x < width, 0 ≤ y < height
+    Rgb at(int x, int y) const;
+};
+
+/// A camera direction: the camera looks at the scene from azimuth `azimuth` (degrees about +y,
+/// from +z towards +x) and elevation `elevation` (degrees above the x–z plane), with +y up on
+/// the screen (−z up when looking straight down, +z when looking straight up).
+struct View
+{
+    double azimuth = 0.0;    ///< degrees; default 0: from +z
+    double elevation = 0.0;  ///< degrees in [−90, 90]; default 0
+};
+
+/// Parses `front` (0,0: from +z), `side` (90,0: from +x), `top` (0,90: from +y) or `AZ,EL`.
+/// \throw InvalidInput naming `text` on anything else or an elevation outside [−90, 90].
+View parse_view(std::string_view text);
+
+/// One mesh of a scene.
+struct Panel
+{
+    Positions positions;          ///< #V × 3
+    Triangles faces;              ///< #F × 3, indices into `positions`
+    std::vector<double> scalar;   ///< #V values shown through viridis over the scene's range,
+                                  ///< or empty for the plain surface colour
+    VertexIndices highlight;      ///< vertices drawn in the highlight colour (e.g. the handle)
+    std::string title;            ///< drawn at the panel's top left (digits, letters, `.,:+-_/()`)
+};
+
+/// A colour bar for the scalars of every panel.
+struct Legend
+{
+    double lo = 0.0;    ///< value at the bottom of the bar (viridis 0)
+    double hi = 1.0;    ///< value at the top (viridis 1)
+    std::string label;  ///< drawn above the bar, e.g. "strength"
+};
+
+/// What `render` draws.
+struct Scene
+{
+    std::vector<Panel> panels;  ///< side by side, left to right, in equal columns
+    Legend legend;              ///< drawn when any panel has a scalar
+};
+
+/// How `render` draws a scene.
+struct RenderOptions
+{
+    int width = 800;                     ///< pixels of the whole picture, legend included; default 800
+    int height = 400;                    ///< pixels; default 400
+    View view;                           ///< default front
+    bool wireframe = false;              ///< draw the edges over the shading; default off
+    bool lighting = true;                ///< false: the colours exactly, unshaded; default on
+    Rgb background{255, 255, 255};       ///< default white
+    Rgb surface{200, 200, 205};          ///< colour of a panel without a scalar; default light grey
+    Rgb highlight{235, 110, 40};         ///< colour of highlighted vertices; default orange
+    double margin = 0.05;                ///< free border around the framed meshes, as a share of a
+                                         ///< panel's size; default 0.05
+    int samples = 4;                     ///< multisampling (antialiasing) samples; 1 turns it off
+};
+
+/// Where the OpenGL context comes from.
+struct ContextOptions
+{
+    /// Index into the EGL devices (EGL_EXT_device_enumeration), or −1 for the default: the first
+    /// device that gives an OpenGL 3.3 core context, then Mesa's surfaceless platform.
+    int device = -1;
+};
+
+/// A headless OpenGL 3.3 core context on an EGL device (EGL_EXT_platform_device) or Mesa's
+/// surfaceless platform, drawing into a framebuffer object (no window, no pbuffer, no X).
+/// It is made current on the thread that renders; use one Renderer per thread.
+class Renderer
+{
+  public:
+    /// Creates the EGL display and OpenGL context and compiles the shaders.
+    /// \throw RenderError saying which step failed (no EGL device, no display, no config, no
+    ///        OpenGL 3.3 core context, a shader that does not compile).
+    explicit Renderer(const ContextOptions& options = {});
+    ~Renderer();
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+
+    /// \return the GL_RENDERER string of the context (e.g. "llvmpipe (LLVM 15.0.6, 256 bits)")
+    ///         and the EGL platform it was made on.
+    std::string description() const;
+
+    /// Draws `scene`: every panel framed by one orthographic camera fitted to the union of all
+    /// panels' vertices, so that before and after compare pixel for pixel; Lambert shading with
+    /// a head light and a key light, two-sided; scalars mapped per pixel (the colour of the
+    /// interpolated value); the legend on a strip (110 pixels) at the right.
+    /// \throw InvalidInput when the scene has no panel, a panel has no vertex or triangle, an
+    ///        index is out of range, a coordinate is not finite, a scalar array is not #V long, the
+    ///        legend range is not finite and increasing, or the size is not within [16, 8192].
+    /// \throw RenderError when OpenGL fails.
+    Image render(const Scene& scene, const RenderOptions& options = {});
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// `Renderer(context).render(scene, options)`: a one-off picture.
+Image render_scene(const Scene& scene, const RenderOptions& options = {},
+                   const ContextOptions& context = {});
+
+/// Writes `image` as an 8-bit RGB PNG (alpha dropped; compression level 9) through a temporary
+/// file renamed over `path`.
+/// \throw IoError naming `path` on any failure; InvalidInput when `image` is empty or its buffer
+///        is not width × height × 4 bytes.
+void write_png(const std::filesystem::path& path, const Image& image);
+
+/// Reads an 8-bit or 16-bit PNG of any colour type into RGBA (16-bit channels are reduced to 8).
+/// \throw IoError naming `path` when it cannot be opened or is not a valid PNG.
+Image read_png(const std::filesystem::path& path);
+
+}  // namespace lapdeform
