@@ -18,6 +18,7 @@ option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_
 option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
 option(LAPDEFORM_BUILD_FUZZ  "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 option(LAPDEFORM_BUILD_RENDER "Build lapdeform::render, offscreen pictures (when EGL, OpenGL and libpng are found)" ON)
+option(LAPDEFORM_BUILD_VIEWER "Build `lapdeform view` (when GLFW, Dear ImGui and lapdeform::render are found)" ON)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
 add_library(lapdeform_warnings INTERFACE)

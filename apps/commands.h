@@ -26,6 +26,9 @@ void write_field(const std::filesystem::path& path, const Mesh& mesh, const Stre
 /// `lapdeform check INPUT [--json]`: what validation finds; exit 4 when deform would refuse it.
 void add_check_command(CLI::App& app);
 
+/// `lapdeform view INPUT [--handle …] [--script FILE]`: an interactive session in a window.
+void add_view_command(CLI::App& app);
+
 /// Thrown by a command that has printed its verdict and exits with `code` (not an error).
 struct ExitStatus
 {

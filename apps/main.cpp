@@ -19,6 +19,7 @@ int main(int argc, char** argv)
     lapdeform::cli::add_check_command(app);
     lapdeform::cli::add_generate_command(app);
     lapdeform::cli::add_render_command(app);
+    lapdeform::cli::add_view_command(app);
     try
     {
         app.parse(argc, argv);

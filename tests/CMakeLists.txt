@@ -31,6 +31,12 @@ endif()
 if(TARGET lapdeform_render)
   target_sources(lapdeform_tests PRIVATE render_test.cpp)
   target_link_libraries(lapdeform_tests PRIVATE lapdeform::render)
+  if(TARGET lapdeform_driver)
+    get_target_property(viewer lapdeform_driver LAPDEFORM_VIEWER)
+    if(viewer)
+      target_sources(lapdeform_tests PRIVATE view_test.cpp)
+    endif()
+  endif()
 endif()
 
 # LAPDEFORM_MESHES names the directory of real test meshes (e.g. ../shared/meshes); tests that need

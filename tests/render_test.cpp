@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <thread>
 
 namespace lapdeform {
 namespace {
@@ -223,6 +224,23 @@ TEST(Render, MissingEglDeviceIsAClearError)
         EXPECT_NE(std::string(e.what()).find("EGL device 999 does not exist"), std::string::npos)
             << e.what();
     }
+}
+
+TEST(Render, UsingTheCurrentContextNeedsOne)
+{
+    // A new thread has no current context.
+    std::string message;
+    std::thread([&] {
+        try
+        {
+            Renderer r(ContextOptions{-1, true});
+        }
+        catch (const RenderError& e)
+        {
+            message = e.what();
+        }
+    }).join();
+    EXPECT_NE(message.find("no OpenGL 3.3 context is current"), std::string::npos) << message;
 }
 
 TEST(Render, DescriptionNamesTheRendererAndPlatform)

@@ -292,10 +292,14 @@ struct Renderer::Impl
     GLuint program = 0;
     GLuint vao = 0;
     GLuint colormap = 0;
+    bool external = false;  // the caller's context: neither made nor destroyed here
 
-    explicit Impl(const ContextOptions& options)
+    explicit Impl(const ContextOptions& options) : external(options.use_current)
     {
-        open(options);
+        if (external)
+            check_current();
+        else
+            open(options);
         try
         {
             program = link_program();
@@ -316,6 +320,11 @@ struct Renderer::Impl
 
     void close()
     {
+        if (external)
+        {
+            release_objects();
+            return;
+        }
         if (context != EGL_NO_CONTEXT)
         {
             eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context);
@@ -340,6 +349,19 @@ struct Renderer::Impl
         if (colormap != 0)
             glDeleteTextures(1, &colormap);
         program = vao = colormap = 0;
+    }
+
+    void check_current()
+    {
+        platform = "the caller's context";
+        GLint major = 0, minor = 0;
+        if (glGetString(GL_VERSION) != nullptr)
+        {
+            glGetIntegerv(GL_MAJOR_VERSION, &major);
+            glGetIntegerv(GL_MINOR_VERSION, &minor);
+        }
+        if (major * 10 + minor < 33)
+            fail("no OpenGL 3.3 context is current on this thread");
     }
 
     // The first candidate display that initialises and gives an OpenGL 3.3 core context: the
@@ -432,6 +454,8 @@ struct Renderer::Impl
 
     void make_current() const
     {
+        if (external)
+            return;
         if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) != EGL_TRUE)
             fail("cannot make the OpenGL context current (" + egl_error() + ")");
     }

@@ -107,17 +107,23 @@ struct ContextOptions
     /// Index into the EGL devices (EGL_EXT_device_enumeration), or −1 for the default: the first
     /// device that gives an OpenGL 3.3 core context, then Mesa's surfaceless platform.
     int device = -1;
+    /// Draw with the OpenGL 3.3 (or later) context current on the calling thread, e.g. a
+    /// window's, instead of making one; the caller keeps it current while the Renderer lives.
+    /// Default: false.
+    bool use_current = false;
 };
 
 /// A headless OpenGL 3.3 core context on an EGL device (EGL_EXT_platform_device) or Mesa's
-/// surfaceless platform, drawing into a framebuffer object (no window, no pbuffer, no X).
-/// It is made current on the thread that renders; use one Renderer per thread.
+/// surfaceless platform (or the caller's context, see `ContextOptions::use_current`), drawing
+/// into a framebuffer object (no window, no pbuffer, no X). It is made current on the thread
+/// that renders; use one Renderer per thread.
 class Renderer
 {
   public:
     /// Creates the EGL display and OpenGL context and compiles the shaders.
     /// \throw RenderError saying which step failed (no EGL device, no display, no config, no
-    ///        OpenGL 3.3 core context, a shader that does not compile).
+    ///        OpenGL 3.3 core context, a shader that does not compile; with `use_current`, no
+    ///        current context of version 3.3 or later).
     explicit Renderer(const ContextOptions& options = {});
     ~Renderer();
     Renderer(const Renderer&) = delete;

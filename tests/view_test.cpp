@@ -1,0 +1,92 @@
+// The interactive viewer, started as a user starts it but under Xvfb with a script of edits: its
+// screenshot shows the mesh where the view projects it and the controls beside it.
+
+#include "driver_helpers.h"
+
+#include <lapdeform/render.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace lapdeform {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The window the viewer opens and the controls' width (apps/view_command.cpp).
+constexpr int kWidth = 1280;
+constexpr int kHeight = 720;
+constexpr int kPanel = 380;
+
+class Viewer : public ::testing::Test
+{
+  protected:
+    void SetUp() override
+    {
+        if (std::system("command -v xvfb-run > /dev/null 2>&1") != 0)
+            GTEST_SKIP() << "xvfb-run is not installed (package xvfb): the viewer needs a display";
+        dir_ = fs::temp_directory_path() /
+               ("lapdeform_view_" +
+                std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+        fs::remove_all(dir_);
+        fs::create_directories(dir_);
+        fs::copy_file(fs::path(LAPDEFORM_SOURCE_DIR) / "meshes/creature.obj", dir_ / "creature.obj");
+    }
+    void TearDown() override { fs::remove_all(dir_); }
+
+    // Runs `lapdeform view ARGS --script script.txt` on a virtual screen.
+    test::Outcome view(const std::string& args, const std::string& script) const
+    {
+        test::write_text(dir_ / "script.txt", script);
+        const std::string xvfb = "xvfb-run -a -s '-screen 0 " + std::to_string(kWidth) + "x" +
+                                 std::to_string(kHeight) + "x24' ";
+        const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
+        const std::string command = "cd '" + dir_.string() + "' && " + xvfb + "'" + LAPDEFORM_DRIVER +
+                                    "' view " + args + " --script script.txt > '" + out.string() +
+                                    "' 2> '" + err.string() + "' < /dev/null";
+        const int status = std::system(command.c_str());
+        test::Outcome r;
+        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+        r.out = test::read_text(out);
+        r.err = test::read_text(err);
+        return r;
+    }
+
+    fs::path dir_;
+};
+
+TEST_F(Viewer, ScriptedEditEndsInAScreenshotOfTheMesh)
+{
+    const test::Outcome r = view("creature.obj --handle group:head -q",
+                                 "rotate x:-15\nfalloff sigmoid\nweights cotan\nview side\n"
+                                 "print\nscreenshot shot.png\nquit\n");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // `print` gives the equivalent deform command line.
+    EXPECT_NE(r.out.find("lapdeform deform creature.obj"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--handle group:head"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("--falloff sigmoid"), std::string::npos) << r.out;
+    const Image shot = read_png(dir_ / "shot.png");
+    ASSERT_EQ(shot.width, kWidth);
+    ASSERT_EQ(shot.height, kHeight);
+    const Rgb white{255, 255, 255};
+    // The creature, seen from the side, covers the middle of the view; the view's corners are
+    // background; the controls (ImGui's dark theme) fill the left.
+    const int centre_x = kPanel + (kWidth - kPanel) / 2;
+    EXPECT_NE(shot.at(centre_x, kHeight / 2), white);
+    EXPECT_EQ(shot.at(kWidth - 1, 0), white);
+    EXPECT_EQ(shot.at(kWidth - 1, kHeight - 1), white);
+    const Rgb panel = shot.at(kPanel / 2, kHeight - 20);
+    EXPECT_LT(panel[0] + panel[1] + panel[2], 3 * 128);
+}
+
+TEST_F(Viewer, BadScriptLineIsOneLineNamingIt)
+{
+    const test::Outcome r = view("creature.obj --handle group:head", "rotate x:-15\nspin 3\n");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("script.txt line 2: unknown command 'spin'"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace lapdeform
