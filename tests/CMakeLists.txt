@@ -46,7 +46,18 @@ set(LAPDEFORM_MESHES "" CACHE PATH "Directory of the shared test meshes (default
 if(LAPDEFORM_MESHES)
   set(mesh_environment PROPERTIES ENVIRONMENT "LAPDEFORM_MESHES=${LAPDEFORM_MESHES}")
 endif()
-gtest_discover_tests(lapdeform_tests ${mesh_environment} DISCOVERY_TIMEOUT 60)
+if(TARGET lapdeform_render)
+  # Mesa's EGL and GLX drivers keep allocations past eglTerminate and exit, which LeakSanitizer
+  # reports (with stacks it cannot unwind through the driver): the tests that load them run with
+  # the leak check off. AddressSanitizer and UBSan still check them; the rest keep the leak check.
+  set(gl_tests "Render.*:RenderDriver.*:Viewer.*")
+  gtest_discover_tests(lapdeform_tests TEST_FILTER "-${gl_tests}" ${mesh_environment}
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lapdeform_tests TEST_FILTER "${gl_tests}"
+    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=detect_leaks=0" DISCOVERY_TIMEOUT 60)
+else()
+  gtest_discover_tests(lapdeform_tests ${mesh_environment} DISCOVERY_TIMEOUT 60)
+endif()
 
 # The README's library example, compiled in the build…
 add_executable(example_bend_bar ${PROJECT_SOURCE_DIR}/examples/bend_bar.cpp)
