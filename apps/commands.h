@@ -28,6 +28,8 @@ void add_check_command(CLI::App& app);
 
 /// `lapdeform graph INPUT -o GRAPH.obj`: the volumetric graph as OBJ points and lines.
 void add_graph_command(CLI::App& app);
+/// `lapdeform view INPUT [--handle …] [--script FILE]`: an interactive session in a window.
+void add_view_command(CLI::App& app);
 
 /// Thrown by a command that has printed its verdict and exits with `code` (not an error).
 struct ExitStatus

@@ -5,6 +5,7 @@
 #include "edit.h"
 #include "graph_options.h"
 #include "output.h"
+#include "picture.h"
 #include "report.h"
 
 #include <lapdeform/deformation.h>
@@ -39,6 +40,8 @@ struct CompareArguments
     std::string interps;
     std::string methods;
     std::string csv, json, out_dir;
+    std::string picture;
+    PictureArguments picture_arguments;
 };
 
 // A row's weighting: the Laplacian's weights and whether negative cotangents are clamped.
@@ -189,6 +192,13 @@ void run(const CompareArguments& a, const CLI::App& command)
         outputs.add(a.csv, "--csv", false);
     if (!a.json.empty())
         outputs.add(a.json, "--json", false);
+    if (!a.picture.empty())
+    {
+        outputs.add(a.picture, "--picture", false);
+        if (fs::path(a.picture).extension() != ".png")
+            throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
+        check_picture(a.picture_arguments, "--picture");
+    }
     const auto mesh_path = [&](const std::string& scheme, Interpolation interpolation, Method method) {
         return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + scheme + "_" +
                                       std::string(to_string(interpolation)) + "_" +
@@ -302,6 +312,17 @@ void run(const CompareArguments& a, const CLI::App& command)
                           [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
         }
     }
+    if (!a.picture.empty())
+    {
+        // One panel per row, the handle in orange.
+        Picture picture;
+        picture.arguments = a.picture_arguments;
+        for (const Row& r : rows)
+            picture.panels.push_back({&edit.file.mesh, r.x, {}, edit.handle,
+                                      r.scheme + " " + std::string(to_string(r.interpolation)) +
+                                          (r.method == Method::Volumetric ? " vgl" : "")});
+        outputs.write(a.picture, [&](const auto& to) { write_picture(to, picture); });
+    }
     outputs.commit();
 }
 
@@ -334,6 +355,7 @@ void add_compare_command(CLI::App& app)
     cmd->add_option("--csv", args->csv, "Write the table as CSV");
     cmd->add_option("--json", args->json, "Write the rows as JSON");
     cmd->add_option("--out-dir", args->out_dir, "Write each row's deformed mesh into this directory");
+    add_picture_options(*cmd, args->picture, args->picture_arguments);
 }
 
 }  // namespace lapdeform::cli

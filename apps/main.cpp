@@ -1,6 +1,7 @@
 // lapdeform: the command-line driver of the lapdeform library.
 
 #include "commands.h"
+#include "picture.h"
 
 #include <lapdeform/errors.h>
 
@@ -19,6 +20,8 @@ int main(int argc, char** argv)
     lapdeform::cli::add_bench_command(app);
     lapdeform::cli::add_generate_command(app);
     lapdeform::cli::add_graph_command(app);
+    lapdeform::cli::add_render_command(app);
+    lapdeform::cli::add_view_command(app);
     try
     {
         app.parse(argc, argv);

@@ -33,6 +33,16 @@ target_compile_definitions(lapdeform_tests PRIVATE
 if(TARGET lapdeform_driver)
   add_dependencies(lapdeform_tests lapdeform_driver)
 endif()
+if(TARGET lapdeform_render)
+  target_sources(lapdeform_tests PRIVATE render_test.cpp)
+  target_link_libraries(lapdeform_tests PRIVATE lapdeform::render)
+  if(TARGET lapdeform_driver)
+    get_target_property(viewer lapdeform_driver LAPDEFORM_VIEWER)
+    if(viewer)
+      target_sources(lapdeform_tests PRIVATE view_test.cpp)
+    endif()
+  endif()
+endif()
 
 # LAPDEFORM_MESHES names the directory of real test meshes (e.g. ../shared/meshes); tests that need
 # one skip with a message when it is unset or the file is missing. Set at configure time it is
@@ -41,7 +51,18 @@ set(LAPDEFORM_MESHES "" CACHE PATH "Directory of the shared test meshes (default
 if(LAPDEFORM_MESHES)
   set(mesh_environment PROPERTIES ENVIRONMENT "LAPDEFORM_MESHES=${LAPDEFORM_MESHES}")
 endif()
-gtest_discover_tests(lapdeform_tests ${mesh_environment} DISCOVERY_TIMEOUT 60)
+if(TARGET lapdeform_render)
+  # Mesa's EGL and GLX drivers keep allocations past eglTerminate and exit, which LeakSanitizer
+  # reports (with stacks it cannot unwind through the driver): the tests that load them run with
+  # the leak check off. AddressSanitizer and UBSan still check them; the rest keep the leak check.
+  set(gl_tests "Render.*:RenderDriver.*:Viewer.*")
+  gtest_discover_tests(lapdeform_tests TEST_FILTER "-${gl_tests}" ${mesh_environment}
+    DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(lapdeform_tests TEST_FILTER "${gl_tests}"
+    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=detect_leaks=0" DISCOVERY_TIMEOUT 60)
+else()
+  gtest_discover_tests(lapdeform_tests ${mesh_environment} DISCOVERY_TIMEOUT 60)
+endif()
 
 # The README's library example, compiled in the build…
 add_executable(example_bend_bar ${PROJECT_SOURCE_DIR}/examples/bend_bar.cpp)

@@ -170,8 +170,8 @@ std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
     std::string cause;
     if (laplacian.negative_weights > 0)
         cause = std::to_string(laplacian.negative_weights) +
-                " negative cotangent weights can cancel into a null vector of L (clamp them, or use intrinsic "
-                "Delaunay weights)";
+                " negative cotangent weights can cancel into a null vector of L (clamp them, or "
+                "use intrinsic Delaunay weights)";
     else if (laplacian.degenerate_triangles > 0)
         cause = std::to_string(laplacian.degenerate_triangles) +
                 " degenerate triangles leave vertices weakly coupled (uniform weights do not)";
