@@ -330,7 +330,7 @@ TriangleBvh::TriangleBvh(Positions vertices, std::vector<Triangle> triangles) : 
         const auto c = corners(t);
         centroids[t] = (c[0] + c[1] + c[2]) / 3.0;
     }
-    nodes_.reserve(n > 0 ? 2 * (n / leaf_size + 1) : 0);
+    nodes_.reserve(n);  // a split halves five or more, so leaves hold two or more: fewer than n nodes
     if (n > 0)
         build(0, n, centroids);
 }
@@ -678,10 +678,15 @@ void PointTree::build(int first, int count)
     build(mid + 1, first + count - mid - 1);
 }
 
-int PointTree::nearest(const Vec3& p) const
+int PointTree::nearest(const Vec3& p, int hint) const
 {
     int best = -1;
     double best_d2 = std::numeric_limits<double>::infinity();
+    if (hint >= 0)
+    {
+        best = hint;
+        best_d2 = (points_.row(hint).transpose() - p).squaredNorm();
+    }
     nearest(0, static_cast<int>(order_.size()), p, best, best_d2);
     return best;
 }

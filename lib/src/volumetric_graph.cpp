@@ -537,9 +537,12 @@ Lattice build_lattice(const Part& part, const Positions& inner, const std::vecto
     const PointTree inner_tree(std::move(part_inner));
     const PointTree surface_tree(std::move(part_surface));
     std::vector<int> near;
+    int previous = -1;
     for (int a = 0; a < static_cast<int>(lattice.nodes.size()); ++a)
     {
-        lattice.anchor.push_back(part.vertices[surface_tree.nearest(lattice.nodes[a])]);
+        // Nodes come line by line, so the previous node's anchor is a close first guess.
+        previous = surface_tree.nearest(lattice.nodes[a], previous);
+        lattice.anchor.push_back(part.vertices[previous]);
         if (lattice.clearance[a] > radius)
             continue;
         inner_tree.within(lattice.nodes[a], radius, near);

@@ -188,7 +188,9 @@ class PointTree
     explicit PointTree(Positions points);
 
     /// \return the index of the point nearest to p (the lowest index on ties), −1 when empty.
-    int nearest(const Vec3& p) const;
+    /// \param hint a point index (or −1) whose distance bounds the search from the start: a
+    ///        good guess, such as the answer for a nearby query, makes the search faster
+    int nearest(const Vec3& p, int hint = -1) const;
 
     /// Fills `out` with the indices of the points within `radius` of p (closed ball), in no
     /// particular order (cleared first).
