@@ -85,6 +85,12 @@ TEST(TrianglesIntersect, KnownConfigurations)
     EXPECT_TRUE(triangles_intersect(a, b, c, {1, 0, 0}, {2, 0, 1}, {2, 1, -1}));
     EXPECT_TRUE(triangles_intersect(a, b, c, {0.1, 0.1, 0}, {2, 0.1, 0}, {0.1, 2, 0}));
     EXPECT_FALSE(triangles_intersect(a, b, c, {2, 2, 0}, {3, 2, 0}, {2, 3, 0}));
+    // A triangle whose plane holds the x axis and its copy far along x: coplanar up to the
+    // rounding of the translation, apart.
+    const Vec3 p(-0.144727, 0.622416, 0.628192), q(-5.4871e-19, 0.471096, 0.762249), r(0.144727, 0.622416, 0.628192);
+    const Vec3 x(3, 0, 0);
+    EXPECT_FALSE(triangles_intersect(p, q, r, p + x, q + x, r + x));
+    EXPECT_FALSE(triangles_intersect(p + x, q + x, r + x, p, q, r));
 }
 
 TEST(TrianglesIntersect, SymmetricAndIndependentOfCornerOrder)

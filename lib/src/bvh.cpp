@@ -13,11 +13,15 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int leaf_size = 4;       // triangles per BVH leaf
 constexpr int point_leaf_size = 8; // points searched by brute force in a k-d range
 
+// Quadruple precision (113-bit significand, software arithmetic in libgcc) for the rare
+// determinants that double precision cannot sign.
+__extension__ typedef __float128 Quad;
+
 // (b − a) × (c − a) · (d − a): positive when d lies on the side of plane (a, b, c) its normal
-// points to. Evaluated as Shewchuk's det[a − d; b − d; c − d] (negated), and 0 when that lies
-// within his error bound of zero ("Adaptive Precision Floating-Point Arithmetic and Fast Robust
-// Geometric Predicates", 1997, o3derrboundA): a sign that is returned is the exact sign, and a
-// configuration within rounding of degenerate is decided as the degenerate one.
+// points to. Evaluated as Shewchuk's det[a − d; b − d; c − d] (negated) with his error bound
+// ("Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997,
+// o3derrboundA); within the bound, again in quadruple precision with the bound scaled to it,
+// and 0 only when that cannot sign it either (a configuration degenerate to within ~1e-33).
 double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 {
     const Vec3 ad = a - d, bd = b - d, cd = c - d;
@@ -28,23 +32,34 @@ double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
     const double permanent = (std::abs(bc_yz) + std::abs(bc_zy)) * std::abs(ad.x()) +
                              (std::abs(ca_yz) + std::abs(ca_zy)) * std::abs(bd.x()) +
                              (std::abs(ab_yz) + std::abs(ab_zy)) * std::abs(cd.x());
-    if (std::abs(det) <= 7.7715611723761027e-16 * permanent)
-        return 0.0;
-    return -det;
+    if (std::abs(det) > 7.7715611723761027e-16 * permanent)
+        return -det;
+    auto q = [](double x) { return static_cast<Quad>(x); };
+    const Quad adx = q(a.x()) - q(d.x()), ady = q(a.y()) - q(d.y()), adz = q(a.z()) - q(d.z());
+    const Quad bdx = q(b.x()) - q(d.x()), bdy = q(b.y()) - q(d.y()), bdz = q(b.z()) - q(d.z());
+    const Quad cdx = q(c.x()) - q(d.x()), cdy = q(c.y()) - q(d.y()), cdz = q(c.z()) - q(d.z());
+    const Quad exact = adx * (bdy * cdz - bdz * cdy) + bdx * (cdy * adz - cdz * ady) + cdx * (ady * bdz - adz * bdy);
+    const Quad bound = static_cast<Quad>(7.0e-34) * static_cast<Quad>(permanent);
+    return exact > bound ? -1.0 : exact < -bound ? 1.0 : 0.0;  // callers use the sign alone
 }
 
 using Vec2 = Eigen::Vector2d;
 
 // Positive when a, b, c turn counter-clockwise: Shewchuk's orient2d, relative to c (so swapping
-// a and b negates it exactly), 0 within his error bound (ccwerrboundA).
+// a and b negates it exactly), with his error bound (ccwerrboundA) and the same quadruple-
+// precision second stage as orient3d.
 double orient2d(const Vec2& a, const Vec2& b, const Vec2& c)
 {
     const double left = (a.x() - c.x()) * (b.y() - c.y());
     const double right = (a.y() - c.y()) * (b.x() - c.x());
     const double det = left - right;
-    if (std::abs(det) <= 3.3306690738754716e-16 * (std::abs(left) + std::abs(right)))
-        return 0.0;
-    return det;
+    const double permanent = std::abs(left) + std::abs(right);
+    if (std::abs(det) > 3.3306690738754716e-16 * permanent)
+        return det;
+    auto q = [](double x) { return static_cast<Quad>(x); };
+    const Quad exact = (q(a.x()) - q(c.x())) * (q(b.y()) - q(c.y())) - (q(a.y()) - q(c.y())) * (q(b.x()) - q(c.x()));
+    const Quad bound = static_cast<Quad>(3.0e-34) * static_cast<Quad>(permanent);
+    return exact > bound ? 1.0 : exact < -bound ? -1.0 : 0.0;
 }
 
 int sign_of(double x) { return (x > 0.0) - (x < 0.0); }
@@ -210,7 +225,9 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
     const int sp = sign_of(orient3d(a, b, c, p)), sq = sign_of(orient3d(a, b, c, q));
     if (sp * sq > 0)
         return false;
-    if (sp == 0 && sq == 0)  // coplanar: an end inside, or a side crossed, in the plane
+    // The line pq against the three sides (all zero: the line lies in the plane, within rounding).
+    const int s0 = sign_of(orient3d(p, q, a, b)), s1 = sign_of(orient3d(p, q, b, c)), s2 = sign_of(orient3d(p, q, c, a));
+    if ((sp == 0 && sq == 0) || (s0 == 0 && s1 == 0 && s2 == 0))  // coplanar: decided in the plane
     {
         const Projection project(normal);
         const Vec2 p2 = project(p), q2 = project(q), a2 = project(a), b2 = project(b), c2 = project(c);
@@ -220,7 +237,6 @@ bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, co
     }
     // The segment meets the plane in one point; it lies in the triangle when the line pq passes
     // on the same side of all three sides.
-    const int s0 = sign_of(orient3d(p, q, a, b)), s1 = sign_of(orient3d(p, q, b, c)), s2 = sign_of(orient3d(p, q, c, a));
     return !((s0 < 0 || s1 < 0 || s2 < 0) && (s0 > 0 || s1 > 0 || s2 > 0));
 }
 

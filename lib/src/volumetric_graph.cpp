@@ -126,17 +126,27 @@ std::vector<Part> closed_parts(const Mesh& mesh, const Positions& p, const std::
     return parts;
 }
 
-// Area-weighted vertex normals, turned outward by each vertex's part orientation.
+// Angle-weighted vertex normals (Thürmer & Wüthrich 1998), turned outward by each vertex's part
+// orientation. Unlike area weights they do not depend on how the surface is triangulated, and
+// at a crease they point between its sides, so stepping along −n moves a crease vertex inward
+// with respect to all of its triangles more often.
 void vertex_normals(const Positions& x, const std::vector<Triangle>& triangles, const std::vector<int>& orientation,
                     Positions& normals)
 {
     normals.setZero(x.rows(), 3);
     for (const Triangle& t : triangles)
     {
-        const Vec3 a = x.row(t[0]), b = x.row(t[1]), c = x.row(t[2]);
-        const Eigen::RowVector3d n = (b - a).cross(c - a).transpose();
-        for (int v : t)
-            normals.row(v) += n;
+        const std::array<Vec3, 3> c{x.row(t[0]).transpose(), x.row(t[1]).transpose(), x.row(t[2]).transpose()};
+        const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
+        const double area2 = n.norm();
+        if (area2 == 0.0)
+            continue;
+        for (int k = 0; k < 3; ++k)
+        {
+            const Vec3 u = c[(k + 1) % 3] - c[k], w = c[(k + 2) % 3] - c[k];
+            const double angle = std::atan2(u.cross(w).norm(), u.dot(w));
+            normals.row(t[k]) += (angle / area2) * n.transpose();
+        }
     }
     for (Eigen::Index v = 0; v < normals.rows(); ++v)
     {
@@ -177,9 +187,25 @@ struct Shell
 
 // Offsets the surface along `direction` (−1 inward, +1 outward) times the outward normal, as
 // the file comment of the header describes.
+// The pairs of mesh triangles that already intersect (sorted, each as {f, g} with f < g).
+std::vector<std::array<int, 2>> surface_defects(const TriangleBvh& surface)
+{
+    std::vector<std::array<int, 2>> pairs, defects;
+    surface.overlapping_pairs(surface, {}, pairs);
+    const auto& triangles = surface.triangles();
+    for (const auto& [f, g] : pairs)
+        if (triangles_intersect_apart_from_shared(triangles[f], surface.corners(f), triangles[g], surface.corners(g)))
+            defects.push_back({f, g});
+    std::sort(defects.begin(), defects.end());
+    return defects;
+}
+
+// `defects`: the mesh's own intersecting triangle pairs, which the shell keeps rather than
+// counts (at the start the shell is the mesh, so they are not the steps' doing).
 Shell offset_shell(const Positions& p, const std::vector<Triangle>& triangles, const TriangleBvh& surface,
                    const std::vector<int>& orientation, const VertexFaces& around, std::vector<double> target,
-                   int direction, const VolumetricGraphOptions& options)
+                   int direction, const std::vector<std::array<int, 2>>& defects,
+                   const VolumetricGraphOptions& options)
 {
     const int n = static_cast<int>(p.rows());
     const int faces = static_cast<int>(triangles.size());
@@ -214,6 +240,10 @@ Shell offset_shell(const Positions& p, const std::vector<Triangle>& triangles, c
     // offset_steps · 2^halvings rounds.
     const int max_rounds = (options.offset_steps << options.step_refinements) + options.step_refinements + 1;
 
+    auto is_defect = [&](int f, int g) {
+        return !defects.empty() && std::binary_search(defects.begin(), defects.end(),
+                                                      std::array<int, 2>{std::min(f, g), std::max(f, g)});
+    };
     auto is_moving = [&](int f) {
         const Triangle& t = triangles[f];
         return moving[t[0]] || moving[t[1]] || moving[t[2]];
@@ -235,7 +265,8 @@ Shell offset_shell(const Positions& p, const std::vector<Triangle>& triangles, c
         bvh.overlapping_pairs(bvh, wanted, pairs);
         for (const auto& [f, g] : pairs)
             if ((!bad[f] || !bad[g]) &&
-                triangles_intersect_apart_from_shared(triangles[f], bvh.corners(f), triangles[g], bvh.corners(g)))
+                triangles_intersect_apart_from_shared(triangles[f], bvh.corners(f), triangles[g], bvh.corners(g)) &&
+                !is_defect(f, g))
             {
                 bad[f] = is_moving(f);
                 bad[g] = is_moving(g);
@@ -248,7 +279,8 @@ Shell offset_shell(const Positions& p, const std::vector<Triangle>& triangles, c
                 continue;
             const Triangle& t = triangles[f];
             const Triangle ids{surface_id(t[0]), surface_id(t[1]), surface_id(t[2])};
-            if (triangles_intersect_apart_from_shared(ids, bvh.corners(f), triangles[g], surface.corners(g)))
+            if (triangles_intersect_apart_from_shared(ids, bvh.corners(f), triangles[g], surface.corners(g)) &&
+                !is_defect(f, g))
                 bad[f] = any = true;
         }
         return any;
@@ -604,6 +636,7 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
             orientation[v] = part.orientation;
     const TriangleBvh surface(p, triangles);
     const VertexFaces around(n, triangles);
+    const std::vector<std::array<int, 2>> defects = surface_defects(surface);
     Positions normals;
     vertex_normals(p, triangles, orientation, normals);
 
@@ -611,7 +644,7 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
         offset_shell(p, triangles, surface, orientation, around,
                      target_offsets(mesh, p, surface, normals, parts, -1, options.inner_thickness_fraction,
                                     options.inner_max_offset, options.offset_slope),
-                     -1, options);
+                     -1, defects, options);
     const bool has_outer = options.outer_max_offset > 0.0;
     Shell outer;
     if (has_outer)
@@ -619,7 +652,7 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
                              target_offsets(mesh, p, surface, normals, parts, +1,
                                             options.outer_thickness_fraction, options.outer_max_offset,
                                             options.offset_slope),
-                             +1, options);
+                             +1, defects, options);
 
     // Lattice spacing: the inner shell's mean edge length, grown to keep within the node budget
     // (a BCC lattice of spacing h has 2/h³ nodes per unit volume).
@@ -706,6 +739,7 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
         s.outer = reached_of(outer);
     s.lattice_spacing = h;
     s.undone_steps = inner.undone + outer.undone;
+    s.surface_intersections = static_cast<int>(defects.size());
     s.components = components;
     s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return graph;

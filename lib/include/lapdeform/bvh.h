@@ -11,10 +11,10 @@
 /// graph needs exact shared-vertex rules for the triangles of one mesh (adjacent triangles touch
 /// but must not count as intersecting), double precision and refitting after every offset step.
 ///
-/// Predicates are orientation determinants with Shewchuk's static error bound: a determinant
-/// within the bound of zero counts as zero, so every sign used is exact, and a configuration
-/// within rounding of a degenerate one (coplanar, collinear, touching) is decided as that
-/// degenerate one. Touching counts as intersecting.
+/// Predicates are orientation determinants with Shewchuk's static error bound, re-evaluated in
+/// quadruple precision where double precision cannot sign them; only a configuration degenerate
+/// to within that precision (in practice: exactly coplanar, collinear or touching) counts as
+/// degenerate. Touching counts as intersecting.
 
 #include <lapdeform/types.h>
 

@@ -12,7 +12,9 @@
 ///    fraction of the component's bounding-box diagonal. After every step the moved triangles
 ///    are tested, with exact shared-vertex rules, against M_in itself and against M (a BVH of
 ///    each); the vertices of an offending triangle go back, halve their step and, after
-///    `step_refinements` halvings, stop. So M_in never intersects itself or M.
+///    `step_refinements` halvings, stop. So M_in never intersects itself or M — but where M
+///    intersects itself already (the tiger has 222 such triangle pairs), M_in keeps the same
+///    pairs intersecting rather than freezing there: at the start M_in is M.
 /// 2. **Lattice**: a body-centred cubic lattice (grid points and cell centres) of spacing about
 ///    the shell's mean edge length (bounded by a node budget), its nodes kept when strictly
 ///    inside M_in (exact winding numbers along the grid lines) and at least a clearance away
@@ -111,6 +113,8 @@ struct GraphStatistics
     OffsetReached outer;           ///< zero without an outer shell
     double lattice_spacing = 0.0;  ///< in mesh units
     int undone_steps = 0;          ///< vertex steps undone because they made a shell intersect
+    int surface_intersections = 0; ///< pairs of mesh triangles that already intersect each other
+                                   ///< (tolerated: the shells do not count them)
     int components = 0;            ///< connected parts of the graph (= the mesh's components)
     double build_ms = 0.0;         ///< wall-clock time of `volumetric_graph`
 };
