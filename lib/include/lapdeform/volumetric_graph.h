@@ -13,7 +13,7 @@
 ///    are tested, with exact shared-vertex rules, against M_in itself and against M (a BVH of
 ///    each); the vertices of an offending triangle go back, halve their step and, after
 ///    `step_refinements` halvings, stop. So M_in never intersects itself or M — but where M
-///    intersects itself already (the tiger has 222 such triangle pairs), M_in keeps the same
+///    intersects itself already (the tiger has 216 such triangle pairs), M_in keeps the same
 ///    pairs intersecting rather than freezing there: at the start M_in is M.
 /// 2. **Lattice**: a body-centred cubic lattice (grid points and cell centres) of spacing about
 ///    the shell's mean edge length (bounded by a node budget), its nodes kept when strictly
