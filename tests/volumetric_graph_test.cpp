@@ -321,7 +321,8 @@ TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
     EXPECT_THROW(volumetric_graph(with_isolated), InvalidInput);
 }
 
-TEST(VolumetricGraph, TigerIsConnectedAndItsShellsInside)
+// In the SharedMeshes suite, which CI leaves out of the sanitizer run (minutes there).
+TEST(SharedMeshes, TigerVolumetricGraphIsConnectedAndInside)
 {
     const auto path = shared_mesh("tiger.obj");
     if (!path)
