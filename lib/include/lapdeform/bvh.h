@@ -11,10 +11,10 @@
 /// graph needs exact shared-vertex rules for the triangles of one mesh (adjacent triangles touch
 /// but must not count as intersecting), double precision and refitting after every offset step.
 ///
-/// Predicates are orientation determinants with Shewchuk's static error bound: a determinant
-/// within the bound of zero counts as zero, so every sign used is exact, and a configuration
-/// within rounding of a degenerate one (coplanar, collinear, touching) is decided as that
-/// degenerate one. Touching counts as intersecting.
+/// Predicates are orientation determinants with Shewchuk's static error bound, re-evaluated in
+/// quadruple precision where double precision cannot sign them; only a configuration degenerate
+/// to within that precision (in practice: exactly coplanar, collinear or touching) counts as
+/// degenerate. Touching counts as intersecting.
 
 #include <lapdeform/types.h>
 
@@ -188,7 +188,9 @@ class PointTree
     explicit PointTree(Positions points);
 
     /// \return the index of the point nearest to p (the lowest index on ties), −1 when empty.
-    int nearest(const Vec3& p) const;
+    /// \param hint a point index (or −1) whose distance bounds the search from the start: a
+    ///        good guess, such as the answer for a nearby query, makes the search faster
+    int nearest(const Vec3& p, int hint = -1) const;
 
     /// Fills `out` with the indices of the points within `radius` of p (closed ball), in no
     /// particular order (cleared first).
