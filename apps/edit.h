@@ -27,7 +27,7 @@ struct EditArguments
     std::string constraints;
     std::string method;
     VolumetricGraphOptions graph;
-    double graph_weight = 1.0;
+    double graph_weight = 3.0;
     std::string non_manifold = "split";
     bool clamp = false;
     double handle_weight = 1.0;

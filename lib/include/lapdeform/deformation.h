@@ -57,9 +57,10 @@ struct DeformationOptions
     StrengthOptions strength;    ///< default: geodesic distance, smoothstep falloff
     Method method = Method::Surface;  ///< default: the surface Laplacian alone
     VolumetricGraphOptions graph;     ///< the graph of `Method::Volumetric` and its L_G weights
-    double graph_weight = 1.0;  ///< α₀ ∈ [1e-8, 1e8]: the graph term's weight is
-                                ///< α = α₀·|M|/|G| (surface vertices over graph points), so
-                                ///< α₀ = 1 weighs both terms alike per point; default 1
+    double graph_weight = 3.0;  ///< α₀ ∈ [1e-8, 1e8]: the graph term's weight is
+                                ///< α = α₀·|M|/|G| (surface vertices over graph points);
+                                ///< default 3, the best of 1, 3, 10, 30 in docs/vgl.md (more
+                                ///< keeps bars' volume but costs detail and the armadillo's)
     Interpolation interpolation = Interpolation::Slerp;  ///< default: slerp
     SolverKind solver = SolverKind::Auto;  ///< default: the fastest Cholesky this build has
     Ordering ordering = Ordering::AMD;     ///< fill-reducing ordering of the CHOLMOD back ends
