@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.21)
+cmake_minimum_required(VERSION 3.22)
 project(lapdeform VERSION 0.1.0
   DESCRIPTION "Large mesh deformation with Laplacian coordinates"
   LANGUAGES CXX)
