@@ -170,18 +170,10 @@ TEST_P(EveryBackEnd, RigidMotionOfEveryConstraintIsReproducedExactly)
     const BarCase bar;
     Deformer deformer(bar.mesh, options());
     deformer.set_constraints(bar.handle, bar.fixed);
-    const auto motion = HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5});
-    const Positions P = positions(bar.mesh);
-    Positions expected(P.rows(), 3);
-    for (Eigen::Index i = 0; i < P.rows(); ++i)
-        expected.row(i) = motion.apply(P.row(i).transpose()).transpose();
-    Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
-    for (std::size_t k = 0; k < bar.handle.size(); ++k)
-        q.row(k) = expected.row(bar.handle[k]);
-    for (std::size_t k = 0; k < bar.fixed.size(); ++k)
-        f.row(k) = expected.row(bar.fixed[k]);
-    const std::vector<Mat3> R(P.rows(), motion.linear());
-    EXPECT_LT(max_distance(deformer.deform(R, q, f), expected), kExact * diagonal(P));
+    const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed,
+                                      HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5}));
+    EXPECT_LT(max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected),
+              kExact * diagonal(r.expected));
 }
 
 INSTANTIATE_TEST_SUITE_P(

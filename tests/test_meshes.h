@@ -2,6 +2,7 @@
 // Small procedural meshes with known answers, for the kernel and matrix tests.
 
 #include <lapdeform/shapes.h>
+#include <lapdeform/transform.h>
 #include <lapdeform/types.h>
 
 #include <cmath>
@@ -73,6 +74,34 @@ inline Mesh scaled(Mesh mesh, double s)
     for (auto v : mesh.vertices())
         mesh.point(v) *= s;
     return mesh;
+}
+
+/// A rigid motion of a whole mesh as the general solve `Deformer::deform(T, q, f)` takes it:
+/// every vertex's image, the handle's and the fixed set's targets, and T_i = the rotation.
+struct RigidMotion
+{
+    Positions expected;
+    Positions handle_targets;
+    Positions fixed_targets;
+    std::vector<Mat3> transforms;
+};
+
+inline RigidMotion rigid_motion(const Mesh& mesh, const VertexIndices& handle,
+                                const VertexIndices& fixed, const HandleTransform& motion)
+{
+    RigidMotion r;
+    const Positions P = positions(mesh);
+    r.expected.resize(P.rows(), 3);
+    for (Eigen::Index i = 0; i < P.rows(); ++i)
+        r.expected.row(i) = motion.apply(P.row(i).transpose()).transpose();
+    r.handle_targets.resize(static_cast<Eigen::Index>(handle.size()), 3);
+    for (std::size_t k = 0; k < handle.size(); ++k)
+        r.handle_targets.row(static_cast<Eigen::Index>(k)) = r.expected.row(handle[k]);
+    r.fixed_targets.resize(static_cast<Eigen::Index>(fixed.size()), 3);
+    for (std::size_t k = 0; k < fixed.size(); ++k)
+        r.fixed_targets.row(static_cast<Eigen::Index>(k)) = r.expected.row(fixed[k]);
+    r.transforms.assign(static_cast<std::size_t>(P.rows()), motion.linear());
+    return r;
 }
 
 }  // namespace lapdeform::test
