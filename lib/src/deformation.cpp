@@ -127,6 +127,9 @@ Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_ind
     b.unknown.resize(u, u);
     b.coupling.resize(u, static_cast<Eigen::Index>(held.size()));
     auto fill = [&](SparseMatrix& block, const VertexIndices& columns, bool diagonal) {
+        if (block.cols() == 0)
+            return;  // nothing held (or nothing unknown): Eigen's makeCompressed reads past an
+                     // empty matrix's outer index
         Eigen::VectorXi count(block.cols());
         for (Eigen::Index j = 0; j < block.cols(); ++j)
         {
