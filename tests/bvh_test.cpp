@@ -93,6 +93,20 @@ TEST(TrianglesIntersect, KnownConfigurations)
     EXPECT_FALSE(triangles_intersect(p + x, q + x, r + x, p, q, r));
 }
 
+TEST(TrianglesIntersect, ExactlyCoplanarInATiltedPlane)
+{
+    // Points with only two (y, z) pairs lie in one plane exactly, though double rounds every
+    // determinant of them to a value its error bound cannot sign (the offset sides of a bar).
+    auto p = [](double x) { return Vec3(x, 0.4375, 0.375); };
+    auto q = [](double x) { return Vec3(x, 0.44643928678592865, 0.44643928678592865); };
+    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(0.25), q(0), q(1)));      // overlapping
+    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(1), p(2), q(1.5)));       // one corner shared
+    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.5), p(2), p(3), q(2.5)));      // apart
+    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.875), p(1.5), q(1), q(2)));    // apart, side by side
+    EXPECT_TRUE(segment_intersects_triangle(p(-1), q(2), p(0), p(1), q(0.5)));     // across it
+    EXPECT_FALSE(segment_intersects_triangle(p(-1), q(0), p(0), p(1), q(0.5)));    // beside it
+}
+
 TEST(TrianglesIntersect, SymmetricAndIndependentOfCornerOrder)
 {
     const TriangleSoup soup = random_soup(60, 0.4, 7);

@@ -1,8 +1,11 @@
 #include <lapdeform/bvh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <optional>
 #include <utility>
 
 namespace lapdeform {
@@ -13,16 +16,70 @@ constexpr double pi = 3.14159265358979323846;
 constexpr int leaf_size = 4;       // triangles per BVH leaf
 constexpr int point_leaf_size = 8; // points searched by brute force in a k-d range
 
-// Quadruple precision (113-bit significand, software arithmetic in libgcc) for the rare
-// determinants that double precision cannot sign.
+// The sign stages of the predicates below: double with an a-priori error bound; exact
+// expansion arithmetic where the coordinate differences are exact in double (nearby points, so
+// nearly always where the first stage fails: the exactly degenerate configurations of grids
+// and of shells offset along axis-aligned normals); otherwise quadruple precision (113-bit
+// significand, software arithmetic in libgcc).
 __extension__ typedef __float128 Quad;
 
-// (b − a) × (c − a) · (d − a): positive when d lies on the side of plane (a, b, c) its normal
-// points to. Evaluated as Shewchuk's det[a − d; b − d; c − d] (negated) with his error bound
-// ("Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric Predicates", 1997,
-// o3derrboundA); within the bound, again in quadruple precision with the bound scaled to it,
-// and 0 only when that cannot sign it either (a configuration degenerate to within ~1e-33).
-double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+// Shewchuk, "Adaptive Precision Floating-Point Arithmetic and Fast Robust Geometric
+// Predicates" (1997): a sum of doubles whose components do not overlap, in increasing order of
+// magnitude, so that its sign is its largest component's. An addition adds at most one
+// component: room for orient3d's 24.
+class Expansion
+{
+  public:
+    // Adds x exactly (Grow-Expansion, zero components dropped).
+    void add(double x)
+    {
+        int kept = 0;
+        for (int i = 0; i < size_; ++i) {
+            const auto [sum, error] = two_sum(x, terms_[i]);
+            x = sum;
+            if (error != 0.0)
+                terms_[kept++] = error;
+        }
+        if (x != 0.0)
+            terms_[kept++] = x;
+        size_ = kept;
+    }
+    void add_product(double a, double b)  // a·b exactly
+    {
+        const double p = a * b;
+        add(std::fma(a, b, -p));
+        add(p);
+    }
+    void add_scaled(const Expansion& e, double b)  // e·b exactly
+    {
+        for (int i = 0; i < e.size_; ++i)
+            add_product(e.terms_[i], b);
+    }
+    int sign() const { return size_ == 0 ? 0 : terms_[size_ - 1] > 0.0 ? 1 : -1; }
+
+  private:
+    static std::pair<double, double> two_sum(double a, double b)
+    {
+        const double sum = a + b, b_virtual = sum - a, a_virtual = sum - b_virtual;
+        return {sum, (a - a_virtual) + (b - b_virtual)};
+    }
+    std::array<double, 24> terms_{};
+    int size_ = 0;
+};
+
+// a − b when double computes it exactly (Sterbenz: within a factor 2 of each other, or an
+// operand zero), else nothing.
+std::optional<double> exact_difference(double a, double b)
+{
+    const double difference = a - b, b_virtual = a - difference, a_virtual = difference + b_virtual;
+    if ((a - a_virtual) + (b_virtual - b) != 0.0)
+        return std::nullopt;
+    return difference;
+}
+
+// det[a − d; b − d; c − d] in double with Shewchuk's a-priori bound o3derrboundA = (7 + 56ε)ε
+// (which covers the differences too): its sign, or nothing when the bound does not exclude 0.
+std::optional<int> filtered_orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
 {
     const Vec3 ad = a - d, bd = b - d, cd = c - d;
     const double bc_yz = bd.y() * cd.z(), bc_zy = bd.z() * cd.y();
@@ -32,33 +89,98 @@ double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
     const double permanent = (std::abs(bc_yz) + std::abs(bc_zy)) * std::abs(ad.x()) +
                              (std::abs(ca_yz) + std::abs(ca_zy)) * std::abs(bd.x()) +
                              (std::abs(ab_yz) + std::abs(ab_zy)) * std::abs(cd.x());
-    if (std::abs(det) > 7.7715611723761027e-16 * permanent)
-        return -det;
+    constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
+    const double bound = (7 + 56 * eps) * eps * permanent;
+    if (det > bound)
+        return 1;
+    if (det < -bound)
+        return -1;
+    return std::nullopt;
+}
+
+// The same determinant's exact sign when the nine differences are exact, else nothing.
+// Products that underflow are outside its assumptions, as in Shewchuk's predicates.
+std::optional<int> exact_orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+    std::array<double, 9> x{};  // a − d, b − d, c − d
+    const std::array<const Vec3*, 3> rows = {&a, &b, &c};
+    for (int i = 0; i < 3; ++i)
+        for (int k = 0; k < 3; ++k) {
+            const std::optional<double> difference = exact_difference((*rows[i])[k], d[k]);
+            if (!difference)
+                return std::nullopt;
+            x[3 * i + k] = *difference;
+        }
+    // Expanded along the first column: Σ_i (row i)_x · (minor of the other two rows in y, z).
+    // A minor whose two products round alike, with the same error, is exactly 0: the common
+    // case of a degenerate configuration, so it is skipped before any expansion is formed.
+    Expansion det;
+    for (int i = 0; i < 3; ++i) {
+        const int j = (i + 1) % 3, k = (i + 2) % 3;
+        const double u = x[3 * j + 1], v = x[3 * k + 2], w = x[3 * j + 2], z = x[3 * k + 1];
+        const double uv = u * v, wz = w * z;
+        if (x[3 * i] == 0.0 || (uv == wz && std::fma(u, v, -uv) == std::fma(w, z, -wz)))
+            continue;
+        Expansion minor;
+        minor.add_product(u, v);
+        minor.add_product(-w, z);
+        det.add_scaled(minor, x[3 * i]);
+    }
+    return det.sign();
+}
+
+// The same determinant in quadruple precision with the bound scaled to it: its sign, or 0 when
+// that cannot sign it either (a configuration degenerate to within ~1e-33).
+int quad_orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
     auto q = [](double x) { return static_cast<Quad>(x); };
+    auto abs = [](Quad x) { return x < 0 ? -x : x; };
     const Quad adx = q(a.x()) - q(d.x()), ady = q(a.y()) - q(d.y()), adz = q(a.z()) - q(d.z());
     const Quad bdx = q(b.x()) - q(d.x()), bdy = q(b.y()) - q(d.y()), bdz = q(b.z()) - q(d.z());
     const Quad cdx = q(c.x()) - q(d.x()), cdy = q(c.y()) - q(d.y()), cdz = q(c.z()) - q(d.z());
-    const Quad exact = adx * (bdy * cdz - bdz * cdy) + bdx * (cdy * adz - cdz * ady) + cdx * (ady * bdz - adz * bdy);
-    const Quad bound = static_cast<Quad>(7.0e-34) * static_cast<Quad>(permanent);
-    return exact > bound ? -1.0 : exact < -bound ? 1.0 : 0.0;  // callers use the sign alone
+    const Quad bc = bdy * cdz - bdz * cdy, ca = cdy * adz - cdz * ady, ab = ady * bdz - adz * bdy;
+    const Quad det = adx * bc + bdx * ca + cdx * ab;
+    const Quad permanent = (abs(bdy * cdz) + abs(bdz * cdy)) * abs(adx) + (abs(cdy * adz) + abs(cdz * ady)) * abs(bdx) +
+                           (abs(ady * bdz) + abs(adz * bdy)) * abs(cdx);
+    const Quad bound = static_cast<Quad>(7.0e-34) * permanent;
+    return det > bound ? 1 : det < -bound ? -1 : 0;
+}
+
+// (b − a) × (c − a) · (d − a): positive when d lies on the side of plane (a, b, c) its normal
+// points to (the negated det of `filtered_orient3d`), through the stages above; 0 when
+// degenerate.
+double orient3d(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d)
+{
+    std::optional<int> sign = filtered_orient3d(a, b, c, d);
+    if (!sign)
+        sign = exact_orient3d(a, b, c, d);
+    return -(sign ? *sign : quad_orient3d(a, b, c, d));  // callers use the sign alone
 }
 
 using Vec2 = Eigen::Vector2d;
 
-// Positive when a, b, c turn counter-clockwise: Shewchuk's orient2d, relative to c (so swapping
-// a and b negates it exactly), with his error bound (ccwerrboundA) and the same quadruple-
-// precision second stage as orient3d.
+// Positive when a, b, c turn counter-clockwise: Shewchuk's orient2d, det[a − c; b − c] (so
+// swapping a and b negates it exactly), with his bound ccwerrboundA = (3 + 16ε)ε and the same
+// later stages as orient3d.
 double orient2d(const Vec2& a, const Vec2& b, const Vec2& c)
 {
     const double left = (a.x() - c.x()) * (b.y() - c.y());
     const double right = (a.y() - c.y()) * (b.x() - c.x());
     const double det = left - right;
-    const double permanent = std::abs(left) + std::abs(right);
-    if (std::abs(det) > 3.3306690738754716e-16 * permanent)
+    constexpr double eps = std::numeric_limits<double>::epsilon() / 2;
+    if (std::abs(det) > (3 + 16 * eps) * eps * (std::abs(left) + std::abs(right)))
         return det;
+    const std::optional<double> acx = exact_difference(a.x(), c.x()), acy = exact_difference(a.y(), c.y());
+    const std::optional<double> bcx = exact_difference(b.x(), c.x()), bcy = exact_difference(b.y(), c.y());
+    if (acx && acy && bcx && bcy) {
+        Expansion exact;
+        exact.add_product(*acx, *bcy);
+        exact.add_product(-*acy, *bcx);
+        return exact.sign();
+    }
     auto q = [](double x) { return static_cast<Quad>(x); };
-    const Quad exact = (q(a.x()) - q(c.x())) * (q(b.y()) - q(c.y())) - (q(a.y()) - q(c.y())) * (q(b.x()) - q(c.x()));
-    const Quad bound = static_cast<Quad>(3.0e-34) * static_cast<Quad>(permanent);
+    const Quad ql = (q(a.x()) - q(c.x())) * (q(b.y()) - q(c.y())), qr = (q(a.y()) - q(c.y())) * (q(b.x()) - q(c.x()));
+    const Quad exact = ql - qr, bound = static_cast<Quad>(3.0e-34) * ((ql < 0 ? -ql : ql) + (qr < 0 ? -qr : qr));
     return exact > bound ? 1.0 : exact < -bound ? -1.0 : 0.0;
 }
 
