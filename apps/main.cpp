@@ -8,8 +8,32 @@
 #include <iostream>
 #include <new>
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
+namespace {
+
+// Keeps freed memory in the process for the next factorisation. glibc returns blocks above its
+// mmap threshold, and the heap's top beyond its trim threshold, to the kernel on free, so each
+// setup of a session (bench, view) faulted its workspaces in afresh: on this project's 2-core
+// VM, half of the tiger's setup under load (README, Benchmarks). Blocks over 64 MiB
+// are still mapped and unmapped (a large factor is not kept twice). A program linking the
+// library gets the same with GLIBC_TUNABLES=glibc.malloc.mmap_threshold=67108864:
+// glibc.malloc.trim_threshold=268435456.
+void keep_freed_memory()
+{
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
+}  // namespace
+
 int main(int argc, char** argv)
 {
+    keep_freed_memory();
     CLI::App app{"lapdeform: large mesh deformation with Laplacian coordinates "
                  "(Zhou et al., SIGGRAPH 2005)",
                  "lapdeform"};
