@@ -179,6 +179,8 @@ std::string csv(const std::vector<Row>& rows)
 void run(const CompareArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
+    if (command.count("--clamp") > 0)  // each scheme says whether it clamps
+        throw InvalidInput("--clamp: compare takes clamping as a scheme; name cotan-clamped in --weights");
     DeformationOptions options = deformation_options(a.edit, command);
     // A list not given is the options' one value, so that `--preset report` runs the report's
     // system exactly; but for the schemes, which are three unless a preset names one.

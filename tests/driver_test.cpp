@@ -219,6 +219,8 @@ TEST_F(Driver, CompareRefusesWhatCannotBeCompared)
                    "bogus");
     expect_refused("compare creature.obj --handle group:head --rotate x:-15 --weights , --quiet", "--weights");
     expect_refused("compare creature.obj --handle all --rotate x:-15 --quiet", "every vertex");
+    expect_refused("compare creature.obj --handle group:head --rotate x:-15 --weights cotan --clamp --quiet",
+                   "cotan-clamped");
     // An open mesh has no volume ratio: n/a, and the other columns still computed.
     const Shape grid{make_grid(6, 6), {}};
     write_mesh(dir_ / "grid.obj", grid.mesh);
