@@ -1,16 +1,22 @@
 #include "test_printers.h"
 
+#include "test_meshes.h"
+
 #include <lapdeform/errors.h>
+#include <lapdeform/laplacian.h>
+#include <lapdeform/metrics.h>
 #include <lapdeform/transform.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace lapdeform {
 namespace {
 
 constexpr double kRoundoff = 1e-12;
+constexpr double kFitted = 1e-10;  // a rotation fitted by SVD to exactly rotated edge vectors
 
 Mat3 rotation(const Vec3& axis, double degrees)
 {
@@ -119,6 +125,108 @@ TEST(PartialTransform, IsTheFractionOfTheAngleAndTranslation)
         EXPECT_LT((half.apply(p) - direct.apply(p)).norm(), kRoundoff);
     const auto none = partial_transform(full, 0.0);
     EXPECT_LT((none.apply({3, -1, 2}) - Vec3(3, -1, 2)).norm(), kRoundoff);
+}
+
+Mat3 random_rotation(std::mt19937& rng)
+{
+    std::normal_distribution<double> normal;
+    std::uniform_real_distribution<double> angle(-180.0, 180.0);
+    return rotation(Vec3(normal(rng), normal(rng), normal(rng)), angle(rng));
+}
+
+TEST(ProcrustesRotation, MaximisesTheTraceOverRotations)
+{
+    // R maximises tr(R S) over SO(3): no other rotation does better.
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> entry(-1.0, 1.0);
+    for (int trial = 0; trial < 20; ++trial)
+    {
+        Mat3 S;
+        for (int k = 0; k < 9; ++k)
+            S(k / 3, k % 3) = entry(rng);
+        const Mat3 R = procrustes_rotation(S);
+        EXPECT_NEAR(R.determinant(), 1.0, kRoundoff);
+        EXPECT_LT(max_abs(R.transpose() * R - Mat3::Identity()), kRoundoff);
+        for (int k = 0; k < 50; ++k)
+            EXPECT_LE((random_rotation(rng) * S).trace(), (R * S).trace() + kRoundoff);
+    }
+}
+
+TEST(ProcrustesRotation, CorrectsAReflectionAlongTheWeakestDirection)
+{
+    // S = diag(3, 2, −1): V Uᵀ would be the reflection diag(1, 1, −1); the rotation that best
+    // fits is the identity (tr = 4; turning either strong direction over costs more).
+    const Mat3 R = procrustes_rotation(Vec3(3.0, 2.0, -1.0).asDiagonal());
+    EXPECT_LT(max_abs(R - Mat3::Identity()), kRoundoff);
+}
+
+TEST(FitRotations, RecoverAnExactRotationOfARandomPointSet)
+{
+    std::mt19937 rng(2024);
+    std::uniform_real_distribution<double> coordinate(-1.0, 1.0), weight(0.1, 2.0);
+    std::uniform_int_distribution<int> other(0, 39);
+    constexpr int kPoints = 40;
+    Positions P(kPoints, 3);
+    for (int i = 0; i < kPoints; ++i)
+        P.row(i) << coordinate(rng), coordinate(rng), coordinate(rng);
+    // Five random neighbours each, random positive weights, and a negative one that must not
+    // count; point 0 has only the negative one and point 1 none: both get I.
+    std::vector<Eigen::Triplet<double>> entries;
+    for (int i = 2; i < kPoints; ++i)
+    {
+        for (int k = 0; k < 5; ++k)
+        {
+            const int j = other(rng);
+            if (j != i)
+                entries.emplace_back(i, j, weight(rng));
+        }
+        entries.emplace_back(i, (i + 1) % kPoints, -weight(rng));
+    }
+    entries.emplace_back(0, 5, -1.0);
+    RotationWeights W(kPoints, kPoints);
+    W.setFromTriplets(entries.begin(), entries.end());
+
+    const Mat3 R = random_rotation(rng);
+    const Vec3 t(0.5, -3.0, 2.0);
+    const Positions X = (P * R.transpose()).rowwise() + t.transpose();
+    const std::vector<Mat3> fitted = fit_rotations(W, P, X);
+    ASSERT_EQ(fitted.size(), static_cast<std::size_t>(kPoints));
+    EXPECT_LT(max_abs(fitted[0] - Mat3::Identity()), kRoundoff);
+    EXPECT_LT(max_abs(fitted[1] - Mat3::Identity()), kRoundoff);
+    for (int i = 2; i < kPoints; ++i)
+        EXPECT_LT(max_abs(fitted[i] - R), kFitted) << "point " << i;
+}
+
+TEST(FitRotations, WithTheReferenceWeightsAreTheArapRotations)
+{
+    // metrics.h's ARAP rotations are this fit with the clamped cotangent weights.
+    const Mesh mesh = make_icosphere(2);
+    const Positions P = positions(mesh);
+    Positions X = P;
+    for (Eigen::Index i = 0; i < X.rows(); ++i)  // a twist about z with a bulge: no rigid motion
+    {
+        const double a = 1.5 * P(i, 2);
+        X.row(i) << std::cos(a) * P(i, 0) - std::sin(a) * P(i, 1),
+            std::sin(a) * P(i, 0) + std::cos(a) * P(i, 1), P(i, 2) * (1.0 + 0.3 * P(i, 0));
+    }
+    LaplacianOptions reference;
+    reference.weighting = Weighting::Cotangent;
+    reference.normalization = Normalization::None;
+    reference.clamp_negative = true;
+    const RotationWeights W = -laplacian_matrix(mesh, reference).L;
+    const std::vector<Mat3> fitted = fit_rotations(W, P, X);
+    const std::vector<Mat3> arap = arap_rotations(mesh, X);
+    ASSERT_EQ(fitted.size(), arap.size());
+    for (std::size_t i = 0; i < arap.size(); ++i)
+        EXPECT_LT(max_abs(fitted[i] - arap[i]), kRoundoff) << "vertex " << i;
+}
+
+TEST(FitRotations, SizesThatDoNotMatchAreInvalidInput)
+{
+    const RotationWeights W(3, 3);
+    EXPECT_THROW(fit_rotations(W, Positions::Zero(3, 3), Positions::Zero(2, 3)), InvalidInput);
+    EXPECT_THROW(fit_rotations(RotationWeights(3, 2), Positions::Zero(3, 3), Positions::Zero(3, 3)),
+                 InvalidInput);
 }
 
 }  // namespace

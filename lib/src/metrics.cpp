@@ -1,9 +1,9 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/laplacian.h>
 #include <lapdeform/metrics.h>
+#include <lapdeform/transform.h>
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <Eigen/SparseCore>
 
 #include <algorithm>
@@ -48,22 +48,6 @@ LaplacianMatrix reference_laplacian(const Mesh& rest, const MetricsOptions& opti
     return laplacian_matrix(rest, reference);
 }
 
-Mat3 closest_rotation(const Mat3& S)
-{
-    Eigen::JacobiSVD<Mat3> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 U = svd.matrixU();
-    const Mat3& V = svd.matrixV();
-    Mat3 R = V * U.transpose();
-    if (R.determinant() < 0.0)
-    {
-        // JacobiSVD sorts the singular values in decreasing order, so column 2 is the direction
-        // the one-ring supports least: flipping it costs the least energy.
-        U.col(2) = -U.col(2);
-        R = V * U.transpose();
-    }
-    return R;
-}
-
 // Everything that needs the per-vertex rotations, from one sweep over the vertices.
 struct RotationFit
 {
@@ -72,8 +56,8 @@ struct RotationFit
     double detail_residual = 0.0;
 };
 
-RotationFit fit_rotations(const Eigen::SparseMatrix<double>& L, const Positions& P,
-                          const Positions& X)
+RotationFit fit_reference_rotations(const Eigen::SparseMatrix<double>& L, const Positions& P,
+                                    const Positions& X)
 {
     using Iterator = Eigen::SparseMatrix<double>::InnerIterator;
     const int n = static_cast<int>(L.cols());
@@ -91,7 +75,7 @@ RotationFit fit_rotations(const Eigen::SparseMatrix<double>& L, const Positions&
             if (it.row() != i)
                 S += -it.value() * (row(P, i) - row(P, it.row())) *
                      (row(X, i) - row(X, it.row())).transpose();
-        const Mat3 R = closest_rotation(S);
+        const Mat3 R = procrustes_rotation(S);
         fit.rotations[i] = R;
 
         double weight_sum = 0.0;
@@ -187,13 +171,13 @@ std::vector<Mat3> arap_rotations(const Mesh& rest, const Positions& deformed,
                                  const MetricsOptions& options)
 {
     check_rows("arap_rotations", rest, deformed);
-    return fit_rotations(reference_laplacian(rest, options).L, positions(rest), deformed).rotations;
+    return fit_reference_rotations(reference_laplacian(rest, options).L, positions(rest), deformed).rotations;
 }
 
 double arap_energy(const Mesh& rest, const Positions& deformed, const MetricsOptions& options)
 {
     check_rows("arap_energy", rest, deformed);
-    return fit_rotations(reference_laplacian(rest, options).L, positions(rest), deformed)
+    return fit_reference_rotations(reference_laplacian(rest, options).L, positions(rest), deformed)
         .arap_energy;
 }
 
@@ -232,7 +216,7 @@ DeformationMetrics measure_deformation(const Mesh& rest, const Positions& deform
         m.handle_error_rms = std::sqrt(squared_error / handle.size()) / diagonal;
 
     const LaplacianMatrix reference = reference_laplacian(rest, options);
-    const RotationFit fit = fit_rotations(reference.L, P, deformed);
+    const RotationFit fit = fit_reference_rotations(reference.L, P, deformed);
     m.detail_residual = fit.detail_residual;
     m.arap_energy = fit.arap_energy;
     m.negative_cotangent_share =

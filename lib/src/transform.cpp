@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 
 #include <cmath>
+#include <string>
 
 namespace lapdeform {
 
@@ -50,6 +51,51 @@ PolarDecomposition polar_decomposition(const Mat3& A)
         sigma(2) = -sigma(2);
     }
     return {U * V.transpose(), V * sigma.asDiagonal() * V.transpose()};
+}
+
+Mat3 procrustes_rotation(const Mat3& S)
+{
+    const Eigen::JacobiSVD<Mat3> svd(S, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Mat3 U = svd.matrixU();
+    const Mat3& V = svd.matrixV();
+    Mat3 R = V * U.transpose();
+    if (R.determinant() < 0.0)
+    {
+        // JacobiSVD sorts the singular values in decreasing order, so column 2 is the direction
+        // the data supports least: flipping it costs the least.
+        U.col(2) = -U.col(2);
+        R = V * U.transpose();
+    }
+    return R;
+}
+
+std::vector<Mat3> fit_rotations(const RotationWeights& weights, const Positions& rest,
+                                const Positions& current)
+{
+    const Eigen::Index n = weights.rows();
+    if (weights.cols() != n || rest.rows() != n || current.rows() != n)
+        throw InvalidInput("fit_rotations: " + std::to_string(weights.rows()) + " × " +
+                           std::to_string(weights.cols()) + " weights for " +
+                           std::to_string(rest.rows()) + " rest and " +
+                           std::to_string(current.rows()) + " current positions");
+    std::vector<Mat3> R(static_cast<std::size_t>(n), Mat3::Identity());
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+        Mat3 covariance = Mat3::Zero();
+        bool weighted = false;
+        for (RotationWeights::InnerIterator it(weights, i); it; ++it)
+        {
+            if (it.col() == i || !(it.value() > 0.0))
+                continue;
+            const Vec3 e = (rest.row(i) - rest.row(it.col())).transpose();
+            const Vec3 e_current = (current.row(i) - current.row(it.col())).transpose();
+            covariance.noalias() += it.value() * e * e_current.transpose();
+            weighted = true;
+        }
+        if (weighted)
+            R[static_cast<std::size_t>(i)] = procrustes_rotation(covariance);
+    }
+    return R;
 }
 
 LinearBlend::LinearBlend(const HandleTransform& transform, Interpolation interpolation)

@@ -1,11 +1,12 @@
 #pragma once
 /// \file transform.h
 /// The handle's transform and its propagation to per-vertex transforms T_i (METHOD.md §1 step 5
-/// and §2).
+/// and §2), and the local step that fits them to a deformed shape instead.
 
 #include <lapdeform/types.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/SparseCore>
 
 #include <vector>
 
@@ -58,6 +59,35 @@ struct PolarDecomposition
 
 /// \return the polar decomposition of `A`, computed by SVD.
 PolarDecomposition polar_decomposition(const Mat3& A);
+
+/// The rotation of a weighted Procrustes problem: for the covariance S = Σ_k w_k e_k e'_kᵀ of
+/// vector pairs (e_k, e'_k), the rotation R minimising Σ_k w_k ‖e'_k − R e_k‖², i.e. maximising
+/// tr(R S): R = V Uᵀ for the SVD S = U Σ Vᵀ, with the column of U of the smallest singular
+/// value negated when that makes det R = −1 (the reflection's cheapest correction), so R is
+/// always a rotation.
+Mat3 procrustes_rotation(const Mat3& covariance);
+
+/// The edge weights of `fit_rotations`: W(i, j) weighs neighbour j in the fit of point i. Row
+/// major, so that a point's neighbours are contiguous; W need not be symmetric.
+using RotationWeights = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+
+/// The local step of the local/global scheme (Sorkine & Alexa, "As-Rigid-As-Possible Surface
+/// Modeling", SGP 2007, §3; Lipman et al., "Differential Coordinates for Interactive Mesh
+/// Editing", SMI 2004): for every point i the rotation R_i that best maps its rest edge vectors
+/// e_ij = p_i − p_j to the current ones e'_ij = x_i − x_j,
+///
+///     R_i = argmin_{R ∈ SO(3)} Σ_j W_ij ‖e'_ij − R e_ij‖² = procrustes_rotation(Σ_j W_ij e_ij e'_ijᵀ),
+///
+/// a weighted Procrustes fit (its sign correction keeps det R_i = +1).
+/// Only positive off-diagonal weights count: a negative cotangent weight would reward the
+/// distortion of its edge. Exact for a rigid motion of a one-ring that spans a plane or more.
+/// \param weights N × N weights W (entries on the diagonal or ≤ 0 are ignored)
+/// \param rest    N × 3 rest positions P
+/// \param current N × 3 current positions x
+/// \return N rotations; I for a point without a positive weight
+/// \throw InvalidInput when the sizes do not match.
+std::vector<Mat3> fit_rotations(const RotationWeights& weights, const Positions& rest,
+                                const Positions& current);
 
 /// The per-vertex linear map T(s) of a handle transform: I at s = 0, the handle's A at s = 1.
 class LinearBlend
