@@ -182,6 +182,76 @@ INSTANTIATE_TEST_SUITE_P(
                        ::testing::Values(ConstraintMode::Soft, ConstraintMode::Hard),
                        ::testing::Values(Interpolation::MatrixBlend, Interpolation::Slerp)));
 
+// The local/global refinement of the transforms (DeformationOptions::rotation_iterations).
+DeformationOptions refined(int iterations, Interpolation i = Interpolation::Slerp,
+                           ConstraintMode mode = ConstraintMode::Soft)
+{
+    DeformationOptions o;
+    o.interpolation = i;
+    o.constraints = mode;
+    o.rotation_iterations = iterations;
+    return o;
+}
+
+TEST(RotationIterations, IdentityReturnsTheInput)
+{
+    const BarCase bar;
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+        for (ConstraintMode mode : {ConstraintMode::Soft, ConstraintMode::Hard})
+        {
+            Deformer deformer(bar.mesh, refined(3, i, mode));
+            deformer.set_constraints(bar.handle, bar.fixed);
+            const Positions x = deformer.deform(HandleTransform{});
+            EXPECT_LT(max_distance(x, positions(bar.mesh)), kExact * diagonal(x))
+                << to_string(i) << ", " << to_string(mode);
+        }
+}
+
+TEST(RotationIterations, SimilarityOfEveryConstraintIsReproducedExactly)
+{
+    // The fitted rotations of a rigid motion are its rotation, and the kept scale is k: the
+    // similarity x = k R p + t stays the minimiser.
+    const BarCase bar;
+    const double k = 1.7;
+    auto motion = HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5});
+    for (const double scale : {1.0, k})
+    {
+        motion.stretch = scale * Mat3::Identity();
+        const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed, motion);
+        for (ConstraintMode mode : {ConstraintMode::Soft, ConstraintMode::Hard})
+        {
+            Deformer deformer(bar.mesh, refined(3, Interpolation::Slerp, mode));
+            deformer.set_constraints(bar.handle, bar.fixed);
+            EXPECT_LT(max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected),
+                      kExact * diagonal(r.expected))
+                << "scale " << scale << ", " << to_string(mode);
+        }
+    }
+}
+
+TEST(RotationIterations, PosePathAndGeneralPathAgree)
+{
+    // With slerp both paths start from the same solution and keep the same (unit) scale.
+    const BarCase bar;
+    Deformer deformer(bar.mesh, refined(4));
+    deformer.set_constraints(bar.handle, bar.fixed);
+    const auto pose = HandleTransform::rotation_about({0, 0, 1}, 90, {9.5, 0, 0});
+    const Positions P = positions(bar.mesh);
+    Positions q(bar.handle.size(), 3), f(bar.fixed.size(), 3);
+    for (std::size_t k = 0; k < bar.handle.size(); ++k)
+        q.row(k) = pose.apply(P.row(bar.handle[k]).transpose()).transpose();
+    for (std::size_t k = 0; k < bar.fixed.size(); ++k)
+        f.row(k) = P.row(bar.fixed[k]);
+    const auto T = propagate(pose, deformer.strength().strength, Interpolation::Slerp);
+    EXPECT_LT(max_distance(deformer.deform(pose), deformer.deform(T, q, f)), kExact * diagonal(P));
+}
+
+TEST(RotationIterations, NegativeIsInvalidInput)
+{
+    const BarCase bar;
+    EXPECT_THROW(Deformer(bar.mesh, refined(-1)), InvalidInput);
+}
+
 TEST(HardConstraints, HoldTheHandleAndTheFixedSetExactly)
 {
     const BarCase bar;

@@ -90,6 +90,27 @@ TEST_P(VolumetricEnergy, RigidMotionOfEveryConstraintIsReproducedExactly)
     }
 }
 
+TEST_P(VolumetricEnergy, RefinementKeepsTheIdentityAndRigidMotionsExact)
+{
+    // The local step fits every graph point's rotation: I at rest, the motion's rotation under
+    // a rigid motion, where every term vanishes again.
+    const BarCase bar;
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        DeformationOptions o = volumetric(i, GetParam());
+        o.rotation_iterations = 2;
+        Deformer deformer(bar.mesh, o);
+        deformer.set_constraints(bar.handle, bar.fixed);
+        const Positions x = deformer.deform(HandleTransform{});
+        EXPECT_LT(max_distance(x, positions(bar.mesh)), kExact * diagonal(x)) << to_string(i);
+        const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed,
+                                          HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5}));
+        EXPECT_LT(max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected),
+                  kExact * diagonal(r.expected))
+            << to_string(i);
+    }
+}
+
 TEST_P(VolumetricEnergy, EveryBackEndAndPosePathAgree)
 {
     const BarCase bar;

@@ -215,6 +215,37 @@ SparseMatrix stack_operators(const SparseMatrix& L, const SparseMatrix& G, doubl
     return K;
 }
 
+// The local step's weights over the points (see `DeformationOptions::rotation_iterations`):
+// the positive off-diagonal weights −M(i, j) of each operator M's row i, scaled to sum 1 (the
+// rotation does not depend on a row's scale; this way a surface vertex of the volumetric method
+// weighs its mesh one-ring and its graph one-ring alike), summed over the surface Laplacian L
+// and, for the volumetric method, the graph Laplacian.
+RotationWeights rotation_weights(const SparseMatrix& L, const VolumetricGraph* graph,
+                                 GraphWeighting weighting)
+{
+    const Eigen::Index points = graph ? graph->points.rows() : L.rows();
+    std::vector<Eigen::Triplet<double>> entries;
+    const auto add_rows = [&](const RotationWeights& M) {
+        for (Eigen::Index i = 0; i < M.outerSize(); ++i)
+        {
+            double sum = 0.0;
+            for (RotationWeights::InnerIterator it(M, i); it; ++it)
+                if (it.col() != i && it.value() < 0.0)
+                    sum -= it.value();
+            if (sum > 0.0)
+                for (RotationWeights::InnerIterator it(M, i); it; ++it)
+                    if (it.col() != i && it.value() < 0.0)
+                        entries.emplace_back(i, it.col(), -it.value() / sum);
+        }
+    };
+    add_rows(L);
+    if (graph)
+        add_rows(graph_laplacian(*graph, weighting));
+    RotationWeights W(points, points);
+    W.setFromTriplets(entries.begin(), entries.end());
+    return W;
+}
+
 }  // namespace
 
 struct Deformer::Impl
@@ -231,9 +262,13 @@ struct Deformer::Impl
     SparseMatrix KtK;
     Positions rest;                // P: the mesh's vertices, then the graph's other points
     Positions delta;               // δ = K·P
-    // Per row of K: the vertices a and b whose transforms the row takes, T = ½(T_a + T_b);
-    // a = b but on the rows of graph edges.
-    std::vector<std::array<int, 2>> row_anchors;
+    // Per row of K: the points a and b whose transforms the row takes, T = ½(T_a + T_b); a = b
+    // but on the rows of graph edges. Given one transform per vertex, a point takes its anchor's.
+    std::vector<std::array<int, 2>> row_points;
+    // The local step's weights and the points it cannot fit (no positive weight), only with
+    // `options.rotation_iterations` > 0.
+    RotationWeights rotation_weights;
+    std::vector<char> unweighted;
 
     // The constraint set.
     VertexIndices handle;
@@ -252,6 +287,17 @@ struct Deformer::Impl
     Impl(const Mesh& m, const DeformationOptions& o)
         : mesh(m), options(o), solver(o.solver, o.ordering)
     {
+    }
+
+    // The vertex whose transform and strength point p takes.
+    int anchor_of(int p) const { return p < n ? p : graph->anchor[static_cast<std::size_t>(p)]; }
+
+    // The first #V rows of the points' positions x: the mesh's vertices.
+    Positions vertices(Positions x) const
+    {
+        if (x.rows() != n)
+            x.conservativeResize(n, 3);
+        return x;
     }
 
     void check_constrained() const
@@ -304,20 +350,48 @@ struct Deformer::Impl
         return rhs;
     }
 
-    // The output positions for transformed coordinates δ' and the constraints' targets.
+    // Every point's position for transformed coordinates δ' and the constraints' targets.
     Positions solve(const Positions& delta_prime, const Positions& handle_targets,
                     const Positions& fixed_targets) const
     {
+        return solve(delta_prime, constraint_rhs(handle_targets, fixed_targets), handle_targets,
+                     fixed_targets);
+    }
+
+    // The same with the targets' part of the right-hand side (`constraint_rhs`) given.
+    Positions solve(const Positions& delta_prime, const Eigen::MatrixXd& targets_rhs,
+                    const Positions& handle_targets, const Positions& fixed_targets) const
+    {
         Eigen::MatrixXd x_unknown;
         if (!unknowns.empty())
-            x_unknown = solver.solve(operator_rhs(delta_prime) +
-                                     constraint_rhs(handle_targets, fixed_targets));
-        Positions x(n, 3);
-        for (Eigen::Index v = 0; v < n; ++v)
+            x_unknown = solver.solve(operator_rhs(delta_prime) + targets_rhs);
+        Positions x(rest.rows(), 3);
+        for (Eigen::Index v = 0; v < x.rows(); ++v)
         {
             const int k = unknown_index[v];
             x.row(v) = k >= 0 ? Eigen::RowVector3d(x_unknown.row(k))
                               : held_position(static_cast<int>(v), handle_targets, fixed_targets);
+        }
+        return x;
+    }
+
+    // The local/global refinement (see `DeformationOptions::rotation_iterations`) of the
+    // solution x (every point) for the targets q and f: each iteration fits every point's
+    // rotation R_p to x and solves again with T_p = k_a R_p, k_a = scale[a] of its anchor a; a
+    // point the fit cannot see keeps initial[a]. `initial` and `scale` hold one entry per vertex.
+    Positions refine(Positions x, const std::vector<Mat3>& initial, const std::vector<double>& scale,
+                     const Positions& handle_targets, const Positions& fixed_targets) const
+    {
+        const Eigen::MatrixXd targets_rhs = constraint_rhs(handle_targets, fixed_targets);
+        for (int k = 0; k < options.rotation_iterations; ++k)
+        {
+            std::vector<Mat3> T = fit_rotations(rotation_weights, rest, x);
+            for (std::size_t p = 0; p < T.size(); ++p)
+            {
+                const auto a = static_cast<std::size_t>(anchor_of(static_cast<int>(p)));
+                T[p] = unweighted[p] ? initial[a] : scale[a] * T[p];
+            }
+            x = solve(transformed_coordinates(T, true), targets_rhs, handle_targets, fixed_targets);
         }
         return x;
     }
@@ -365,8 +439,10 @@ struct Deformer::Impl
             rhs.noalias() -= coupling * x_held;
         const Eigen::MatrixXd solution = unknowns.empty() ? rhs : solver.solve(rhs);
 
-        PoseBasis b{Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3), Eigen::VectorXd(n)};
-        for (Eigen::Index v = 0; v < n; ++v)
+        // Every point's rows when the refinement needs the whole solution, the vertices' else.
+        const Eigen::Index points = options.rotation_iterations > 0 ? rest.rows() : n;
+        PoseBasis b{Eigen::MatrixXd(points, 3), Eigen::MatrixXd(points, 3), Eigen::VectorXd(points)};
+        for (Eigen::Index v = 0; v < points; ++v)
         {
             const int k = unknown_index[v];
             Eigen::Matrix<double, 1, 7> source;
@@ -384,17 +460,23 @@ struct Deformer::Impl
     // The strength of row r of K (T is linear in s for the matrix blend: ½(T_a + T_b) = T(s)).
     double row_strength(Eigen::Index r) const
     {
-        const auto [a, b] = row_anchors[static_cast<std::size_t>(r)];
-        return 0.5 * (strength.strength[a] + strength.strength[b]);
+        const auto [a, b] = row_points[static_cast<std::size_t>(r)];
+        return 0.5 * (strength.strength[anchor_of(a)] + strength.strength[anchor_of(b)]);
     }
 
-    // T_r δ_r for every row r of K, from the vertices' transforms.
-    Positions transformed_coordinates(const std::vector<Mat3>& transforms) const
+    // T_r δ_r for every row r of K, from one transform per vertex (a graph point taking its
+    // anchor's) or, `per_point`, one per point.
+    Positions transformed_coordinates(const std::vector<Mat3>& transforms, bool per_point = false) const
     {
         Positions delta_prime(delta.rows(), 3);
         for (Eigen::Index r = 0; r < delta.rows(); ++r)
         {
-            const auto [a, b] = row_anchors[static_cast<std::size_t>(r)];
+            auto [a, b] = row_points[static_cast<std::size_t>(r)];
+            if (!per_point)
+            {
+                a = anchor_of(a);
+                b = anchor_of(b);
+            }
             if (a == b)
                 delta_prime.row(r) = delta.row(r) * transforms[a].transpose();
             else
@@ -436,9 +518,12 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
     d.n = static_cast<Eigen::Index>(mesh.n_vertices());
-    d.row_anchors.resize(static_cast<std::size_t>(d.n));
+    if (options.rotation_iterations < 0)
+        throw InvalidInput("Deformer: rotation_iterations is " +
+                           std::to_string(options.rotation_iterations) + ", must be at least 0");
+    d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
-        d.row_anchors[v] = {v, v};
+        d.row_points[v] = {v, v};
     SparseMatrix K;
     if (options.method == Method::Volumetric)
     {
@@ -448,7 +533,6 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
             throw InvalidInput("Deformer: the volumetric graph is not this mesh's (its first " +
                                std::to_string(d.n) + " points must be the mesh's vertices)");
         d.graph = std::move(graph);
-        const std::vector<int>& anchor = d.graph->anchor;
         const bool edges = options.graph_energy == GraphEnergy::Edges;
         // The graph's rows: one per point (L_G) or one per edge (its difference operator, whose
         // weights average 1). Either way α = α₀·|M|/|G|, so a graph point weighs alike.
@@ -460,10 +544,10 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         d.rest = d.graph->points;
         if (edges)
             for (const auto& [i, j] : d.graph->edges)
-                d.row_anchors.push_back({anchor[i], anchor[j]});
+                d.row_points.push_back({i, j});
         else
-            for (int a : anchor)
-                d.row_anchors.push_back({a, a});
+            for (int p = 0; p < static_cast<int>(d.graph->points.rows()); ++p)
+                d.row_points.push_back({p, p});
     }
     else
     {
@@ -475,6 +559,16 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     d.Kt = K.transpose();
     d.KtK = d.Kt * K;
     d.delta = K * d.rest;
+    if (options.rotation_iterations > 0)
+    {
+        d.rotation_weights = rotation_weights(d.laplacian.L, d.graph ? &*d.graph : nullptr,
+                                              options.graph.weighting);
+        d.unweighted.assign(static_cast<std::size_t>(d.rest.rows()), 1);
+        for (Eigen::Index p = 0; p < d.rotation_weights.outerSize(); ++p)
+            for (RotationWeights::InnerIterator it(d.rotation_weights, p); it; ++it)
+                if (it.value() > 0.0)
+                    d.unweighted[static_cast<std::size_t>(p)] = 0;
+    }
 }
 
 Deformer::~Deformer() = default;
@@ -588,26 +682,17 @@ Positions Deformer::deform(const HandleTransform& transform) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    const bool refine = d.options.rotation_iterations > 0;
+    Positions x;
     if (d.basis)
     {
         const Mat3 A = transform.linear();
         const Vec3 t = transform.apply(Vec3::Zero());
-        Positions x = d.basis->V;
+        x = d.basis->V;
         x.noalias() += d.basis->U * A.transpose();
         x.noalias() += d.basis->w * t.transpose();
-        return x;
-    }
-    Positions delta_prime;
-    if (d.graph)  // the graph's rows outnumber the vertices: each vertex's transform once
-        delta_prime = d.transformed_coordinates(
-            propagate(transform, d.strength.strength, d.options.interpolation));
-    else
-    {
-        // T_i δ_i row by row: no #V array of matrices on the surface method's per-pose path.
-        const LinearBlend blend(transform, d.options.interpolation);
-        delta_prime.resize(d.delta.rows(), 3);
-        for (Eigen::Index r = 0; r < d.delta.rows(); ++r)
-            delta_prime.row(r) = d.delta.row(r) * blend(d.strength.strength[r]).transpose();
+        if (!refine)
+            return x;
     }
     Positions q(d.handle.size(), 3);
     for (std::size_t k = 0; k < d.handle.size(); ++k)
@@ -615,7 +700,36 @@ Positions Deformer::deform(const HandleTransform& transform) const
     Positions f(d.fixed.size(), 3);
     for (std::size_t k = 0; k < d.fixed.size(); ++k)
         f.row(k) = d.rest.row(d.fixed[k]);
-    return d.solve(delta_prime, q, f);
+    std::vector<Mat3> transforms;
+    if (d.graph || refine)  // the graph's rows outnumber the vertices: each vertex's transform once
+        transforms = propagate(transform, d.strength.strength, d.options.interpolation);
+    if (!d.basis)
+    {
+        Positions delta_prime;
+        if (!transforms.empty())
+            delta_prime = d.transformed_coordinates(transforms);
+        else
+        {
+            // T_i δ_i row by row: no #V array of matrices on the surface method's per-pose path.
+            const LinearBlend blend(transform, d.options.interpolation);
+            delta_prime.resize(d.delta.rows(), 3);
+            for (Eigen::Index r = 0; r < d.delta.rows(); ++r)
+                delta_prime.row(r) = d.delta.row(r) * blend(d.strength.strength[r]).transpose();
+        }
+        x = d.solve(delta_prime, q, f);
+    }
+    if (refine)
+    {
+        // The stretch's isotropic part, interpolated as slerp interpolates the stretch: k = 1
+        // for a rotation whatever the interpolation (the matrix blend's shrinking is not a scale
+        // the handle asks for).
+        const double stretch = std::cbrt(transform.stretch.determinant());
+        std::vector<double> scale(d.strength.strength.size());
+        for (std::size_t v = 0; v < scale.size(); ++v)
+            scale[v] = 1.0 + d.strength.strength[v] * (stretch - 1.0);
+        x = d.refine(std::move(x), transforms, scale, q, f);
+    }
+    return d.vertices(std::move(x));
 }
 
 Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
@@ -630,7 +744,15 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
         throw InvalidInput("Deformer::deform: expected " + std::to_string(n) + " transforms, " +
                            std::to_string(d.handle.size()) + " handle and " +
                            std::to_string(d.fixed.size()) + " fixed targets");
-    return d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets);
+    Positions x = d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets);
+    if (d.options.rotation_iterations > 0)
+    {
+        std::vector<double> scale(transforms.size());
+        for (std::size_t v = 0; v < scale.size(); ++v)
+            scale[v] = std::cbrt(std::abs(transforms[v].determinant()));
+        x = d.refine(std::move(x), transforms, scale, handle_targets, fixed_targets);
+    }
+    return d.vertices(std::move(x));
 }
 
 const DeformationOptions& Deformer::options() const { return impl_->options; }

@@ -16,6 +16,15 @@
 /// matrix blend, a fixed linear combination of seven solutions precomputed with the factor
 /// (see `Deformer::deform`). The volumetric method stacks the graph's rows √α·L_G under L:
 /// the unknowns are then the graph's points, of which the surface vertices are the output.
+///
+/// The transforms T_i are explicit (interpolated from the handle's), as in the paper. Where the
+/// shape the solve produces turns differently from what the strength field prescribes (a twist,
+/// a limb raised far from its fixed part), `DeformationOptions::rotation_iterations` refines
+/// them by the local/global scheme of Sorkine & Alexa ("As-Rigid-As-Possible Surface Modeling",
+/// SGP 2007) and Lipman et al. ("Differential Coordinates for Interactive Mesh Editing", SMI
+/// 2004) applied to this energy: a local step fits each point's rotation to its one-ring in the
+/// current solution (`fit_rotations`), a global step solves again with those rotations — a
+/// back-substitution with the same factor.
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
@@ -84,6 +93,11 @@ struct DeformationOptions
                                  ///< default 1 (the report)
     double fixed_weight = 1.0;   ///< w_F ∈ [1e-8, 1e8], soft-constraint weight of the fixed set;
                                  ///< default 1
+    int rotation_iterations = 0;  ///< local/global refinements of the transforms, ≥ 0: each
+                                  ///< sets T_p = k_p R_p, R_p the rotation fitted to point p's
+                                  ///< one-ring in the current solution, k_p the isotropic scale
+                                  ///< the handle asks there, and back-substitutes once (see
+                                  ///< `Deformer::deform`); default 0, the paper's explicit T_i
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
     /// matrix blend, LU, soft constraints of weight 1.
@@ -103,7 +117,8 @@ class Deformer
   public:
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
-    /// \throw InvalidInput when the mesh has no vertex, a weight is out of range, or as
+    /// \throw InvalidInput when the mesh has no vertex, a weight is out of range,
+    ///        `rotation_iterations` is negative, or as
     ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
 
@@ -135,6 +150,17 @@ class Deformer
     /// With the matrix blend, T_i = s_i·A + (1 − s_i)·I and q = A·p + t are linear in (A, t),
     /// so x = U·Aᵀ + V + w·tᵀ for a basis (U, V, w) solved once per constraint set: a pose
     /// costs a pass over #V × 3 numbers, not a back-substitution. Slerp back-substitutes.
+    ///
+    /// With `options.rotation_iterations` = m > 0 that solution is refined m times: every point
+    /// p of the system (the vertices; for the volumetric method every graph point) gets the
+    /// rotation R_p of `fit_rotations` that maps its rest one-ring onto the current one, with
+    /// weights the positive off-diagonal weights of its rows of L (negative cotangents count as
+    /// 0) and of the graph Laplacian L_G (inverse length or uniform, as `options.graph`), each
+    /// operator's row scaled to sum 1; then T_p = k_p R_p, where k_p = 1 + s_p (σ − 1) carries
+    /// the isotropic part σ = (det S)^⅓ of the handle's stretch S as slerp interpolates it (1
+    /// for a rotation, whatever the interpolation), and the system is solved again, the
+    /// handle and fixed targets unchanged. A point without a positive weight keeps its explicit
+    /// transform. Each iteration costs #points 3 × 3 SVDs and one back-substitution.
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
     Positions deform(const HandleTransform& transform) const;
@@ -144,6 +170,8 @@ class Deformer
     ///                       a graph edge ½(T_i + T_j) of its ends' anchors)
     /// \param handle_targets |H| × 3 targets, in the order of `handle()`
     /// \param fixed_targets  |F| × 3 targets, in the order of `fixed()`
+    /// With `options.rotation_iterations` > 0 the solution is refined as the pose's is, with
+    /// k_p = |det T_a|^⅓ of the point's anchor a.
     /// \return #V × 3 positions
     /// \throw InvalidInput on sizes that do not match, or before constraints are set.
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
