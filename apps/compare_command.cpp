@@ -299,6 +299,7 @@ void run(const CompareArguments& a, const CLI::App& command)
                             {"falloff", falloff_name(options.strength.falloff)},
                             {"solver", to_string(options.solver)},
                             {"handle_weight", options.handle_weight},
+                            {"rotation_iterations", options.rotation_iterations},
                             {"graph", graph ? graph_json(graph->statistics) : nlohmann::json()},
                             {"rows", nlohmann::json::array()}};
         for (const Row& r : rows)

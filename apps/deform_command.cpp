@@ -57,6 +57,7 @@ nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& 
         {"roi", a.edit.region},
         {"handle_weight", o.handle_weight},
         {"fixed_weight", o.fixed_weight},
+        {"rotation_iterations", o.rotation_iterations},
         {"handle", a.edit.handle},
         {"fixed", a.edit.fixed},
         {"rotate_axis", {axis.x(), axis.y(), axis.z()}},

@@ -85,6 +85,10 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
         cmd.add_option("--fixed-weight", a.fixed_weight,
                        "Soft-constraint weight of the fixed set, in [1e-8, 1e8]")
             ->capture_default_str();
+        cmd.add_option("--rotation-iterations", a.rotation_iterations,
+                       "Local/global refinements: refit every point's rotation to the solution's "
+                       "one-ring and solve again, this many times (0: the explicit transforms)")
+            ->capture_default_str();
     }
     cmd.add_option("--non-manifold", a.non_manifold,
                    "split|refuse: faces at non-manifold edges or vertices get their own vertex "
@@ -135,6 +139,12 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
         o.handle_weight = a.handle_weight;
     if (given("--fixed-weight"))
         o.fixed_weight = a.fixed_weight;
+    if (given("--rotation-iterations"))
+    {
+        if (a.rotation_iterations < 0)
+            throw InvalidInput("--rotation-iterations: must be at least 0");
+        o.rotation_iterations = a.rotation_iterations;
+    }
     for (const auto& [name, w] : {std::pair{"--handle-weight", o.handle_weight},
                                   std::pair{"--fixed-weight", o.fixed_weight},
                                   std::pair{"--graph-weight", o.graph_weight}})

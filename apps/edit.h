@@ -32,6 +32,7 @@ struct EditArguments
     bool clamp = false;
     double handle_weight = 1.0;
     double fixed_weight = 1.0;
+    int rotation_iterations = 0;
     bool quiet = false;
 };
 
@@ -41,8 +42,8 @@ struct EditOptionSet
     bool transform = true;  ///< --rotate, --pivot, --translate
     bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
     bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
-                            ///< --handle-weight, --fixed-weight, --preset, --method and the
-                            ///< volumetric graph's options
+                            ///< --handle-weight, --fixed-weight, --rotation-iterations,
+                            ///< --preset, --method and the volumetric graph's options
 };
 
 /// Adds the input positional and the edit options to `command`.

@@ -86,6 +86,24 @@ TEST_F(Driver, RepeatedHandlesAreTheUnionAndTheInputMayFollowThem)
     EXPECT_EQ(report["handle_count"], both.size());
 }
 
+TEST_F(Driver, RotationIterationsRefineThePoseAndAreReported)
+{
+    const std::string edit = "deform creature.obj --handle group:tail --fixed group:head --rotate y:40 "
+                             "--pivot centroid --quiet";
+    ASSERT_EQ(run(edit + " -o explicit.obj").exit_code, 0);
+    const Outcome r = run(edit + " -o refined.obj --rotation-iterations 2 --report report.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_EQ(report["options"]["rotation_iterations"], 2);
+    const Positions X0 = positions(read_mesh(dir_ / "explicit.obj").mesh);
+    const Positions X2 = positions(read_mesh(dir_ / "refined.obj").mesh);
+    ASSERT_TRUE(X2.allFinite());
+    // The refined transforms move the result (by far more than the files' rounding).
+    EXPECT_GT((X2 - X0).cwiseAbs().maxCoeff(), 1e-6 * X0.cwiseAbs().maxCoeff());
+    expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-iterations -1 --quiet",
+                   "--rotation-iterations");
+}
+
 TEST_F(Driver, FramesShareOneFactorisation)
 {
     const Outcome r = run("deform creature.obj -o anim.off --handle group:tail --fixed group:head "

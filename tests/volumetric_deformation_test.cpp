@@ -161,6 +161,38 @@ TEST_P(VolumetricEnergy, KeepsMoreVolumeThanTheSurfaceOnABend)
 INSTANTIATE_TEST_SUITE_P(Volumetric, VolumetricEnergy,
                          ::testing::Values(GraphEnergy::Laplacian, GraphEnergy::Edges));
 
+TEST(Volumetric, RotationRefinementKeepsMoreVolumeOnATwist)
+{
+    // The generated bar (658 vertices) twisted by 180° about its axis, its end held: the explicit
+    // transforms turn each cross-section by its strength's share of the twist, and the solved
+    // bar thins. Refitting the rotations to the solution keeps more of its volume: much more
+    // with the edge energy, a little with the surface term alone (measured: 5.9 → 3.6 % lost
+    // with edges and 3 iterations, 9.8 → 9.1 % with the surface and 10).
+    constexpr double kMargin = 0.005;  // of V'/V: the least gain asserted
+    const Mesh mesh = make_bar().mesh;
+    VertexIndices handle, fixed;
+    for (auto v : mesh.vertices())
+    {
+        if (point(mesh, v).x() > 9.0)
+            handle.push_back(v.idx());
+        else if (point(mesh, v).x() < 1.0)
+            fixed.push_back(v.idx());
+    }
+    Vec3 centroid = Vec3::Zero();
+    for (int i : handle)
+        centroid += point(mesh, Mesh::VertexHandle(i)) / static_cast<double>(handle.size());
+    const auto twist = HandleTransform::rotation_about({1, 0, 0}, 180, centroid);
+    const auto loss = [&](DeformationOptions o, int iterations) {
+        o.rotation_iterations = iterations;
+        const Positions x = deform(mesh, handle, fixed, twist, o);
+        return std::abs(1.0 - *measure_deformation(mesh, x, {}, Positions(0, 3)).volume_ratio);
+    };
+    const DeformationOptions edges = volumetric(Interpolation::Slerp, GraphEnergy::Edges);
+    EXPECT_LT(loss(edges, 3), loss(edges, 0) - 4 * kMargin);
+    const DeformationOptions surface;
+    EXPECT_LT(loss(surface, 10), loss(surface, 0) - kMargin);
+}
+
 TEST(Volumetric, TheEdgeEnergyFactorsOneRingOfTheGraph)
 {
     // KᵀK of the edge term is the graph's weighted Laplacian, of the Laplacian term L_Gᵀ L_G:
