@@ -1,6 +1,5 @@
-#include "test_printers.h"
-
 #include "test_meshes.h"
+#include "test_printers.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/laplacian.h>
