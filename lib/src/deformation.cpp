@@ -225,9 +225,9 @@ struct Deformer::Impl
     std::optional<VolumetricGraph> graph;
     Eigen::Index n = 0;  // output points: the mesh's vertices
     // Of the energy operator K over the points (L, or L stacked on the graph's rows √α·G): its
-    // rest coordinates K·P, Kᵀ, stored because every right-hand side multiplies by it, and KᵀK,
-    // kept so that a new constraint set only restricts it and adds a diagonal.
-    SparseMatrix Kt;
+    // rest coordinates K·P and KᵀK, kept so that a new constraint set only restricts it and adds
+    // a diagonal. K itself serves every right-hand side (see `operator_rhs`).
+    SparseMatrix stacked;  // K of the volumetric method; empty for the surface method, whose K is L
     SparseMatrix KtK;
     Positions rest;                // P: the mesh's vertices, then the graph's other points
     Positions delta;               // δ = K·P
@@ -261,26 +261,28 @@ struct Deformer::Impl
                                "or it failed)");
     }
 
-    // The right-hand side over the unknowns of the targets' part: C q for the soft
-    // constraints, −(KᵀK)_UH x_H for the held points.
-    Eigen::MatrixXd constraint_rhs(const Positions& handle_targets,
-                                   const Positions& fixed_targets) const
+    // K: L, or L stacked on the graph's rows.
+    const SparseMatrix& K() const { return graph ? stacked : laplacian.L; }
+
+    // Adds the targets' part of the right-hand side over the unknowns to `rhs` (|U| × 3): C q
+    // for the soft constraints, −(KᵀK)_UH x_H for the held points.
+    void add_constraint_rhs(const Positions& handle_targets, const Positions& fixed_targets,
+                            Eigen::MatrixXd& rhs) const
     {
-        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(unknowns.size()), 3);
-        Positions x_held(static_cast<Eigen::Index>(held.size()), 3);
-        for (std::size_t k = 0; k < held.size(); ++k)
-            x_held.row(k) = held_position(held[k], handle_targets, fixed_targets);
         for (std::size_t k = 0; k < unknowns.size(); ++k)
         {
             const Role r = role[unknowns[k]];
             if (r.kind == Role::SoftHandle)
-                rhs.row(k) = soft_weight(k) * handle_targets.row(r.index);
+                rhs.row(k) += soft_weight(k) * handle_targets.row(r.index);
             else if (r.kind == Role::SoftFixed)
-                rhs.row(k) = soft_weight(k) * fixed_targets.row(r.index);
+                rhs.row(k) += soft_weight(k) * fixed_targets.row(r.index);
         }
-        if (!held.empty())
-            rhs.noalias() -= coupling * x_held;
-        return rhs;
+        if (held.empty())
+            return;
+        Positions x_held(static_cast<Eigen::Index>(held.size()), 3);
+        for (std::size_t k = 0; k < held.size(); ++k)
+            x_held.row(k) = held_position(held[k], handle_targets, fixed_targets);
+        rhs.noalias() -= coupling * x_held;
     }
 
     Eigen::RowVector3d held_position(int v, const Positions& handle_targets,
@@ -294,14 +296,21 @@ struct Deformer::Impl
         return rest.row(v);
     }
 
-    // (Kᵀ Y) restricted to the unknowns, for Y with one row per row of K.
-    Eigen::MatrixXd operator_rhs(const Eigen::MatrixXd& Y) const
+    // The first `Columns` columns of `rhs` (|U| rows) become (Kᵀ Y) restricted to the unknowns,
+    // for Y with one row per row of K and `Columns` columns. Row k is column unknowns[k] of K
+    // against Y: a gather into one row, so only the unknowns' rows are formed (a small region of
+    // interest on a large mesh pays for its own rows, not every point's), with no temporary.
+    template <int Columns, typename Rows>
+    void operator_rhs(const Rows& Y, Eigen::MatrixXd& rhs) const
     {
-        const Eigen::MatrixXd full = Kt * Y;
-        Eigen::MatrixXd rhs(static_cast<Eigen::Index>(unknowns.size()), Y.cols());
+        const SparseMatrix& op = K();
         for (std::size_t k = 0; k < unknowns.size(); ++k)
-            rhs.row(k) = full.row(unknowns[k]);
-        return rhs;
+        {
+            Eigen::Matrix<double, 1, Columns> row = Eigen::Matrix<double, 1, Columns>::Zero();
+            for (SparseMatrix::InnerIterator it(op, unknowns[k]); it; ++it)
+                row += it.value() * Y.row(it.row()).template head<Columns>();
+            rhs.row(static_cast<Eigen::Index>(k)).template head<Columns>() = row;
+        }
     }
 
     // The output positions for transformed coordinates δ' and the constraints' targets.
@@ -310,8 +319,12 @@ struct Deformer::Impl
     {
         Eigen::MatrixXd x_unknown;
         if (!unknowns.empty())
-            x_unknown = solver.solve(operator_rhs(delta_prime) +
-                                     constraint_rhs(handle_targets, fixed_targets));
+        {
+            Eigen::MatrixXd rhs(static_cast<Eigen::Index>(unknowns.size()), 3);
+            operator_rhs<3>(delta_prime, rhs);
+            add_constraint_rhs(handle_targets, fixed_targets, rhs);
+            x_unknown = solver.solve(rhs);
+        }
         Positions x(n, 3);
         for (Eigen::Index v = 0; v < n; ++v)
         {
@@ -335,7 +348,7 @@ struct Deformer::Impl
         }
         const auto u = static_cast<Eigen::Index>(unknowns.size());
         Eigen::MatrixXd rhs(u, 7);
-        rhs.leftCols<6>() = operator_rhs(Y);
+        operator_rhs<6>(Y, rhs);
         rhs.col(6).setZero();
         // The targets: q = P_H·Aᵀ + 1·tᵀ on the handle (columns 0–2 and 6), rest elsewhere.
         Eigen::MatrixXd x_held = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(held.size()), 7);
@@ -439,7 +452,6 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     d.row_anchors.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_anchors[v] = {v, v};
-    SparseMatrix K;
     if (options.method == Method::Volumetric)
     {
         if (!graph || graph->surface_count() != d.n ||
@@ -456,7 +468,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
                                      : graph_laplacian(*d.graph, options.graph.weighting);
         const double alpha = options.graph_weight * static_cast<double>(d.n) /
                              static_cast<double>(d.graph->points.rows());
-        K = stack_operators(d.laplacian.L, G, alpha);
+        d.stacked = stack_operators(d.laplacian.L, G, alpha);
         d.rest = d.graph->points;
         if (edges)
             for (const auto& [i, j] : d.graph->edges)
@@ -469,11 +481,10 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     {
         if (graph)
             throw InvalidInput("Deformer: a volumetric graph was given for the surface method");
-        K = d.laplacian.L;
         d.rest = positions(mesh);
     }
-    d.Kt = K.transpose();
-    d.KtK = d.Kt * K;
+    const SparseMatrix& K = d.K();
+    d.KtK = SparseMatrix(K.transpose()) * K;
     d.delta = K * d.rest;
 }
 
