@@ -62,6 +62,21 @@ TEST_P(EveryInterpolation, IdentityAtZeroAndTheMapAtOne)
     EXPECT_LT(max_abs(blend(1.0) - t.linear()), kRoundoff);
 }
 
+TEST_P(EveryInterpolation, EndsAreTheLimitsOfTheInterior)
+{
+    // The blend returns I and A at s = 0 and 1 without evaluating its formula: the formula's
+    // values just inside must approach them (T is smooth in s, so within |Δs|·‖T'‖).
+    HandleTransform t = HandleTransform::rotation_about({0.2, 1, -0.4}, 250);
+    t.stretch = Vec3(1.2, 0.9, 1.1).asDiagonal();
+    const LinearBlend blend(t, GetParam());
+    const double ds = 1e-9;
+    const double slope_bound = 10.0;  // ‖T'(s)‖ ≤ θ·‖S‖ + ‖S − I‖ < 10 for this transform
+    EXPECT_LT(max_abs(blend(ds) - blend(0.0)), slope_bound * ds);
+    EXPECT_LT(max_abs(blend(1.0 - ds) - blend(1.0)), slope_bound * ds);
+    EXPECT_EQ(blend(0.0), Mat3::Identity());
+    EXPECT_EQ(blend(1.0), t.linear());
+}
+
 TEST_P(EveryInterpolation, PropagateMatchesTheBlendPerVertex)
 {
     const auto t = HandleTransform::rotation_about({1, 0, 0}, 30);

@@ -60,6 +60,12 @@ LinearBlend::LinearBlend(const HandleTransform& transform, Interpolation interpo
 Mat3 LinearBlend::operator()(double s) const
 {
     const Mat3 I = Mat3::Identity();
+    // The ends, which the formulas below give exactly too, without their sine and cosine: the
+    // handle and the fixed set (often a fifth of an edit's vertices) sit there.
+    if (s == 0.0)
+        return I;
+    if (s == 1.0)
+        return A_;
     if (interpolation_ == Interpolation::MatrixBlend)
         return s * A_ + (1.0 - s) * I;
     const Eigen::AngleAxisd R(s * transform_.rotation.angle(), transform_.rotation.axis());
