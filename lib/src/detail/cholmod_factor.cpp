@@ -166,6 +166,11 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
 
 void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
 {
+    // A supernodal factor serves a pose's three columns as fast as a simplicial one: either
+    // solve streams L from memory twice, the supernodal one with less index data. Converting it
+    // to simplicial form (cholmod_change_factor) costs about three solves and 4 bytes per entry
+    // of L for no gain (233k armadillo, interleaved in one process: 113–131 ms CPU per solve
+    // either way, a simplicial LDLᵀ factor 112–120 ms), so the factor stays as it was made.
     State& s = *state_;
     cholmod_dense b = view(B);
     if (!cholmod_solve2(CHOLMOD_A, s.factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
