@@ -256,9 +256,9 @@ struct Deformer::Impl
     std::optional<VolumetricGraph> graph;
     Eigen::Index n = 0;  // output points: the mesh's vertices
     // Of the energy operator K over the points (L, or L stacked on the graph's rows √α·G): its
-    // rest coordinates K·P, Kᵀ, stored because every right-hand side multiplies by it, and KᵀK,
-    // kept so that a new constraint set only restricts it and adds a diagonal.
-    SparseMatrix Kt;
+    // rest coordinates K·P and KᵀK, kept so that a new constraint set only restricts it and adds
+    // a diagonal. K itself serves every right-hand side (see `operator_rhs`).
+    SparseMatrix stacked;  // K of the volumetric method; empty for the surface method, whose K is L
     SparseMatrix KtK;
     Positions rest;                // P: the mesh's vertices, then the graph's other points
     Positions delta;               // δ = K·P
@@ -307,26 +307,28 @@ struct Deformer::Impl
                                "or it failed)");
     }
 
-    // The right-hand side over the unknowns of the targets' part: C q for the soft
-    // constraints, −(KᵀK)_UH x_H for the held points.
-    Eigen::MatrixXd constraint_rhs(const Positions& handle_targets,
-                                   const Positions& fixed_targets) const
+    // K: L, or L stacked on the graph's rows.
+    const SparseMatrix& K() const { return graph ? stacked : laplacian.L; }
+
+    // Adds the targets' part of the right-hand side over the unknowns to `rhs` (|U| × 3): C q
+    // for the soft constraints, −(KᵀK)_UH x_H for the held points.
+    void add_constraint_rhs(const Positions& handle_targets, const Positions& fixed_targets,
+                            Eigen::MatrixXd& rhs) const
     {
-        Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(unknowns.size()), 3);
-        Positions x_held(static_cast<Eigen::Index>(held.size()), 3);
-        for (std::size_t k = 0; k < held.size(); ++k)
-            x_held.row(k) = held_position(held[k], handle_targets, fixed_targets);
         for (std::size_t k = 0; k < unknowns.size(); ++k)
         {
             const Role r = role[unknowns[k]];
             if (r.kind == Role::SoftHandle)
-                rhs.row(k) = soft_weight(k) * handle_targets.row(r.index);
+                rhs.row(k) += soft_weight(k) * handle_targets.row(r.index);
             else if (r.kind == Role::SoftFixed)
-                rhs.row(k) = soft_weight(k) * fixed_targets.row(r.index);
+                rhs.row(k) += soft_weight(k) * fixed_targets.row(r.index);
         }
-        if (!held.empty())
-            rhs.noalias() -= coupling * x_held;
-        return rhs;
+        if (held.empty())
+            return;
+        Positions x_held(static_cast<Eigen::Index>(held.size()), 3);
+        for (std::size_t k = 0; k < held.size(); ++k)
+            x_held.row(k) = held_position(held[k], handle_targets, fixed_targets);
+        rhs.noalias() -= coupling * x_held;
     }
 
     Eigen::RowVector3d held_position(int v, const Positions& handle_targets,
@@ -340,32 +342,37 @@ struct Deformer::Impl
         return rest.row(v);
     }
 
-    // (Kᵀ Y) restricted to the unknowns, for Y with one row per row of K.
-    Eigen::MatrixXd operator_rhs(const Eigen::MatrixXd& Y) const
+    // The first `Columns` columns of `rhs` (|U| rows) become (Kᵀ Y) restricted to the unknowns,
+    // for Y with one row per row of K and `Columns` columns. Row k is column unknowns[k] of K
+    // against Y: a gather into one row, so only the unknowns' rows are formed (a small region of
+    // interest on a large mesh pays for its own rows, not every point's), with no temporary.
+    template <int Columns, typename Rows>
+    void operator_rhs(const Rows& Y, Eigen::MatrixXd& rhs) const
     {
-        const Eigen::MatrixXd full = Kt * Y;
-        Eigen::MatrixXd rhs(static_cast<Eigen::Index>(unknowns.size()), Y.cols());
+        const SparseMatrix& op = K();
         for (std::size_t k = 0; k < unknowns.size(); ++k)
-            rhs.row(k) = full.row(unknowns[k]);
-        return rhs;
+        {
+            Eigen::Matrix<double, 1, Columns> row = Eigen::Matrix<double, 1, Columns>::Zero();
+            for (SparseMatrix::InnerIterator it(op, unknowns[k]); it; ++it)
+                row += it.value() * Y.row(it.row()).template head<Columns>();
+            rhs.row(static_cast<Eigen::Index>(k)).template head<Columns>() = row;
+        }
     }
 
-    // Every point's position for transformed coordinates δ' and the constraints' targets.
+    // The positions for transformed coordinates δ' and the constraints' targets: every point's
+    // when the refinement needs the whole solution, the vertices' else.
     Positions solve(const Positions& delta_prime, const Positions& handle_targets,
                     const Positions& fixed_targets) const
     {
-        return solve(delta_prime, constraint_rhs(handle_targets, fixed_targets), handle_targets,
-                     fixed_targets);
-    }
-
-    // The same with the targets' part of the right-hand side (`constraint_rhs`) given.
-    Positions solve(const Positions& delta_prime, const Eigen::MatrixXd& targets_rhs,
-                    const Positions& handle_targets, const Positions& fixed_targets) const
-    {
         Eigen::MatrixXd x_unknown;
         if (!unknowns.empty())
-            x_unknown = solver.solve(operator_rhs(delta_prime) + targets_rhs);
-        Positions x(rest.rows(), 3);
+        {
+            Eigen::MatrixXd rhs(static_cast<Eigen::Index>(unknowns.size()), 3);
+            operator_rhs<3>(delta_prime, rhs);
+            add_constraint_rhs(handle_targets, fixed_targets, rhs);
+            x_unknown = solver.solve(rhs);
+        }
+        Positions x(options.rotation_iterations > 0 ? rest.rows() : n, 3);
         for (Eigen::Index v = 0; v < x.rows(); ++v)
         {
             const int k = unknown_index[v];
@@ -382,7 +389,6 @@ struct Deformer::Impl
     Positions refine(Positions x, const std::vector<Mat3>& initial, const std::vector<double>& scale,
                      const Positions& handle_targets, const Positions& fixed_targets) const
     {
-        const Eigen::MatrixXd targets_rhs = constraint_rhs(handle_targets, fixed_targets);
         for (int k = 0; k < options.rotation_iterations; ++k)
         {
             std::vector<Mat3> T = fit_rotations(rotation_weights, rest, x);
@@ -391,7 +397,7 @@ struct Deformer::Impl
                 const auto a = static_cast<std::size_t>(anchor_of(static_cast<int>(p)));
                 T[p] = unweighted[p] ? initial[a] : scale[a] * T[p];
             }
-            x = solve(transformed_coordinates(T, true), targets_rhs, handle_targets, fixed_targets);
+            x = solve(transformed_coordinates(T, true), handle_targets, fixed_targets);
         }
         return x;
     }
@@ -409,7 +415,7 @@ struct Deformer::Impl
         }
         const auto u = static_cast<Eigen::Index>(unknowns.size());
         Eigen::MatrixXd rhs(u, 7);
-        rhs.leftCols<6>() = operator_rhs(Y);
+        operator_rhs<6>(Y, rhs);
         rhs.col(6).setZero();
         // The targets: q = P_H·Aᵀ + 1·tᵀ on the handle (columns 0–2 and 6), rest elsewhere.
         Eigen::MatrixXd x_held = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(held.size()), 7);
@@ -524,7 +530,6 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_points[v] = {v, v};
-    SparseMatrix K;
     if (options.method == Method::Volumetric)
     {
         if (!graph || graph->surface_count() != d.n ||
@@ -540,7 +545,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
                                      : graph_laplacian(*d.graph, options.graph.weighting);
         const double alpha = options.graph_weight * static_cast<double>(d.n) /
                              static_cast<double>(d.graph->points.rows());
-        K = stack_operators(d.laplacian.L, G, alpha);
+        d.stacked = stack_operators(d.laplacian.L, G, alpha);
         d.rest = d.graph->points;
         if (edges)
             for (const auto& [i, j] : d.graph->edges)
@@ -553,11 +558,10 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     {
         if (graph)
             throw InvalidInput("Deformer: a volumetric graph was given for the surface method");
-        K = d.laplacian.L;
         d.rest = positions(mesh);
     }
-    d.Kt = K.transpose();
-    d.KtK = d.Kt * K;
+    const SparseMatrix& K = d.K();
+    d.KtK = SparseMatrix(K.transpose()) * K;
     d.delta = K * d.rest;
     if (options.rotation_iterations > 0)
     {
