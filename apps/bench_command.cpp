@@ -100,12 +100,15 @@ void print_figure(const char* name, const std::string& value)
 
 void print_figure(const char* name, std::size_t count) { print_figure(name, std::to_string(count)); }
 
-void print_figure(const char* name, double value)
+// Six significant digits, no trailing zeros.
+std::string format_number(double value)
 {
     char text[32];
     std::snprintf(text, sizeof text, "%.6g", value);
-    print_figure(name, std::string(text));
+    return text;
 }
+
+void print_figure(const char* name, double value) { print_figure(name, format_number(value)); }
 
 void run(const BenchArguments& a, const CLI::App& command)
 {
@@ -159,12 +162,21 @@ void run(const BenchArguments& a, const CLI::App& command)
     const Spread setup = spread(setup_ms);
     const Spread pose = spread(pose_ms);
 
-    const std::string configuration =
+    const bool volumetric = options.method == Method::Volumetric;
+    std::string configuration =
         "weights " + std::string(to_string(options.laplacian.weighting)) + ", distance " +
         std::string(to_string(options.strength.distance)) + ", falloff " +
         falloff_name(options.strength.falloff) + ", interp " +
         std::string(to_string(options.interpolation)) + ", solver " +
-        std::string(to_string(options.solver));
+        std::string(to_string(options.solver)) + ", ordering " +
+        std::string(to_string(options.ordering)) + ", constraints " +
+        std::string(to_string(options.constraints)) + ", method " +
+        std::string(to_string(options.method));
+    if (volumetric)
+        configuration += ", graph energy " + std::string(to_string(options.graph_energy)) +
+                         ", graph weight " + format_number(options.graph_weight);
+    if (options.rotation_iterations > 0)
+        configuration += ", rotation iterations " + std::to_string(options.rotation_iterations);
     print_figure("input", a.edit.input);
     print_figure("vertices", mesh.n_vertices());
     print_figure("faces", mesh.n_faces());
@@ -199,6 +211,11 @@ void run(const BenchArguments& a, const CLI::App& command)
               {"falloff", falloff_name(options.strength.falloff)},
               {"interp", to_string(options.interpolation)},
               {"solver", to_string(options.solver)},
+              {"ordering", to_string(options.ordering)},
+              {"constraints", to_string(options.constraints)},
+              {"method", to_string(options.method)},
+              {"graph_energy", to_string(options.graph_energy)},
+              {"graph_weight", options.graph_weight},
               {"rotation_iterations", options.rotation_iterations}}},
             {"arguments", arguments_json(command)},
             {"repetitions", a.repetitions},
