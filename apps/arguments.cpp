@@ -2,6 +2,8 @@
 
 #include <lapdeform/errors.h>
 
+#include <nlohmann/json.hpp>
+
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -108,6 +110,28 @@ std::string falloff_name(const Falloff& f)
         n += constants.str();
     }
     return n;
+}
+
+nlohmann::json options_json(const DeformationOptions& o)
+{
+    return {
+        {"weights", to_string(o.laplacian.weighting)},
+        {"normalization", to_string(o.laplacian.normalization)},
+        {"clamp_negative", o.laplacian.clamp_negative},
+        {"degenerate_triangles", to_string(o.laplacian.degenerate)},
+        {"distance", to_string(o.strength.distance)},
+        {"falloff", falloff_name(o.strength.falloff)},
+        {"interp", to_string(o.interpolation)},
+        {"solver", to_string(o.solver)},
+        {"ordering", to_string(o.ordering)},
+        {"constraints", to_string(o.constraints)},
+        {"method", to_string(o.method)},
+        {"graph_weight", o.graph_weight},
+        {"graph_energy", to_string(o.graph_energy)},
+        {"handle_weight", o.handle_weight},
+        {"fixed_weight", o.fixed_weight},
+        {"rotation_iterations", o.rotation_iterations},
+    };
 }
 
 }  // namespace lapdeform::cli

@@ -6,6 +6,8 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/names.h>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include <string>
 #include <string_view>
 
@@ -39,5 +41,9 @@ Enum parse_enum(std::string_view option, std::string_view text)
 
 /// "sigmoid:56,12" for the sigmoid, the kind's name otherwise.
 std::string falloff_name(const Falloff& f);
+
+/// The deformation options as the driver's JSON records name them (deform's `--report`, bench's
+/// configuration): every choice of `DeformationOptions` but the volumetric graph's parameters.
+nlohmann::json options_json(const DeformationOptions& o);
 
 }  // namespace lapdeform::cli

@@ -35,29 +35,14 @@ struct DeformArguments
     PictureArguments picture_arguments;
 };
 
-nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& a,
-                            const HandleTransform& t)
+// The report's "options": the deformation options and the edit's own (selections, transform).
+nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const HandleTransform& t)
 {
     const Vec3 axis = t.rotation.axis();
-    return {
+    nlohmann::json j = options_json(o);
+    j.update({
         {"preset", a.edit.preset.empty() ? "none" : a.edit.preset},
-        {"weights", to_string(o.laplacian.weighting)},
-        {"normalization", to_string(o.laplacian.normalization)},
-        {"clamp_negative", o.laplacian.clamp_negative},
-        {"degenerate_triangles", to_string(o.laplacian.degenerate)},
-        {"distance", to_string(o.strength.distance)},
-        {"falloff", falloff_name(o.strength.falloff)},
-        {"interp", to_string(o.interpolation)},
-        {"solver", to_string(o.solver)},
-        {"ordering", to_string(o.ordering)},
-        {"constraints", to_string(o.constraints)},
-        {"method", to_string(o.method)},
-        {"graph_weight", o.graph_weight},
-        {"graph_energy", to_string(o.graph_energy)},
         {"roi", a.edit.region},
-        {"handle_weight", o.handle_weight},
-        {"fixed_weight", o.fixed_weight},
-        {"rotation_iterations", o.rotation_iterations},
         {"handle", a.edit.handle},
         {"fixed", a.edit.fixed},
         {"rotate_axis", {axis.x(), axis.y(), axis.z()}},
@@ -66,7 +51,8 @@ nlohmann::json options_json(const DeformationOptions& o, const DeformArguments& 
         {"translate", {t.translation.x(), t.translation.y(), t.translation.z()}},
         {"non_manifold", a.edit.non_manifold},
         {"frames", a.frames},
-    };
+    });
+    return j;
 }
 
 void run(const DeformArguments& a, const CLI::App& command)
@@ -182,7 +168,7 @@ void run(const DeformArguments& a, const CLI::App& command)
             {"handle_count", edit.handle.size()},
             {"fixed_count", edit.fixed.size()},
             {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
-            {"options", options_json(options, a, edit.transform)},
+            {"options", edit_json(options, a, edit.transform)},
             {"graph", deformer.graph() ? graph_json(deformer.graph()->statistics) : nlohmann::json()},
             {"solver",
              {{"backend", to_string(deformer.solver().kind())},
