@@ -105,6 +105,13 @@ TEST(TrianglesIntersect, ExactlyCoplanarInATiltedPlane)
     EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.875), p(1.5), q(1), q(2)));    // apart, side by side
     EXPECT_TRUE(segment_intersects_triangle(p(-1), q(2), p(0), p(1), q(0.5)));     // across it
     EXPECT_FALSE(segment_intersects_triangle(p(-1), q(0), p(0), p(1), q(0.5)));    // beside it
+    // One unit in the last place off that plane, on either side: a determinant double cannot
+    // sign, signed exactly (the differences of nearby coordinates are exact).
+    auto off = [](double x, double towards) { return Vec3(x, 0.4375, std::nextafter(0.375, towards)); };
+    for (const double towards : {0.0, 1.0})
+        EXPECT_FALSE(segment_intersects_triangle(off(0.25, towards), off(0.75, towards), p(0), p(1), q(0.5)))
+            << towards;
+    EXPECT_TRUE(segment_intersects_triangle(off(0.5, 0.0), off(0.5, 1.0), p(0), p(1), q(0.5)));  // through a side
 }
 
 TEST(TrianglesIntersect, SymmetricAndIndependentOfCornerOrder)
