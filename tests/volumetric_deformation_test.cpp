@@ -57,6 +57,15 @@ DeformationOptions volumetric(Interpolation interpolation = Interpolation::Slerp
     return o;
 }
 
+// The deformer's largest distance from a rigid motion of every constraint, which it must reproduce.
+double rigid_motion_error(const Deformer& deformer, const BarCase& bar)
+{
+    const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed,
+                                      HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5}));
+    return max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected) /
+           diagonal(r.expected);
+}
+
 // The invariants hold for either graph term.
 class VolumetricEnergy : public ::testing::TestWithParam<GraphEnergy>
 {
@@ -82,11 +91,7 @@ TEST_P(VolumetricEnergy, RigidMotionOfEveryConstraintIsReproducedExactly)
         o.constraints = mode;
         Deformer deformer(bar.mesh, o);
         deformer.set_constraints(bar.handle, bar.fixed);
-        const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed,
-                                          HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5}));
-        EXPECT_LT(max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected),
-                  kExact * diagonal(r.expected))
-            << to_string(mode);
+        EXPECT_LT(rigid_motion_error(deformer, bar), kExact) << to_string(mode);
     }
 }
 
@@ -103,11 +108,7 @@ TEST_P(VolumetricEnergy, RefinementKeepsTheIdentityAndRigidMotionsExact)
         deformer.set_constraints(bar.handle, bar.fixed);
         const Positions x = deformer.deform(HandleTransform{});
         EXPECT_LT(max_distance(x, positions(bar.mesh)), kExact * diagonal(x)) << to_string(i);
-        const auto r = test::rigid_motion(bar.mesh, bar.handle, bar.fixed,
-                                          HandleTransform::rotation_about({0.3, -1, 2}, 110, {4, 0, 0}, {1, -2, 0.5}));
-        EXPECT_LT(max_distance(deformer.deform(r.transforms, r.handle_targets, r.fixed_targets), r.expected),
-                  kExact * diagonal(r.expected))
-            << to_string(i);
+        EXPECT_LT(rigid_motion_error(deformer, bar), kExact) << to_string(i);
     }
 }
 

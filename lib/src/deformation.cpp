@@ -359,8 +359,12 @@ struct Deformer::Impl
         }
     }
 
-    // The positions for transformed coordinates δ' and the constraints' targets: every point's
-    // when the refinement needs the whole solution, the vertices' else.
+    // The rows a solution keeps: every point's when the refinement needs the whole solution,
+    // the vertices' else.
+    Eigen::Index solved_points() const { return options.rotation_iterations > 0 ? rest.rows() : n; }
+
+    // The positions (`solved_points` rows) for transformed coordinates δ' and the constraints'
+    // targets.
     Positions solve(const Positions& delta_prime, const Positions& handle_targets,
                     const Positions& fixed_targets) const
     {
@@ -372,7 +376,7 @@ struct Deformer::Impl
             add_constraint_rhs(handle_targets, fixed_targets, rhs);
             x_unknown = solver.solve(rhs);
         }
-        Positions x(options.rotation_iterations > 0 ? rest.rows() : n, 3);
+        Positions x(solved_points(), 3);
         for (Eigen::Index v = 0; v < x.rows(); ++v)
         {
             const int k = unknown_index[v];
@@ -445,8 +449,7 @@ struct Deformer::Impl
             rhs.noalias() -= coupling * x_held;
         const Eigen::MatrixXd solution = unknowns.empty() ? rhs : solver.solve(rhs);
 
-        // Every point's rows when the refinement needs the whole solution, the vertices' else.
-        const Eigen::Index points = options.rotation_iterations > 0 ? rest.rows() : n;
+        const Eigen::Index points = solved_points();
         PoseBasis b{Eigen::MatrixXd(points, 3), Eigen::MatrixXd(points, 3), Eigen::VectorXd(points)};
         for (Eigen::Index v = 0; v < points; ++v)
         {
