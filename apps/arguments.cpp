@@ -131,6 +131,7 @@ nlohmann::json options_json(const DeformationOptions& o)
         {"handle_weight", o.handle_weight},
         {"fixed_weight", o.fixed_weight},
         {"rotation_iterations", o.rotation_iterations},
+        {"rotation_tolerance", o.rotation_tolerance},
     };
 }
 

@@ -101,13 +101,6 @@ void print_figure(const char* name, const std::string& value)
 void print_figure(const char* name, std::size_t count) { print_figure(name, std::to_string(count)); }
 
 // Six significant digits, no trailing zeros.
-std::string format_number(double value)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", value);
-    return text;
-}
-
 void print_figure(const char* name, double value) { print_figure(name, format_number(value)); }
 
 void run(const BenchArguments& a, const CLI::App& command)
@@ -176,7 +169,11 @@ void run(const BenchArguments& a, const CLI::App& command)
         configuration += ", graph energy " + std::string(to_string(options.graph_energy)) +
                          ", graph weight " + format_number(options.graph_weight);
     if (options.rotation_iterations > 0)
+    {
         configuration += ", rotation iterations " + std::to_string(options.rotation_iterations);
+        if (options.rotation_tolerance > 0.0)
+            configuration += ", rotation tolerance " + format_number(options.rotation_tolerance);
+    }
     print_figure("input", a.edit.input);
     print_figure("vertices", mesh.n_vertices());
     print_figure("faces", mesh.n_faces());

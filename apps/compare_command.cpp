@@ -302,6 +302,7 @@ void run(const CompareArguments& a, const CLI::App& command)
                             {"solver", to_string(options.solver)},
                             {"handle_weight", options.handle_weight},
                             {"rotation_iterations", options.rotation_iterations},
+                            {"rotation_tolerance", options.rotation_tolerance},
                             {"graph", graph ? graph_json(graph->statistics) : nlohmann::json()},
                             {"rows", nlohmann::json::array()}};
         for (const Row& r : rows)

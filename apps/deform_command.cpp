@@ -120,12 +120,13 @@ void run(const DeformArguments& a, const CLI::App& command)
     std::vector<double> pose_ms;
     double write_ms = 0.0;
     Positions last;
+    RefinementStatistics refinement;  // of the last pose
     Mesh result = mesh;
     for (int k = 0; k < a.frames; ++k)
     {
         const double u = a.frames == 1 ? 1.0 : static_cast<double>(k) / (a.frames - 1);
         start = Clock::now();
-        last = deformer.deform(partial_transform(edit.transform, u));
+        last = deformer.deform(partial_transform(edit.transform, u), &refinement);
         const Positions& x = last;
         pose_ms.push_back(milliseconds_since(start));
         start = Clock::now();
@@ -137,6 +138,9 @@ void run(const DeformArguments& a, const CLI::App& command)
                      " in " + format_ms(pose_ms.back()) + " -> " + frames[k].string());
     }
     const double median_ms = median(pose_ms);
+    if (options.rotation_iterations > 0)
+        log.line("refine   " + std::to_string(refinement.iterations) + " iterations, last step " +
+                 format_number(refinement.last_step) + " of the bounding-box diagonal");
     if (!a.picture.empty())
     {
         // Before, coloured by the strength field; after (the last pose), with the handle in orange.
@@ -179,6 +183,10 @@ void run(const DeformArguments& a, const CLI::App& command)
              {{"degenerate_triangles", lap.degenerate_triangles},
               {"negative_cotangent_weights", lap.negative_weights},
               {"zero_rows", lap.zero_rows.size()}}},
+            {"refinement",
+             options.rotation_iterations > 0
+                 ? nlohmann::json{{"iterations", refinement.iterations}, {"last_step", refinement.last_step}}
+                 : nlohmann::json()},
             {"strength",
              {{"max_distance", deformer.strength().max_distance},
               {"unreachable", deformer.strength().unreachable}}},

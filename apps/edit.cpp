@@ -89,6 +89,10 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
                        "Local/global refinements: refit every point's rotation to the solution's "
                        "one-ring and solve again, this many times (0: the explicit transforms)")
             ->capture_default_str();
+        cmd.add_option("--rotation-tolerance", a.rotation_tolerance,
+                       "Stop the refinement early once an iteration moves no point farther than "
+                       "this fraction of the bounding-box diagonal (0: every iteration runs)")
+            ->capture_default_str();
     }
     cmd.add_option("--non-manifold", a.non_manifold,
                    "split|refuse: faces at non-manifold edges or vertices get their own vertex "
@@ -144,6 +148,12 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
         if (a.rotation_iterations < 0)
             throw InvalidInput("--rotation-iterations: must be at least 0");
         o.rotation_iterations = a.rotation_iterations;
+    }
+    if (given("--rotation-tolerance"))
+    {
+        if (!(a.rotation_tolerance >= 0.0) || !std::isfinite(a.rotation_tolerance))
+            throw InvalidInput("--rotation-tolerance: must be finite and at least 0");
+        o.rotation_tolerance = a.rotation_tolerance;
     }
     for (const auto& [name, w] : {std::pair{"--handle-weight", o.handle_weight},
                                   std::pair{"--fixed-weight", o.fixed_weight},

@@ -33,6 +33,7 @@ struct EditArguments
     double handle_weight = 1.0;
     double fixed_weight = 1.0;
     int rotation_iterations = 0;
+    double rotation_tolerance = 0.0;
     bool quiet = false;
 };
 

@@ -29,6 +29,13 @@ std::string format_ms(double ms)
     return text;
 }
 
+std::string format_number(double value)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", value);
+    return text;
+}
+
 std::string format_json(const nlohmann::json& json)
 {
     return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';

@@ -22,6 +22,9 @@ double milliseconds_since(Clock::time_point start);
 /// "12.34 ms" or "1.234 s".
 std::string format_ms(double ms);
 
+/// `value` with six significant digits ("%.6g").
+std::string format_number(double value);
+
 /// `json` as the driver writes it: indented by two spaces, with a final newline; bytes that are
 /// not UTF-8 (a file name in Latin-1) become U+FFFD, so that a record never fails on a name.
 std::string format_json(const nlohmann::json& json);

@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numeric>
 
 namespace lapdeform {
@@ -250,6 +251,80 @@ TEST(RotationIterations, NegativeIsInvalidInput)
 {
     const BarCase bar;
     EXPECT_THROW(Deformer(bar.mesh, refined(-1)), InvalidInput);
+    for (const double tolerance : {-1e-3, std::numeric_limits<double>::quiet_NaN(),
+                                   std::numeric_limits<double>::infinity()})
+    {
+        DeformationOptions o = refined(2);
+        o.rotation_tolerance = tolerance;
+        EXPECT_THROW(Deformer(bar.mesh, o), InvalidInput) << tolerance;
+    }
+}
+
+TEST(RotationIterations, StatisticsCountEveryIterationWithoutATolerance)
+{
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, {9.5, 0, 0});
+    for (const int iterations : {0, 3})
+    {
+        Deformer deformer(bar.mesh, refined(iterations));
+        deformer.set_constraints(bar.handle, bar.fixed);
+        RefinementStatistics s{-1, -1.0};
+        deformer.deform(bend, &s);
+        EXPECT_EQ(s.iterations, iterations);
+        if (iterations == 0)
+            EXPECT_EQ(s.last_step, 0.0);
+        else
+            EXPECT_GT(s.last_step, 0.0);
+    }
+}
+
+TEST(RotationIterations, ToleranceStopsAtTheFirstStepBelowIt)
+{
+    // The refinement with tolerance τ runs k iterations, the last one's step ≤ τ; its result is
+    // that of exactly k iterations without a tolerance, and k − 1 iterations end on a step > τ.
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, {9.5, 0, 0});
+    const double tolerance = 1e-3;
+    const int budget = 200;
+    DeformationOptions o = refined(budget);
+    o.rotation_tolerance = tolerance;
+    Deformer deformer(bar.mesh, o);
+    deformer.set_constraints(bar.handle, bar.fixed);
+    RefinementStatistics converged;
+    const Positions x = deformer.deform(bend, &converged);
+    ASSERT_LT(converged.iterations, budget);
+    ASSERT_GT(converged.iterations, 1);
+    EXPECT_LE(converged.last_step, tolerance);
+
+    for (const int iterations : {converged.iterations, converged.iterations - 1})
+    {
+        Deformer exact(bar.mesh, refined(iterations));
+        exact.set_constraints(bar.handle, bar.fixed);
+        RefinementStatistics s;
+        const Positions y = exact.deform(bend, &s);
+        EXPECT_EQ(s.iterations, iterations);
+        if (iterations == converged.iterations)
+        {
+            EXPECT_EQ(y, x);
+            EXPECT_EQ(s.last_step, converged.last_step);
+        }
+        else
+            EXPECT_GT(s.last_step, tolerance);
+    }
+}
+
+TEST(RotationIterations, TheIdentityConvergesAtOnce)
+{
+    // The rest pose fits identity rotations: the first iteration moves nothing.
+    const BarCase bar;
+    DeformationOptions o = refined(50);
+    o.rotation_tolerance = 1e-12;
+    Deformer deformer(bar.mesh, o);
+    deformer.set_constraints(bar.handle, bar.fixed);
+    RefinementStatistics s;
+    deformer.deform(HandleTransform{}, &s);
+    EXPECT_EQ(s.iterations, 1);
+    EXPECT_LE(s.last_step, 1e-12);
 }
 
 TEST(HardConstraints, HoldTheHandleAndTheFixedSetExactly)

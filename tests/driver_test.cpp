@@ -95,6 +95,8 @@ TEST_F(Driver, RotationIterationsRefineThePoseAndAreReported)
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
     EXPECT_EQ(report["options"]["rotation_iterations"], 2);
+    EXPECT_EQ(report["refinement"]["iterations"], 2);
+    EXPECT_GT(report["refinement"]["last_step"].get<double>(), 0.0);
     const Positions X0 = positions(read_mesh(dir_ / "explicit.obj").mesh);
     const Positions X2 = positions(read_mesh(dir_ / "refined.obj").mesh);
     ASSERT_TRUE(X2.allFinite());
@@ -102,6 +104,20 @@ TEST_F(Driver, RotationIterationsRefineThePoseAndAreReported)
     EXPECT_GT((X2 - X0).cwiseAbs().maxCoeff(), 1e-6 * X0.cwiseAbs().maxCoeff());
     expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-iterations -1 --quiet",
                    "--rotation-iterations");
+}
+
+TEST_F(Driver, RotationToleranceEndsTheRefinementEarly)
+{
+    // A tolerance the first step already meets: one iteration of the thirty runs.
+    const Outcome r = run("deform creature.obj -o refined.obj --handle group:tail --fixed group:head --rotate y:40 "
+                          "--rotation-iterations 30 --rotation-tolerance 0.5 --report report.json --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_EQ(report["options"]["rotation_tolerance"], 0.5);
+    EXPECT_EQ(report["refinement"]["iterations"], 1);
+    EXPECT_LE(report["refinement"]["last_step"].get<double>(), 0.5);
+    expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-tolerance -1 --quiet",
+                   "--rotation-tolerance");
 }
 
 TEST_F(Driver, FramesShareOneFactorisation)

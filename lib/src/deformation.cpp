@@ -269,6 +269,7 @@ struct Deformer::Impl
     // `options.rotation_iterations` > 0.
     RotationWeights rotation_weights;
     std::vector<char> unweighted;
+    double diagonal = 0.0;  // of the rest vertices' bounding box: the refinement's unit of step
 
     // The constraint set.
     VertexIndices handle;
@@ -391,9 +392,11 @@ struct Deformer::Impl
     // rotation R_p to x and solves again with T_p = k_a R_p, k_a = scale[a] of its anchor a; a
     // point the fit cannot see keeps initial[a]. `initial` and `scale` hold one entry per vertex.
     Positions refine(Positions x, const std::vector<Mat3>& initial, const std::vector<double>& scale,
-                     const Positions& handle_targets, const Positions& fixed_targets) const
+                     const Positions& handle_targets, const Positions& fixed_targets,
+                     RefinementStatistics* statistics) const
     {
-        for (int k = 0; k < options.rotation_iterations; ++k)
+        RefinementStatistics ran;
+        while (ran.iterations < options.rotation_iterations)
         {
             std::vector<Mat3> T = fit_rotations(rotation_weights, rest, x);
             for (std::size_t p = 0; p < T.size(); ++p)
@@ -401,8 +404,16 @@ struct Deformer::Impl
                 const auto a = static_cast<std::size_t>(anchor_of(static_cast<int>(p)));
                 T[p] = unweighted[p] ? initial[a] : scale[a] * T[p];
             }
-            x = solve(transformed_coordinates(T, true), handle_targets, fixed_targets);
+            Positions next = solve(transformed_coordinates(T, true), handle_targets, fixed_targets);
+            ++ran.iterations;
+            const double step = (next - x).rowwise().norm().maxCoeff();
+            ran.last_step = diagonal > 0.0 ? step / diagonal : step;
+            x = std::move(next);
+            if (ran.last_step <= options.rotation_tolerance)
+                break;
         }
+        if (statistics)
+            *statistics = ran;
         return x;
     }
 
@@ -530,6 +541,9 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     if (options.rotation_iterations < 0)
         throw InvalidInput("Deformer: rotation_iterations is " +
                            std::to_string(options.rotation_iterations) + ", must be at least 0");
+    if (!(options.rotation_tolerance >= 0.0) || !std::isfinite(options.rotation_tolerance))
+        throw InvalidInput("Deformer: rotation_tolerance is " +
+                           std::to_string(options.rotation_tolerance) + ", must be finite and at least 0");
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_points[v] = {v, v};
@@ -570,6 +584,8 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     {
         d.rotation_weights = rotation_weights(d.laplacian.L, d.graph ? &*d.graph : nullptr,
                                               options.graph.weighting);
+        const Positions vertices = d.rest.topRows(d.n);
+        d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
         d.unweighted.assign(static_cast<std::size_t>(d.rest.rows()), 1);
         for (Eigen::Index p = 0; p < d.rotation_weights.outerSize(); ++p)
             for (RotationWeights::InnerIterator it(d.rotation_weights, p); it; ++it)
@@ -685,10 +701,12 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
     d.handle = handle;
 }
 
-Positions Deformer::deform(const HandleTransform& transform) const
+Positions Deformer::deform(const HandleTransform& transform, RefinementStatistics* statistics) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    if (statistics)
+        *statistics = {};
     const bool refine = d.options.rotation_iterations > 0;
     Positions x;
     if (d.basis)
@@ -734,16 +752,18 @@ Positions Deformer::deform(const HandleTransform& transform) const
         std::vector<double> scale(d.strength.strength.size());
         for (std::size_t v = 0; v < scale.size(); ++v)
             scale[v] = 1.0 + d.strength.strength[v] * (stretch - 1.0);
-        x = d.refine(std::move(x), transforms, scale, q, f);
+        x = d.refine(std::move(x), transforms, scale, q, f, statistics);
     }
     return d.vertices(std::move(x));
 }
 
 Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
-                           const Positions& fixed_targets) const
+                           const Positions& fixed_targets, RefinementStatistics* statistics) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    if (statistics)
+        *statistics = {};
     const auto n = d.n;
     if (static_cast<Eigen::Index>(transforms.size()) != n ||
         handle_targets.rows() != static_cast<Eigen::Index>(d.handle.size()) ||
@@ -757,7 +777,7 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
         std::vector<double> scale(transforms.size());
         for (std::size_t v = 0; v < scale.size(); ++v)
             scale[v] = std::cbrt(std::abs(transforms[v].determinant()));
-        x = d.refine(std::move(x), transforms, scale, handle_targets, fixed_targets);
+        x = d.refine(std::move(x), transforms, scale, handle_targets, fixed_targets, statistics);
     }
     return d.vertices(std::move(x));
 }

@@ -98,10 +98,22 @@ struct DeformationOptions
                                   ///< one-ring in the current solution, k_p the isotropic scale
                                   ///< the handle asks there, and back-substitutes once (see
                                   ///< `Deformer::deform`); default 0, the paper's explicit T_i
+    double rotation_tolerance = 0.0;  ///< ≥ 0: the refinement stops before `rotation_iterations`
+                                      ///< once an iteration moves no point of the system farther
+                                      ///< than this fraction of the rest bounding-box diagonal;
+                                      ///< default 0: every iteration runs
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
     /// matrix blend, LU, soft constraints of weight 1.
     static DeformationOptions report();
+};
+
+/// What the local/global refinement of one pose did (see `Deformer::deform`).
+struct RefinementStatistics
+{
+    int iterations = 0;      ///< iterations run: `rotation_iterations`, or fewer once converged
+    double last_step = 0.0;  ///< the last iteration's largest point displacement, as a fraction
+                             ///< of the rest bounding-box diagonal (0 when none ran)
 };
 
 /// An interactive Laplacian deformation session.
@@ -118,7 +130,7 @@ class Deformer
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
     /// \throw InvalidInput when the mesh has no vertex, a weight is out of range,
-    ///        `rotation_iterations` is negative, or as
+    ///        `rotation_iterations` or `rotation_tolerance` is negative, or as
     ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
 
@@ -160,10 +172,13 @@ class Deformer
     /// the isotropic part σ = (det S)^⅓ of the handle's stretch S as slerp interpolates it (1
     /// for a rotation, whatever the interpolation), and the system is solved again, the
     /// handle and fixed targets unchanged. A point without a positive weight keeps its explicit
-    /// transform. Each iteration costs #points 3 × 3 SVDs and one back-substitution.
+    /// transform. Each iteration costs #points 3 × 3 SVDs and one back-substitution. With
+    /// `options.rotation_tolerance` > 0 the iterations stop once one moves no point farther
+    /// than that fraction of the rest bounding-box diagonal.
+    /// \param statistics  if given, receives the iterations run and the last one's step
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
-    Positions deform(const HandleTransform& transform) const;
+    Positions deform(const HandleTransform& transform, RefinementStatistics* statistics = nullptr) const;
 
     /// The general solve: any per-vertex transforms and any targets.
     /// \param transforms     #V linear maps T_i applied to δ_i (a graph point takes its anchor's,
@@ -172,10 +187,11 @@ class Deformer
     /// \param fixed_targets  |F| × 3 targets, in the order of `fixed()`
     /// With `options.rotation_iterations` > 0 the solution is refined as the pose's is, with
     /// k_p = |det T_a|^⅓ of the point's anchor a.
+    /// \param statistics  as for the pose
     /// \return #V × 3 positions
     /// \throw InvalidInput on sizes that do not match, or before constraints are set.
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
-                     const Positions& fixed_targets) const;
+                     const Positions& fixed_targets, RefinementStatistics* statistics = nullptr) const;
 
     const DeformationOptions& options() const;      ///< as given to the constructor
     const LaplacianMatrix& laplacian() const;       ///< L and what its assembly met
