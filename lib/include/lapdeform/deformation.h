@@ -130,7 +130,8 @@ class Deformer
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
     /// \throw InvalidInput when the mesh has no vertex, a weight is out of range,
-    ///        `rotation_iterations` or `rotation_tolerance` is negative, or as
+    ///        `rotation_iterations` is negative, `rotation_tolerance` negative or not
+    ///        finite, or as
     ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
 
