@@ -422,17 +422,23 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-    // A 65k-vertex bar loads in a few MB, its factor needs hundreds: an address-space limit of
-    // 300 MB makes an allocation fail as an exhausted machine does.
+    // A 65k-vertex bar loads in a few MB, its factor needs hundreds: an address-space limit makes
+    // an allocation fail as an exhausted machine does. Here at 300 MB it is one of CHOLMOD's own;
+    // at 400 MB libgomp's helper threads and at 450 MB OpenBLAS's buffer would fail, which exit
+    // the process and retry forever, unless they are reserved first (`timeout` ends a hang).
     ASSERT_EQ(run("generate bar --segments 400 --segments-across 40 -o bar.ply --quiet").exit_code, 0);
-    write_text(dir_ / "out.ply", "previous result\n");
-    const Outcome r = test::run_driver(dir_,
-                                       "deform bar.ply -o out.ply --handle slab:longest,0.9,1 "
-                                       "--fixed slab:longest,0,0.1 --rotate z:30 --quiet",
-                                       "ulimit -v 300000 &&");
-    EXPECT_EQ(r.exit_code, 1) << r.err;
-    EXPECT_EQ(r.err, "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n");
-    EXPECT_EQ(read_text(dir_ / "out.ply"), "previous result\n");
+    for (const char* limit_kb : {"300000", "400000", "450000"})
+    {
+        SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
+        write_text(dir_ / "out.ply", "previous result\n");
+        const Outcome r = test::run_driver(dir_,
+                                           "deform bar.ply -o out.ply --handle slab:longest,0.9,1 "
+                                           "--fixed slab:longest,0,0.1 --rotate z:30 --quiet",
+                                           std::string("ulimit -v ") + limit_kb + " && timeout 60");
+        EXPECT_EQ(r.exit_code, 1) << r.err;
+        EXPECT_EQ(r.err, "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n");
+        EXPECT_EQ(read_text(dir_ / "out.ply"), "previous result\n");
+    }
 #endif
 }
 

@@ -4,6 +4,10 @@
 
 #include <suitesparse/cholmod.h>
 
+#include <pthread.h>
+#include <sys/mman.h>
+
+#include <cstddef>
 #include <new>
 #include <string>
 #include <utility>
@@ -65,6 +69,75 @@ cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c)
         fail("LinearSolver::analyze", c.status);
     }
     return factor;
+}
+
+// What the first supernodal factorisation of a thread takes, and keeps, from CHOLMOD's two
+// runtimes, as Debian 12 builds them. OpenBLAS (0.3.21) gives each thread calling it a 128 MiB
+// buffer (BUFFER_SIZE on x86_64, 32 << 22) and, when the address space cannot hold it, retries
+// the mapping forever (fixed upstream in 0.3.30 by exiting); libgomp starts the
+// CHOLMOD_OMP_NUM_THREADS - 1 = 3 helper threads of CHOLMOD's parallel loops and exits the
+// process when it cannot. Both keep what they took, so one small factorisation reserves it.
+constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
+constexpr std::size_t kCholmodHelperThreads = 3;
+constexpr int kReserveOrder = 256;  // a supernodal factorisation from order 129 runs CHOLMOD's loops in parallel
+
+// A thread's stack and guard page as libgomp starts it without OMP_STACKSIZE: glibc's default,
+// RLIMIT_STACK's soft limit.
+std::size_t helper_thread_bytes()
+{
+    pthread_attr_t attr;
+    std::size_t stack = 0;
+    std::size_t guard = 0;
+    if (pthread_getattr_default_np(&attr) == 0)
+    {
+        pthread_attr_getstacksize(&attr, &stack);
+        pthread_attr_getguardsize(&attr, &guard);
+        pthread_attr_destroy(&attr);
+    }
+    return stack + guard;
+}
+
+// Takes, once per thread, what the runtimes keep (above), so that no factorisation can make
+// them hang or exit: it checks that the address space holds it all (an inaccessible mapping,
+// counted by RLIMIT_AS as theirs are) and then factors a tridiagonal matrix of kReserveOrder,
+// which makes them take it.
+// \throw std::bad_alloc when the address space cannot hold it
+void reserve_runtime_memory()
+{
+    thread_local bool reserved = false;
+    if (reserved)
+        return;
+    const std::size_t bytes = kOpenBlasBuffer + kCholmodHelperThreads * helper_thread_bytes();
+    void* probe = mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (probe == MAP_FAILED)
+        throw std::bad_alloc();
+    munmap(probe, bytes);
+
+    Eigen::SparseMatrix<double> A(kReserveOrder, kReserveOrder);  // its lower triangle suffices
+    A.reserve(Eigen::VectorXi::Constant(kReserveOrder, 2));
+    for (int j = 0; j < kReserveOrder; ++j)
+    {
+        A.insert(j, j) = 2.0;
+        if (j + 1 < kReserveOrder)
+            A.insert(j + 1, j) = -1.0;
+    }
+    A.makeCompressed();
+    cholmod_common c{};
+    cholmod_start(&c);
+    c.supernodal = CHOLMOD_SUPERNODAL;
+    c.nmethods = 1;
+    c.method[0].ordering = CHOLMOD_NATURAL;
+    c.print = 0;
+    cholmod_sparse a = view_lower(A);
+    cholmod_factor* factor = cholmod_analyze(&a, &c);
+    if (factor != nullptr)
+        cholmod_factorize(&a, factor, &c);
+    const int status = c.status;
+    cholmod_free_factor(&factor, &c);
+    cholmod_finish(&c);
+    if (status < CHOLMOD_OK)
+        fail("LinearSolver::factorize", status);
+    reserved = true;
 }
 
 }  // namespace
@@ -138,6 +211,8 @@ Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
 void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
 {
     State& s = *state_;
+    if (s.factor->is_super)
+        reserve_runtime_memory();
     cholmod_sparse a = view_lower(A);
     cholmod_factorize(&a, s.factor, &s.common);
     // CHOLMOD's supernodal LLᵀ stops at a non-positive pivot; its simplicial LDLᵀ factors
