@@ -1,12 +1,14 @@
 #include "arguments.h"
 
+#include "graph_options.h"
+#include "output.h"
+
 #include <lapdeform/errors.h>
 
 #include <nlohmann/json.hpp>
 
 #include <charconv>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 namespace lapdeform::cli {
@@ -104,11 +106,7 @@ std::string falloff_name(const Falloff& f)
 {
     std::string n(to_string(f.kind));
     if (f.kind == FalloffKind::Sigmoid)
-    {
-        std::ostringstream constants;
-        constants << ':' << f.sigmoid_slope << ',' << f.sigmoid_offset;
-        n += constants.str();
-    }
+        n += ':' + format_exact(f.sigmoid_slope) + ',' + format_exact(f.sigmoid_offset);
     return n;
 }
 
@@ -133,6 +131,28 @@ nlohmann::json options_json(const DeformationOptions& o)
         {"rotation_iterations", o.rotation_iterations},
         {"rotation_tolerance", o.rotation_tolerance},
     };
+}
+
+std::string option_flags(const DeformationOptions& o)
+{
+    std::string f = "--weights " + std::string(to_string(o.laplacian.weighting)) +
+                    " --normalization " + std::string(to_string(o.laplacian.normalization)) +
+                    " --degenerate " + std::string(to_string(o.laplacian.degenerate));
+    if (o.laplacian.clamp_negative)
+        f += " --clamp";
+    f += " --distance " + std::string(to_string(o.strength.distance)) + " --falloff " +
+         falloff_name(o.strength.falloff) + " --interp " + std::string(to_string(o.interpolation)) +
+         " --solver " + std::string(to_string(o.solver)) + " --ordering " +
+         std::string(to_string(o.ordering)) + " --constraints " + std::string(to_string(o.constraints)) +
+         " --handle-weight " + format_exact(o.handle_weight) + " --fixed-weight " +
+         format_exact(o.fixed_weight) + " --method " + std::string(to_string(o.method));
+    if (o.method == Method::Volumetric)
+        f += " --graph-energy " + std::string(to_string(o.graph_energy)) + " --graph-weight " +
+             format_exact(o.graph_weight) + graph_flags(o.graph);
+    if (o.rotation_iterations > 0)
+        f += " --rotation-iterations " + std::to_string(o.rotation_iterations) +
+             " --rotation-tolerance " + format_exact(o.rotation_tolerance);
+    return f;
 }
 
 }  // namespace lapdeform::cli

@@ -46,4 +46,9 @@ std::string falloff_name(const Falloff& f);
 /// configuration): every choice of `DeformationOptions` but the volumetric graph's parameters.
 nlohmann::json options_json(const DeformationOptions& o);
 
+/// The deformation options as `deform`'s flags, every choice spelled out (the volumetric
+/// graph's only for `Method::Volumetric`, and only where they differ from the defaults), so
+/// that a printed command line reproduces the session: "--weights cotan --normalization row …".
+std::string option_flags(const DeformationOptions& o);
+
 }  // namespace lapdeform::cli

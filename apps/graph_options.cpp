@@ -9,41 +9,69 @@
 
 namespace lapdeform::cli {
 
+namespace {
+
+// The graph's numeric options, one table for the parser and for `graph_flags`.
+struct RealOption
+{
+    const char* name;
+    double VolumetricGraphOptions::*member;
+    const char* help;
+    bool zero_allowed;
+};
+
+struct WholeOption
+{
+    const char* name;
+    int VolumetricGraphOptions::*member;
+    const char* help;
+    int min, max;
+};
+
+using G = VolumetricGraphOptions;
+
+constexpr RealOption kRealOptions[] = {
+    {"--inner-fraction", &G::inner_thickness_fraction,
+     "Inner shell target offset, as a fraction of the local thickness", false},
+    {"--inner-max-offset", &G::inner_max_offset,
+     "Cap of the inner offset, as a fraction of the bounding-box diagonal", false},
+    {"--outer-fraction", &G::outer_thickness_fraction,
+     "Outer shell target offset, as a fraction of the free space outside", false},
+    {"--outer-max-offset", &G::outer_max_offset,
+     "Cap of the outer offset, as a fraction of the bounding-box diagonal (0: no outer shell)", true},
+    {"--offset-slope", &G::offset_slope,
+     "Target offsets grow by at most this much per unit of distance along the edges", true},
+    {"--lattice-spacing", &G::lattice_spacing,
+     "BCC lattice spacing, relative to the inner shell's mean edge length", false},
+    {"--lattice-budget", &G::lattice_budget,
+     "At most about this many lattice nodes per surface vertex (0: no limit)", true},
+    {"--lattice-clearance", &G::lattice_clearance,
+     "Lattice nodes closer than this x spacing to the inner shell are dropped", true},
+    {"--shell-radius", &G::shell_connection_radius,
+     "Lattice nodes join the inner-shell vertices within this x spacing", false},
+};
+
+constexpr WholeOption kWholeOptions[] = {
+    {"--offset-steps", &G::offset_steps, "Steps from the surface to the target offset", 1, 1000},
+    {"--step-refinements", &G::step_refinements,
+     "Halvings of a vertex's step after an undone step, before it stops", 0, 10},
+};
+
+}  // namespace
+
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options)
 {
     const std::string group = "Volumetric graph";
-    auto fraction = [&](const char* name, double& value, const char* help, const CLI::Validator& check) {
-        cmd.add_option(name, value, help)->group(group)->check(check)->capture_default_str();
-    };
-    fraction("--inner-fraction", options.inner_thickness_fraction,
-             "Inner shell target offset, as a fraction of the local thickness", CLI::PositiveNumber);
-    fraction("--inner-max-offset", options.inner_max_offset,
-             "Cap of the inner offset, as a fraction of the bounding-box diagonal", CLI::PositiveNumber);
-    fraction("--outer-fraction", options.outer_thickness_fraction,
-             "Outer shell target offset, as a fraction of the free space outside", CLI::PositiveNumber);
-    fraction("--outer-max-offset", options.outer_max_offset,
-             "Cap of the outer offset, as a fraction of the bounding-box diagonal (0: no outer shell)",
-             CLI::NonNegativeNumber);
-    fraction("--offset-slope", options.offset_slope,
-             "Target offsets grow by at most this much per unit of distance along the edges",
-             CLI::NonNegativeNumber);
-    cmd.add_option("--offset-steps", options.offset_steps, "Steps from the surface to the target offset")
-        ->group(group)
-        ->check(CLI::Range(1, 1000))
-        ->capture_default_str();
-    cmd.add_option("--step-refinements", options.step_refinements,
-                   "Halvings of a vertex's step after an undone step, before it stops")
-        ->group(group)
-        ->check(CLI::Range(0, 10))
-        ->capture_default_str();
-    fraction("--lattice-spacing", options.lattice_spacing,
-             "BCC lattice spacing, relative to the inner shell's mean edge length", CLI::PositiveNumber);
-    fraction("--lattice-budget", options.lattice_budget,
-             "At most about this many lattice nodes per surface vertex (0: no limit)", CLI::NonNegativeNumber);
-    fraction("--lattice-clearance", options.lattice_clearance,
-             "Lattice nodes closer than this x spacing to the inner shell are dropped", CLI::NonNegativeNumber);
-    fraction("--shell-radius", options.shell_connection_radius,
-             "Lattice nodes join the inner-shell vertices within this x spacing", CLI::PositiveNumber);
+    for (const RealOption& o : kRealOptions)
+        cmd.add_option(o.name, options.*o.member, o.help)
+            ->group(group)
+            ->check(o.zero_allowed ? CLI::NonNegativeNumber : CLI::PositiveNumber)
+            ->capture_default_str();
+    for (const WholeOption& o : kWholeOptions)
+        cmd.add_option(o.name, options.*o.member, o.help)
+            ->group(group)
+            ->check(CLI::Range(o.min, o.max))
+            ->capture_default_str();
     std::vector<std::string> weightings;
     for (GraphWeighting w : {GraphWeighting::InverseLength, GraphWeighting::Uniform})
         weightings.emplace_back(to_string(w));
@@ -54,6 +82,21 @@ void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options)
         ->group(group)
         ->check(CLI::IsMember(weightings))
         ->default_str(std::string(to_string(options.weighting)));
+}
+
+std::string graph_flags(const VolumetricGraphOptions& options)
+{
+    const VolumetricGraphOptions defaults;
+    std::string flags;
+    for (const RealOption& o : kRealOptions)
+        if (options.*o.member != defaults.*o.member)
+            flags += std::string(" ") + o.name + " " + format_exact(options.*o.member);
+    for (const WholeOption& o : kWholeOptions)
+        if (options.*o.member != defaults.*o.member)
+            flags += std::string(" ") + o.name + " " + std::to_string(options.*o.member);
+    if (options.weighting != defaults.weighting)
+        flags += " --graph-weights " + std::string(to_string(options.weighting));
+    return flags;
 }
 
 std::string graph_summary(const GraphStatistics& s)

@@ -15,6 +15,10 @@ namespace lapdeform::cli {
 /// errors naming the option.
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options);
 
+/// The options that differ from the defaults, as the flags `add_graph_options` parses
+/// (" --lattice-spacing 0.5 …", each with a leading space; empty for the defaults).
+std::string graph_flags(const VolumetricGraphOptions& options);
+
 /// "N surface, N inner-shell, N lattice, N outer-shell points; E edges; C components; built in T".
 std::string graph_summary(const GraphStatistics& statistics);
 

@@ -38,6 +38,7 @@ namespace {
 constexpr int kWindowWidth = 1280;
 constexpr int kWindowHeight = 720;
 constexpr float kPanelWidth = 380.0f;  // the controls, at the left; the mesh fills the rest
+constexpr int kMaxRefinements = 1000;  // the refinements control's range: beyond, a typing slip
 
 struct ViewArguments
 {
@@ -75,9 +76,7 @@ struct Session
         if (!translation.isZero())
             c << " --translate " << translation.x() << ',' << translation.y() << ','
               << translation.z();
-        c << " --weights " << to_string(options.laplacian.weighting) << " --distance "
-          << to_string(options.strength.distance) << " --falloff " << falloff_name(options.strength.falloff)
-          << " --interp " << to_string(options.interpolation) << " --solver " << to_string(options.solver);
+        c << ' ' << option_flags(options);
         return c.str();
     }
 };
@@ -100,6 +99,7 @@ class Model
     const VertexIndices& handle() const { return handle_; }
     double setup_ms() const { return setup_ms_; }
     double solve_ms() const { return solve_ms_; }
+    const RefinementStatistics& refinement() const { return refinement_; }
     const std::string& status() const { return status_; }
 
     /// Rebuilds the Deformer: new handle, fixed set or options. On a bad selection the previous
@@ -136,7 +136,7 @@ class Model
         try
         {
             const auto start = Clock::now();
-            current_ = deformer_->deform(transform());
+            current_ = deformer_->deform(transform(), &refinement_);
             solve_ms_ = milliseconds_since(start);
         }
         catch (const Error& e)
@@ -194,6 +194,7 @@ class Model
     VertexIndices handle_;
     std::unique_ptr<Deformer> deformer_;
     double setup_ms_ = 0.0, solve_ms_ = 0.0;
+    RefinementStatistics refinement_;  // of the current pose
     std::string status_;
 };
 
@@ -261,6 +262,21 @@ ScriptAction apply_line(Model& model, const std::string& line, int number, const
         else if (word == "interp")
         {
             s.options.interpolation = parse_enum<Interpolation>("interp", value);
+            model.refactor();
+        }
+        else if (word == "refine")
+        {
+            // "refine N [TOLERANCE]"
+            std::istringstream words(value);
+            std::string iterations, tolerance;
+            words >> iterations >> tolerance;
+            const int n = std::stoi(iterations);
+            const double t = tolerance.empty() ? 0.0 : std::stod(tolerance);
+            if (n < 0 || n > kMaxRefinements || !(t >= 0.0) || !std::isfinite(t))
+                throw InvalidInput("refine: expected N in [0, " + std::to_string(kMaxRefinements) +
+                                   "] and a tolerance ≥ 0");
+            s.options.rotation_iterations = n;
+            s.options.rotation_tolerance = t;
             model.refactor();
         }
         else if (word == "field")
@@ -433,10 +449,27 @@ int controls(Model& model, Controls& ui)
                         {FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep,
                          FalloffKind::None});
         scheme |= combo("interp", o.interpolation, {Interpolation::MatrixBlend, Interpolation::Slerp});
+        // Refinements change the session's options, so they rebuild it like the scheme does.
+        int iterations = o.rotation_iterations;
+        if (ImGui::InputInt("refinements", &iterations, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue))
+        {
+            o.rotation_iterations = std::clamp(iterations, 0, kMaxRefinements);
+            scheme = true;
+        }
+        double tolerance = o.rotation_tolerance;
+        if (ImGui::InputDouble("tolerance", &tolerance, 0.0, 0.0, "%.2g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+            tolerance >= 0.0 && std::isfinite(tolerance))
+        {
+            o.rotation_tolerance = tolerance;
+            scheme = true;
+        }
         if (scheme)
             change = 2;
         ImGui::Text("setup %s, solve %s", format_ms(model.setup_ms()).c_str(),
                     format_ms(model.solve_ms()).c_str());
+        if (o.rotation_iterations > 0)
+            ImGui::Text("%d refinements, last step %s", model.refinement().iterations,
+                        format_number(model.refinement().last_step).c_str());
         ImGui::TextWrapped("%s", model.status().c_str());
     }
     ImGui::Checkbox("strength field colours", &s.show_field);
@@ -690,8 +723,8 @@ void add_view_command(CLI::App& app)
     cmd->footer("Pose changes re-solve on the existing factorisation; handle and scheme changes "
                 "refactor (the time is shown). --script FILE runs one command a frame: rotate "
                 "AXIS:DEG, translate DX,DY,DZ, pivot P, handle SEL|none, fixed SEL|none, weights W, "
-                "distance D, falloff F, interp I, field on|off, view VIEW, print, fps N, "
-                "screenshot FILE.png, quit.\n"
+                "distance D, falloff F, interp I, refine N [TOLERANCE], field on|off, view VIEW, "
+                "print, fps N, screenshot FILE.png, quit.\n"
                 "Example: xvfb-run -s '-screen 0 1280x720x24' lapdeform view creature.obj "
                 "--handle group:head --script edit.txt");
     add_edit_options(*cmd, args->edit);

@@ -61,6 +61,31 @@ TEST_F(Viewer, ScriptedEditEndsInAScreenshotOfTheMesh)
     EXPECT_LT(panel[0] + panel[1] + panel[2], 3 * 128);
 }
 
+TEST_F(Viewer, PrintedCommandReproducesTheSession)
+{
+    // Every option the session was started with or changed to reaches the printed command: run
+    // as printed, it writes what the same edit written by hand writes.
+    const std::string options = "--method vgl --graph-energy edges --lattice-spacing 1.5 --handle-weight 2";
+    const test::Outcome r = view("creature.obj --handle group:head " + options + " -q",
+                                 "rotate x:-15\nrefine 5 0.001\nprint\nquit\n");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string prefix = "lapdeform deform ";
+    const auto start = r.out.find(prefix);
+    ASSERT_NE(start, std::string::npos) << r.out;
+    std::string printed = r.out.substr(start + prefix.size());
+    printed = printed.substr(0, printed.find('\n'));
+    for (const char* flag : {"--method vgl", "--graph-energy edges", "--lattice-spacing 1.5",
+                             "--handle-weight 2", "--rotation-iterations 5", "--rotation-tolerance 0.001"})
+        EXPECT_NE(printed.find(flag), std::string::npos) << flag << " in " << printed;
+    printed.replace(printed.find("OUTPUT.obj"), 10, "printed.obj");
+    ASSERT_EQ(run("deform " + printed + " --quiet").exit_code, 0) << printed;
+    ASSERT_EQ(run("deform creature.obj -o by_hand.obj --handle group:head --rotate x:-15 " + options +
+                  " --rotation-iterations 5 --rotation-tolerance 0.001 --quiet")
+                  .exit_code,
+              0);
+    EXPECT_EQ(test::read_text(dir_ / "printed.obj"), test::read_text(dir_ / "by_hand.obj"));
+}
+
 TEST_F(Viewer, BadScriptLineIsOneLineNamingIt)
 {
     const test::Outcome r = view("creature.obj --handle group:head", "rotate x:-15\nspin 3\n");
