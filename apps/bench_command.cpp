@@ -155,32 +155,13 @@ void run(const BenchArguments& a, const CLI::App& command)
     const Spread setup = spread(setup_ms);
     const Spread pose = spread(pose_ms);
 
-    const bool volumetric = options.method == Method::Volumetric;
-    std::string configuration =
-        "weights " + std::string(to_string(options.laplacian.weighting)) + ", distance " +
-        std::string(to_string(options.strength.distance)) + ", falloff " +
-        falloff_name(options.strength.falloff) + ", interp " +
-        std::string(to_string(options.interpolation)) + ", solver " +
-        std::string(to_string(options.solver)) + ", ordering " +
-        std::string(to_string(options.ordering)) + ", constraints " +
-        std::string(to_string(options.constraints)) + ", method " +
-        std::string(to_string(options.method));
-    if (volumetric)
-        configuration += ", graph energy " + std::string(to_string(options.graph_energy)) +
-                         ", graph weight " + format_number(options.graph_weight);
-    if (options.rotation_iterations > 0)
-    {
-        configuration += ", rotation iterations " + std::to_string(options.rotation_iterations);
-        if (options.rotation_tolerance > 0.0)
-            configuration += ", rotation tolerance " + format_number(options.rotation_tolerance);
-    }
     print_figure("input", a.edit.input);
     print_figure("vertices", mesh.n_vertices());
     print_figure("faces", mesh.n_faces());
     print_figure("handle", edit.handle.size());
     print_figure("fixed", edit.fixed.size());
     print_figure("longest_axis", std::string(1, longest_axis(mesh)));
-    print_figure("configuration", configuration);
+    print_figure("configuration", option_flags(options));  // the flags that reproduce it
     print_figure("repetitions", std::size_t(a.repetitions));
     print_figure("poses", std::size_t(a.poses));
     print_figure("load_ms", edit.load_ms);

@@ -29,15 +29,18 @@ using BenchDriver = test::DriverTest;
 const std::string kEdit = "bench creature.obj --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 "
                           "--rotate x:30 --pivot centroid";
 
-// The configuration line `lapdeform bench` prints for `o` (surface method, no refinement).
+// The configuration line `lapdeform bench` prints for `o`: the flags that reproduce the run
+// (surface method, unit weights, no refinement).
 std::string configuration(const DeformationOptions& o)
 {
-    return "weights " + std::string(to_string(o.laplacian.weighting)) + ", distance " +
-           std::string(to_string(o.strength.distance)) + ", falloff " +
-           std::string(to_string(o.strength.falloff.kind)) + ", interp " +
-           std::string(to_string(o.interpolation)) + ", solver " + std::string(to_string(o.solver)) +
-           ", ordering " + std::string(to_string(o.ordering)) + ", constraints " +
-           std::string(to_string(o.constraints)) + ", method " + std::string(to_string(o.method));
+    return "--weights " + std::string(to_string(o.laplacian.weighting)) +
+           " --normalization row --degenerate skip --distance " +
+           std::string(to_string(o.strength.distance)) + " --falloff " +
+           std::string(to_string(o.strength.falloff.kind)) + " --interp " +
+           std::string(to_string(o.interpolation)) + " --solver " + std::string(to_string(o.solver)) +
+           " --ordering " + std::string(to_string(o.ordering)) + " --constraints " +
+           std::string(to_string(o.constraints)) + " --handle-weight 1 --fixed-weight 1 --method " +
+           std::string(to_string(o.method));
 }
 
 // "name value" per line → {name: value}; every name once.
@@ -115,8 +118,8 @@ TEST_F(BenchDriver, TakesTheEditsDeformationOptions)
     explicit_options.solver = SolverKind::LU;
     explicit_options.interpolation = Interpolation::MatrixBlend;
     EXPECT_EQ(figures(lu.out).at("configuration"), configuration(explicit_options));
-    // The volumetric method names its graph term and weight; a refinement, its count (on the
-    // small bar: a graph costs more than the edit).
+    // The volumetric method names its graph term and weight; a refinement, its count and
+    // tolerance (on the small bar: a graph costs more than the edit).
     write_mesh(dir_ / "bar.obj", make_bar().mesh);
     const Outcome vgl = run("bench bar.obj --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 --rotate x:30 "
                             "--poses 1 --repetitions 1 --method vgl --graph-energy edges --graph-weight 10 "
@@ -126,7 +129,8 @@ TEST_F(BenchDriver, TakesTheEditsDeformationOptions)
     volumetric.constraints = ConstraintMode::Hard;
     volumetric.method = Method::Volumetric;
     EXPECT_EQ(figures(vgl.out).at("configuration"),
-              configuration(volumetric) + ", graph energy edges, graph weight 10, rotation iterations 2");
+              configuration(volumetric) +
+                  " --graph-energy edges --graph-weight 10 --rotation-iterations 2 --rotation-tolerance 0");
 }
 
 TEST_F(BenchDriver, BadArgumentsAreRefusedWithOneLine)
