@@ -31,6 +31,15 @@ double parse_number(std::string_view option, std::string_view whole, std::string
     return value;
 }
 
+}  // namespace
+
+double parse_number(std::string_view option, std::string_view text)
+{
+    return parse_number(option, text, text);
+}
+
+namespace {
+
 std::vector<double> parse_list(std::string_view option, std::string_view whole, std::string_view text)
 {
     std::vector<double> values;

@@ -13,6 +13,9 @@
 
 namespace lapdeform::cli {
 
+/// A finite number spelled by the whole of `text`.
+double parse_number(std::string_view option, std::string_view text);
+
 /// "X,Y,Z" → vector.
 Vec3 parse_vec3(std::string_view option, std::string_view text);
 

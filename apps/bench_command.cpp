@@ -100,7 +100,6 @@ void print_figure(const char* name, const std::string& value)
 
 void print_figure(const char* name, std::size_t count) { print_figure(name, std::to_string(count)); }
 
-// Six significant digits, no trailing zeros.
 void print_figure(const char* name, double value) { print_figure(name, format_number(value)); }
 
 void run(const BenchArguments& a, const CLI::App& command)

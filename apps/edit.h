@@ -44,7 +44,8 @@ struct EditOptionSet
     bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
     bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
                             ///< --handle-weight, --fixed-weight, --rotation-iterations,
-                            ///< --preset, --method and the volumetric graph's options
+                            ///< --rotation-tolerance, --preset, --method and the volumetric
+                            ///< graph's options
 };
 
 /// Adds the input positional and the edit options to `command`.

@@ -25,35 +25,34 @@ struct WholeOption
     const char* name;
     int VolumetricGraphOptions::*member;
     const char* help;
-    int min, max;
+    int min;
+    int max;
 };
 
-using G = VolumetricGraphOptions;
-
 constexpr RealOption kRealOptions[] = {
-    {"--inner-fraction", &G::inner_thickness_fraction,
+    {"--inner-fraction", &VolumetricGraphOptions::inner_thickness_fraction,
      "Inner shell target offset, as a fraction of the local thickness", false},
-    {"--inner-max-offset", &G::inner_max_offset,
+    {"--inner-max-offset", &VolumetricGraphOptions::inner_max_offset,
      "Cap of the inner offset, as a fraction of the bounding-box diagonal", false},
-    {"--outer-fraction", &G::outer_thickness_fraction,
+    {"--outer-fraction", &VolumetricGraphOptions::outer_thickness_fraction,
      "Outer shell target offset, as a fraction of the free space outside", false},
-    {"--outer-max-offset", &G::outer_max_offset,
+    {"--outer-max-offset", &VolumetricGraphOptions::outer_max_offset,
      "Cap of the outer offset, as a fraction of the bounding-box diagonal (0: no outer shell)", true},
-    {"--offset-slope", &G::offset_slope,
+    {"--offset-slope", &VolumetricGraphOptions::offset_slope,
      "Target offsets grow by at most this much per unit of distance along the edges", true},
-    {"--lattice-spacing", &G::lattice_spacing,
+    {"--lattice-spacing", &VolumetricGraphOptions::lattice_spacing,
      "BCC lattice spacing, relative to the inner shell's mean edge length", false},
-    {"--lattice-budget", &G::lattice_budget,
+    {"--lattice-budget", &VolumetricGraphOptions::lattice_budget,
      "At most about this many lattice nodes per surface vertex (0: no limit)", true},
-    {"--lattice-clearance", &G::lattice_clearance,
+    {"--lattice-clearance", &VolumetricGraphOptions::lattice_clearance,
      "Lattice nodes closer than this x spacing to the inner shell are dropped", true},
-    {"--shell-radius", &G::shell_connection_radius,
+    {"--shell-radius", &VolumetricGraphOptions::shell_connection_radius,
      "Lattice nodes join the inner-shell vertices within this x spacing", false},
 };
 
 constexpr WholeOption kWholeOptions[] = {
-    {"--offset-steps", &G::offset_steps, "Steps from the surface to the target offset", 1, 1000},
-    {"--step-refinements", &G::step_refinements,
+    {"--offset-steps", &VolumetricGraphOptions::offset_steps, "Steps from the surface to the target offset", 1, 1000},
+    {"--step-refinements", &VolumetricGraphOptions::step_refinements,
      "Halvings of a vertex's step after an undone step, before it stops", 0, 10},
 };
 

@@ -69,13 +69,15 @@ struct Session
             c << " --handle " << h;
         for (const auto& f : fixed)
             c << " --fixed " << f;
+        const auto triple = [](const Vec3& v) {
+            return format_exact(v.x()) + ',' + format_exact(v.y()) + ',' + format_exact(v.z());
+        };
         if (degrees != 0.0)
-            c << " --rotate " << axis.x() << ',' << axis.y() << ',' << axis.z() << ':' << degrees;
+            c << " --rotate " << triple(axis) << ':' << format_exact(degrees);
         if (pivot != "origin")
             c << " --pivot " << pivot;
         if (!translation.isZero())
-            c << " --translate " << translation.x() << ',' << translation.y() << ','
-              << translation.z();
+            c << " --translate " << triple(translation);
         c << ' ' << option_flags(options);
         return c.str();
     }
@@ -266,16 +268,16 @@ ScriptAction apply_line(Model& model, const std::string& line, int number, const
         }
         else if (word == "refine")
         {
-            // "refine N [TOLERANCE]"
+            // "refine N [TOLERANCE]": the tolerance is 0 (every iteration) unless given.
             std::istringstream words(value);
-            std::string iterations, tolerance;
-            words >> iterations >> tolerance;
-            const int n = std::stoi(iterations);
-            const double t = tolerance.empty() ? 0.0 : std::stod(tolerance);
-            if (n < 0 || n > kMaxRefinements || !(t >= 0.0) || !std::isfinite(t))
-                throw InvalidInput("refine: expected N in [0, " + std::to_string(kMaxRefinements) +
-                                   "] and a tolerance ≥ 0");
-            s.options.rotation_iterations = n;
+            std::string iterations, tolerance, extra;
+            words >> iterations >> tolerance >> extra;
+            const double n = parse_number("refine", iterations);
+            const double t = tolerance.empty() ? 0.0 : parse_number("refine", tolerance);
+            if (!extra.empty() || n != std::floor(n) || n < 0 || n > kMaxRefinements || t < 0.0)
+                throw InvalidInput("refine '" + value + "': expected N [TOLERANCE], N a whole number in [0, " +
+                                   std::to_string(kMaxRefinements) + "], the tolerance ≥ 0");
+            s.options.rotation_iterations = static_cast<int>(n);
             s.options.rotation_tolerance = t;
             model.refactor();
         }

@@ -133,6 +133,25 @@ TEST_F(BenchDriver, TakesTheEditsDeformationOptions)
                   " --graph-energy edges --graph-weight 10 --rotation-iterations 2 --rotation-tolerance 0");
 }
 
+TEST_F(BenchDriver, ConfigurationLineReproducesTheRun)
+{
+    // The configuration, pasted into deform, is the same edit as the options it came from:
+    // choices off every default, numbers that six digits would round.
+    const std::string options = "--weights mean-value --normalization none --clamp --distance hops "
+                                "--falloff sigmoid:7.123456789,1.25 --interp blend --constraints hard "
+                                "--handle-weight 0.30000000000000004 --fixed-weight 3e-2 "
+                                "--rotation-iterations 2 --rotation-tolerance 1e-3";
+    const Outcome r = run(kEdit + " --poses 1 --repetitions 1 " + options + " --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string configuration = figures(r.out).at("configuration");
+    const std::string edit = "deform creature.obj --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 "
+                             "--rotate x:30 --pivot centroid --quiet ";
+    ASSERT_EQ(run(edit + "-o given.obj " + options).exit_code, 0);
+    const Outcome pasted = run(edit + "-o pasted.obj " + configuration);
+    ASSERT_EQ(pasted.exit_code, 0) << configuration << ": " << pasted.err;
+    EXPECT_EQ(test::read_text(dir_ / "pasted.obj"), test::read_text(dir_ / "given.obj")) << configuration;
+}
+
 TEST_F(BenchDriver, BadArgumentsAreRefusedWithOneLine)
 {
     for (const std::string& args :

@@ -19,6 +19,7 @@ namespace lapdeform {
 namespace {
 
 constexpr double kExact = 1e-9;  // relative to the mesh's size: what the issue asks of rigid motions
+constexpr double kRelativeStepTolerance = 1e-6;  // a refinement step measured on two scales of one mesh
 
 double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
 
@@ -311,6 +312,28 @@ TEST(RotationIterations, ToleranceStopsAtTheFirstStepBelowIt)
         else
             EXPECT_GT(s.last_step, tolerance);
     }
+}
+
+TEST(RotationIterations, StepsAreRelativeToTheBoundingBox)
+{
+    // The same edit of the bar scaled by 1000 (the pivot with it) takes the same relative steps.
+    const BarCase bar;
+    Mesh large = bar.mesh;
+    for (auto v : large.vertices())
+        large.set_point(v, large.point(v) * 1000.0);
+    const double tolerance = 1e-3;
+    DeformationOptions o = refined(200);
+    o.rotation_tolerance = tolerance;
+    RefinementStatistics steps[2];
+    for (int k = 0; k < 2; ++k)
+    {
+        const double scale = k == 0 ? 1.0 : 1000.0;
+        Deformer deformer(k == 0 ? bar.mesh : large, o);
+        deformer.set_constraints(bar.handle, bar.fixed);
+        deformer.deform(HandleTransform::rotation_about({0, 0, 1}, 90, {9.5 * scale, 0, 0}), &steps[k]);
+    }
+    EXPECT_EQ(steps[1].iterations, steps[0].iterations);
+    EXPECT_NEAR(steps[1].last_step, steps[0].last_step, kRelativeStepTolerance * steps[0].last_step);
 }
 
 TEST(RotationIterations, TheIdentityConvergesAtOnce)

@@ -67,7 +67,7 @@ TEST_F(Viewer, PrintedCommandReproducesTheSession)
     // as printed, it writes what the same edit written by hand writes.
     const std::string options = "--method vgl --graph-energy edges --lattice-spacing 1.5 --handle-weight 2";
     const test::Outcome r = view("creature.obj --handle group:head " + options + " -q",
-                                 "rotate x:-15\nrefine 5 0.001\nprint\nquit\n");
+                                 "rotate 1,1,0:33.3333333\nrefine 5 0.001\nprint\nquit\n");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::string prefix = "lapdeform deform ";
     const auto start = r.out.find(prefix);
@@ -79,7 +79,7 @@ TEST_F(Viewer, PrintedCommandReproducesTheSession)
         EXPECT_NE(printed.find(flag), std::string::npos) << flag << " in " << printed;
     printed.replace(printed.find("OUTPUT.obj"), 10, "printed.obj");
     ASSERT_EQ(run("deform " + printed + " --quiet").exit_code, 0) << printed;
-    ASSERT_EQ(run("deform creature.obj -o by_hand.obj --handle group:head --rotate x:-15 " + options +
+    ASSERT_EQ(run("deform creature.obj -o by_hand.obj --handle group:head --rotate 1,1,0:33.3333333 " + options +
                   " --rotation-iterations 5 --rotation-tolerance 0.001 --quiet")
                   .exit_code,
               0);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <string>
 
@@ -409,7 +410,7 @@ struct Deformer::Impl
             const double step = (next - x).rowwise().norm().maxCoeff();
             ran.last_step = diagonal > 0.0 ? step / diagonal : step;
             x = std::move(next);
-            if (ran.last_step <= options.rotation_tolerance)
+            if (options.rotation_tolerance > 0.0 && ran.last_step <= options.rotation_tolerance)
                 break;
         }
         if (statistics)
@@ -542,8 +543,12 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         throw InvalidInput("Deformer: rotation_iterations is " +
                            std::to_string(options.rotation_iterations) + ", must be at least 0");
     if (!(options.rotation_tolerance >= 0.0) || !std::isfinite(options.rotation_tolerance))
-        throw InvalidInput("Deformer: rotation_tolerance is " +
-                           std::to_string(options.rotation_tolerance) + ", must be finite and at least 0");
+    {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", options.rotation_tolerance);
+        throw InvalidInput("Deformer: rotation_tolerance is " + std::string(value) +
+                           ", must be finite and at least 0");
+    }
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_points[v] = {v, v};

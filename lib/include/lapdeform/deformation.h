@@ -113,7 +113,8 @@ struct RefinementStatistics
 {
     int iterations = 0;      ///< iterations run: `rotation_iterations`, or fewer once converged
     double last_step = 0.0;  ///< the last iteration's largest point displacement, as a fraction
-                             ///< of the rest bounding-box diagonal (0 when none ran)
+                             ///< of the rest vertices' bounding-box diagonal (in mesh units if
+                             ///< the vertices all coincide; 0 when none ran)
 };
 
 /// An interactive Laplacian deformation session.

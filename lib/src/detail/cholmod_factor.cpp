@@ -77,8 +77,10 @@ cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c)
 // the mapping forever (fixed upstream in 0.3.30 by exiting); libgomp starts the
 // CHOLMOD_OMP_NUM_THREADS - 1 = 3 helper threads of CHOLMOD's parallel loops and exits the
 // process when it cannot. Both keep what they took, so one small factorisation reserves it.
+// The check counts every helper's stack even where fewer start (OMP_NUM_THREADS=1): under a
+// tight limit it may refuse a factorisation that would just have fitted.
 constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
-constexpr std::size_t kCholmodHelperThreads = 3;
+constexpr std::size_t kCholmodHelperThreads = CHOLMOD_OMP_NUM_THREADS - 1;
 constexpr int kReserveOrder = 256;  // a supernodal factorisation from order 129 runs CHOLMOD's loops in parallel
 
 // A thread's stack and guard page as libgomp starts it without OMP_STACKSIZE: glibc's default,
