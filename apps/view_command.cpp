@@ -127,6 +127,14 @@ class Model
         pose();
     }
 
+    /// The session's refinement options, on the existing factorisation (`pose()` shows them).
+    void apply_refinement()
+    {
+        if (deformer_)
+            deformer_->set_refinement(session_.options.rotation_iterations,
+                                      session_.options.rotation_tolerance);
+    }
+
     /// A new pose on the existing factorisation.
     void pose()
     {
@@ -279,7 +287,8 @@ ScriptAction apply_line(Model& model, const std::string& line, int number, const
                                    std::to_string(kMaxRefinements) + "], the tolerance ≥ 0");
             s.options.rotation_iterations = static_cast<int>(n);
             s.options.rotation_tolerance = t;
-            model.refactor();
+            model.apply_refinement();
+            model.pose();
         }
         else if (word == "field")
             s.show_field = value != "off";
@@ -451,22 +460,28 @@ int controls(Model& model, Controls& ui)
                         {FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep,
                          FalloffKind::None});
         scheme |= combo("interp", o.interpolation, {Interpolation::MatrixBlend, Interpolation::Slerp});
-        // Refinements change the session's options, so they rebuild it like the scheme does.
+        if (scheme)
+            change = 2;
+        // The refinement keeps the factorisation: a new pose shows it.
+        bool refinement = false;
         int iterations = o.rotation_iterations;
         if (ImGui::InputInt("refinements", &iterations, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue))
         {
             o.rotation_iterations = std::clamp(iterations, 0, kMaxRefinements);
-            scheme = true;
+            refinement = true;
         }
         double tolerance = o.rotation_tolerance;
         if (ImGui::InputDouble("tolerance", &tolerance, 0.0, 0.0, "%.2g", ImGuiInputTextFlags_EnterReturnsTrue) &&
             tolerance >= 0.0 && std::isfinite(tolerance))
         {
             o.rotation_tolerance = tolerance;
-            scheme = true;
+            refinement = true;
         }
-        if (scheme)
-            change = 2;
+        if (refinement)
+        {
+            model.apply_refinement();
+            change = std::max(change, 1);
+        }
         ImGui::Text("setup %s, solve %s", format_ms(model.setup_ms()).c_str(),
                     format_ms(model.solve_ms()).c_str());
         if (o.rotation_iterations > 0)

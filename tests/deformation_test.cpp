@@ -336,6 +336,28 @@ TEST(RotationIterations, StepsAreRelativeToTheBoundingBox)
     EXPECT_NEAR(steps[1].last_step, steps[0].last_step, kRelativeStepTolerance * steps[0].last_step);
 }
 
+TEST(RotationIterations, SetRefinementEqualsConstructingWithIt)
+{
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, {9.5, 0, 0});
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        Deformer session(bar.mesh, refined(0, i));
+        session.set_constraints(bar.handle, bar.fixed);
+        session.set_refinement(4, 1e-3);
+        DeformationOptions o = refined(4, i);
+        o.rotation_tolerance = 1e-3;
+        Deformer built(bar.mesh, o);
+        built.set_constraints(bar.handle, bar.fixed);
+        RefinementStatistics a, b;
+        EXPECT_EQ(session.deform(bend, &a), built.deform(bend, &b)) << to_string(i);
+        EXPECT_EQ(a.iterations, b.iterations);
+        EXPECT_EQ(session.options().rotation_iterations, 4);
+        EXPECT_THROW(session.set_refinement(-1), InvalidInput);
+        EXPECT_THROW(session.set_refinement(2, -1e-9), InvalidInput);
+    }
+}
+
 TEST(RotationIterations, TheIdentityConvergesAtOnce)
 {
     // The rest pose fits identity rotations: the first iteration moves nothing.

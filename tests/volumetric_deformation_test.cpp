@@ -112,6 +112,31 @@ TEST_P(VolumetricEnergy, RefinementKeepsTheIdentityAndRigidMotionsExact)
     }
 }
 
+TEST_P(VolumetricEnergy, SetRefinementEqualsConstructingWithIt)
+{
+    // Refinement turned on and off again in a factored session gives what a session built with
+    // it gives: the rotation weights and the blend's basis (now over every graph point) follow.
+    const BarCase bar;
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
+    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+    {
+        DeformationOptions o = volumetric(i, GetParam());
+        Deformer session(bar.mesh, o);
+        session.set_constraints(bar.handle, bar.fixed);
+        const Positions explicit_x = session.deform(bend);
+        const double size = diagonal(explicit_x);
+        session.set_refinement(3);
+        o.rotation_iterations = 3;
+        Deformer built(bar.mesh, o);
+        built.set_constraints(bar.handle, bar.fixed);
+        const Positions refined = built.deform(bend);
+        EXPECT_GT(max_distance(refined, explicit_x), 1e-6 * size) << to_string(i);
+        EXPECT_LT(max_distance(session.deform(bend), refined), kExact * size) << to_string(i);
+        session.set_refinement(0);
+        EXPECT_LT(max_distance(session.deform(bend), explicit_x), kExact * size) << to_string(i);
+    }
+}
+
 TEST_P(VolumetricEnergy, EveryBackEndAndPosePathAgree)
 {
     const BarCase bar;

@@ -94,6 +94,20 @@ void check_weight(double w, const char* which)
                            " is outside [1e-8, 1e8]");
 }
 
+void check_refinement(int iterations, double tolerance)
+{
+    if (iterations < 0)
+        throw InvalidInput("Deformer: rotation_iterations is " + std::to_string(iterations) +
+                           ", must be at least 0");
+    if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+    {
+        char value[32];
+        std::snprintf(value, sizeof value, "%g", tolerance);
+        throw InvalidInput("Deformer: rotation_tolerance is " + std::string(value) +
+                           ", must be finite and at least 0");
+    }
+}
+
 // Where a point's position comes from in a solve.
 struct Role
 {
@@ -289,6 +303,22 @@ struct Deformer::Impl
     Impl(const Mesh& m, const DeformationOptions& o)
         : mesh(m), options(o), solver(o.solver, o.ordering)
     {
+    }
+
+    // The local step's weights, the points they cannot fit and the unit of its steps, once.
+    void prepare_refinement()
+    {
+        if (!unweighted.empty())
+            return;
+        rotation_weights = lapdeform::rotation_weights(laplacian.L, graph ? &*graph : nullptr,
+                                                       options.graph.weighting);
+        const Positions vertices = rest.topRows(n);
+        diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
+        unweighted.assign(static_cast<std::size_t>(rest.rows()), 1);
+        for (Eigen::Index p = 0; p < rotation_weights.outerSize(); ++p)
+            for (RotationWeights::InnerIterator it(rotation_weights, p); it; ++it)
+                if (it.value() > 0.0)
+                    unweighted[static_cast<std::size_t>(p)] = 0;
     }
 
     // The vertex whose transform and strength point p takes.
@@ -539,16 +569,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
     d.n = static_cast<Eigen::Index>(mesh.n_vertices());
-    if (options.rotation_iterations < 0)
-        throw InvalidInput("Deformer: rotation_iterations is " +
-                           std::to_string(options.rotation_iterations) + ", must be at least 0");
-    if (!(options.rotation_tolerance >= 0.0) || !std::isfinite(options.rotation_tolerance))
-    {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", options.rotation_tolerance);
-        throw InvalidInput("Deformer: rotation_tolerance is " + std::string(value) +
-                           ", must be finite and at least 0");
-    }
+    check_refinement(options.rotation_iterations, options.rotation_tolerance);
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_points[v] = {v, v};
@@ -586,22 +607,25 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     d.KtK = SparseMatrix(K.transpose()) * K;
     d.delta = K * d.rest;
     if (options.rotation_iterations > 0)
-    {
-        d.rotation_weights = rotation_weights(d.laplacian.L, d.graph ? &*d.graph : nullptr,
-                                              options.graph.weighting);
-        const Positions vertices = d.rest.topRows(d.n);
-        d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
-        d.unweighted.assign(static_cast<std::size_t>(d.rest.rows()), 1);
-        for (Eigen::Index p = 0; p < d.rotation_weights.outerSize(); ++p)
-            for (RotationWeights::InnerIterator it(d.rotation_weights, p); it; ++it)
-                if (it.value() > 0.0)
-                    d.unweighted[static_cast<std::size_t>(p)] = 0;
-    }
+        d.prepare_refinement();
 }
 
 Deformer::~Deformer() = default;
 Deformer::Deformer(Deformer&&) noexcept = default;
 Deformer& Deformer::operator=(Deformer&&) noexcept = default;
+
+void Deformer::set_refinement(int iterations, double tolerance)
+{
+    check_refinement(iterations, tolerance);
+    Impl& d = *impl_;
+    const Eigen::Index rows = d.solved_points();
+    d.options.rotation_iterations = iterations;
+    d.options.rotation_tolerance = tolerance;
+    if (iterations > 0)
+        d.prepare_refinement();
+    if (d.basis && d.solved_points() != rows)  // the graph's points join the solution, or leave it
+        d.basis = d.solve_basis();
+}
 
 void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices& fixed,
                                const VertexIndices& region)

@@ -159,6 +159,12 @@ class Deformer
     void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {},
                          const VertexIndices& region = {});
 
+    /// Sets `options().rotation_iterations` and `rotation_tolerance` without refactoring: the
+    /// refinement's weights are built when first needed, and the matrix blend's basis is solved
+    /// again where the solution's rows change (the volumetric method refines every graph point).
+    /// \throw InvalidInput as the constructor does for these two options.
+    void set_refinement(int iterations, double tolerance = 0.0);
+
     /// The deformed positions for a handle transform: T_i from the strength field and
     /// `options.interpolation`, q_i = transform.apply(p_i) on the handle, the fixed set at rest.
     /// With the matrix blend, T_i = s_i·A + (1 − s_i)·I and q = A·p + t are linear in (A, t),
@@ -195,7 +201,8 @@ class Deformer
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
                      const Positions& fixed_targets, RefinementStatistics* statistics = nullptr) const;
 
-    const DeformationOptions& options() const;      ///< as given to the constructor
+    const DeformationOptions& options() const;      ///< as given to the constructor (the refinement
+                                                    ///< as `set_refinement` last set it)
     const LaplacianMatrix& laplacian() const;       ///< L and what its assembly met
     const Positions& rest_positions() const;        ///< P, #V × 3
     const Positions& laplacian_coordinates() const; ///< δ = L·P, #V × 3
