@@ -358,6 +358,29 @@ TEST(RotationIterations, SetRefinementEqualsConstructingWithIt)
     }
 }
 
+TEST(Deformer, OutOfRangeValuesAreNamedAsGiven)
+{
+    // A tiny weight or tolerance reads as itself in the message, not as 0.000000.
+    const BarCase bar;
+    const auto message = [&](const DeformationOptions& o) {
+        try
+        {
+            Deformer deformer(bar.mesh, o);
+        }
+        catch (const InvalidInput& e)
+        {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    DeformationOptions light;
+    light.handle_weight = 1e-9;
+    EXPECT_NE(message(light).find("weight 1e-09 is outside"), std::string::npos) << message(light);
+    DeformationOptions negative = refined(2);
+    negative.rotation_tolerance = -1e-9;
+    EXPECT_NE(message(negative).find("rotation_tolerance is -1e-09"), std::string::npos) << message(negative);
+}
+
 TEST(RotationIterations, TheIdentityConvergesAtOnce)
 {
     // The rest pose fits identity rotations: the first iteration moves nothing.

@@ -85,12 +85,20 @@ void check_indices(const VertexIndices& set, const char* name, int n, std::vecto
     }
 }
 
+// A weight or tolerance in a message: "%g", so that 1e-09 does not read as 0.000000.
+std::string shown(double value)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
 // Outside [1e-8, 1e8] the constraint term swamps or vanishes under the Laplacian term in double
 // precision (and 1e308 overflows the matrix).
 void check_weight(double w, const char* which)
 {
     if (!(w >= 1e-8 && w <= 1e8))
-        throw InvalidInput(std::string("Deformer: the ") + which + " weight " + std::to_string(w) +
+        throw InvalidInput(std::string("Deformer: the ") + which + " weight " + shown(w) +
                            " is outside [1e-8, 1e8]");
 }
 
@@ -100,12 +108,8 @@ void check_refinement(int iterations, double tolerance)
         throw InvalidInput("Deformer: rotation_iterations is " + std::to_string(iterations) +
                            ", must be at least 0");
     if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
-    {
-        char value[32];
-        std::snprintf(value, sizeof value, "%g", tolerance);
-        throw InvalidInput("Deformer: rotation_tolerance is " + std::string(value) +
+        throw InvalidInput("Deformer: rotation_tolerance is " + shown(tolerance) +
                            ", must be finite and at least 0");
-    }
 }
 
 // Where a point's position comes from in a solve.
@@ -195,8 +199,8 @@ std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
                 " degenerate triangles leave vertices weakly coupled (uniform weights do not)";
     else
         cause = "the system is too ill-conditioned for double precision (constraint weights " +
-                std::to_string(options.handle_weight) + " and " +
-                std::to_string(options.fixed_weight) + ", or coordinates of very different scales)";
+                shown(options.handle_weight) + " and " + shown(options.fixed_weight) +
+                ", or coordinates of very different scales)";
     return "Deformer::set_constraints: the system is not positive definite" + where +
            "; likely cause: " + cause + " [" + e.what() + "]";
 }
