@@ -452,33 +452,32 @@ struct Deformer::Impl
         return x;
     }
 
-    // Solves the seven columns of the matrix blend's basis (see `Deformer::deform`).
+    // The matrix blend's basis (see `Deformer::deform`) from four solved columns: U from the
+    // right-hand side of s∘δ and the handle's rest positions, w from the handle's unit targets.
+    // V is not solved: the identity pose (A = I, t = 0) gives back the rest positions, because
+    // δ = K·P makes P solve the normal equations whose targets are the rest positions; so
+    // U + V = P, and V = P − U.
     PoseBasis solve_basis() const
     {
         const auto rows = delta.rows();
-        Eigen::MatrixXd Y(rows, 6);  // [s∘δ | (1 − s)∘δ]
+        Eigen::MatrixXd Y(rows, 3);  // s∘δ
         for (Eigen::Index r = 0; r < rows; ++r)
-        {
-            const double s = row_strength(r);
-            Y.row(r).head<3>() = s * delta.row(r);
-            Y.row(r).tail<3>() = (1.0 - s) * delta.row(r);
-        }
+            Y.row(r) = row_strength(r) * delta.row(r);
         const auto u = static_cast<Eigen::Index>(unknowns.size());
-        Eigen::MatrixXd rhs(u, 7);
-        operator_rhs<6>(Y, rhs);
-        rhs.col(6).setZero();
-        // The targets: q = P_H·Aᵀ + 1·tᵀ on the handle (columns 0–2 and 6), rest elsewhere.
-        Eigen::MatrixXd x_held = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(held.size()), 7);
+        Eigen::MatrixXd rhs(u, 4);
+        operator_rhs<3>(Y, rhs);
+        rhs.col(3).setZero();
+        // The handle's targets q = P_H·Aᵀ + 1·tᵀ: its rest positions (columns 0–2) and ones
+        // (column 3); the other held points contribute only to V.
+        Eigen::MatrixXd x_held = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(held.size()), 4);
         for (std::size_t k = 0; k < held.size(); ++k)
         {
             const int v = held[k];
             if (role[v].kind == Role::HardHandle)
             {
                 x_held.row(k).head<3>() = rest.row(v);
-                x_held(k, 6) = 1.0;
+                x_held(k, 3) = 1.0;
             }
-            else
-                x_held.row(k).segment<3>(3) = rest.row(v);
         }
         for (Eigen::Index k = 0; k < u; ++k)
         {
@@ -486,10 +485,8 @@ struct Deformer::Impl
             if (role[v].kind == Role::SoftHandle)
             {
                 rhs.row(k).head<3>() += soft_weight(k) * rest.row(v);
-                rhs(k, 6) += soft_weight(k);
+                rhs(k, 3) += soft_weight(k);
             }
-            else if (role[v].kind == Role::SoftFixed)
-                rhs.row(k).segment<3>(3) += soft_weight(k) * rest.row(v);
         }
         if (!held.empty())
             rhs.noalias() -= coupling * x_held;
@@ -500,14 +497,12 @@ struct Deformer::Impl
         for (Eigen::Index v = 0; v < points; ++v)
         {
             const int k = unknown_index[v];
-            Eigen::Matrix<double, 1, 7> source;
-            if (k >= 0)
-                source = solution.row(k);
-            else
-                source = x_held.row(held_rank(v));
+            const Eigen::Matrix<double, 1, 4> source =
+                k >= 0 ? Eigen::Matrix<double, 1, 4>(solution.row(k))
+                       : Eigen::Matrix<double, 1, 4>(x_held.row(held_rank(v)));
             b.U.row(v) = source.head<3>();
-            b.V.row(v) = source.segment<3>(3);
-            b.w(v) = source(6);
+            b.V.row(v) = rest.row(v) - source.head<3>();
+            b.w(v) = source(3);
         }
         return b;
     }

@@ -10,9 +10,11 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include <algorithm>
 #include <cassert>
 #include <string>
 #include <variant>
+#include <vector>
 
 namespace lapdeform {
 
@@ -20,11 +22,17 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using EigenCholesky = Eigen::SimplicialLDLT<SparseMatrix>;
-// LU of the AMD-permuted matrix P⁻¹AP with SparseLU's natural column order (and its partial
-// pivoting): on the structurally symmetric deformation systems this fills in 40 % less than
-// SparseLU's own COLAMD and factors about 4× faster (tiger, LᵀL + SᵀS: 15 ms against 58 ms).
-// SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
+// LU of the AMD-permuted matrix P⁻¹AP with SparseLU's natural column order: on the
+// structurally symmetric deformation systems this fills in 40 % less than SparseLU's own COLAMD
+// and factors about 4× faster (tiger, LᵀL + SᵀS: 15 ms against 58 ms). SparseLU with
+// Eigen::AMDOrdering instead is far worse (730 ms).
 using EigenLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
+// Threshold partial pivoting: SparseLU keeps a column's diagonal pivot unless it is below this
+// fraction of the column's largest entry (SuperLU's advice for symmetric patterns). On the
+// positive definite deformation systems the pivots then stay on the diagonal and the factor
+// fills in as the AMD ordering planned; Eigen's default of 1 pivots off the diagonal wherever
+// an entry beats it (tiger: 8 % more non-zeros in L and U).
+constexpr double kLUPivotThreshold = 0.01;
 using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
 std::string describe(Eigen::ComputationInfo info)
@@ -43,17 +51,55 @@ std::string describe(Eigen::ComputationInfo info)
     return "unknown failure";
 }
 
-// Eigen's SparseLU behind the permutation it factors with.
+#ifndef NDEBUG
+// Whether A's pattern equals its transpose's: `LinearSolver::analyze`'s precondition, which the
+// LU's ordering relies on.
+bool structurally_symmetric(const SparseMatrix& A)
+{
+    SparseMatrix At = A.transpose();
+    At.makeCompressed();
+    return At.nonZeros() == A.nonZeros() &&
+           std::equal(At.outerIndexPtr(), At.outerIndexPtr() + At.outerSize() + 1, A.outerIndexPtr()) &&
+           std::equal(At.innerIndexPtr(), At.innerIndexPtr() + At.nonZeros(), A.innerIndexPtr());
+}
+#endif
+
+// Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
+// pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
+// values into place instead of permuting the matrix again.
 struct PermutedLU
 {
     EigenLU lu;
     Permutation P, P_inverse;
+    SparseMatrix PA;
+    std::vector<int> source;  // PA.valuePtr()[j] = A.valuePtr()[source[j]]
 
-    SparseMatrix permuted(const SparseMatrix& A) const
+    void analyze(const SparseMatrix& A)
     {
-        SparseMatrix PA;
-        PA = A.twistedBy(P_inverse);
-        return PA;
+        // AMD on A's own pattern: A is symmetric (both triangles), so A + Aᵀ, which
+        // Eigen::AMDOrdering forms first, would be A's pattern again.
+        assert(A.isCompressed() && structurally_symmetric(A));
+        SparseMatrix pattern = A;
+        Eigen::internal::minimum_degree_ordering(pattern, P);
+        P_inverse = P.inverse();
+        SparseMatrix index = A;
+        for (Eigen::Index k = 0; k < index.nonZeros(); ++k)
+            index.valuePtr()[k] = static_cast<double>(k);
+        PA = index.twistedBy(P_inverse);
+        source.resize(static_cast<std::size_t>(PA.nonZeros()));
+        for (Eigen::Index j = 0; j < PA.nonZeros(); ++j)
+            source[static_cast<std::size_t>(j)] = static_cast<int>(PA.valuePtr()[j]);
+        lu.isSymmetric(true);
+        lu.setPivotThreshold(kLUPivotThreshold);
+        lu.analyzePattern(PA);
+    }
+
+    void factorize(const SparseMatrix& A)
+    {
+        const double* values = A.valuePtr();
+        for (std::size_t j = 0; j < source.size(); ++j)
+            PA.valuePtr()[j] = values[source[j]];
+        lu.factorize(PA);
     }
 };
 
@@ -124,11 +170,7 @@ void LinearSolver::analyze(const SparseMatrix& A)
             break;
         case SolverKind::LU:
         {
-            auto& lu = d.backend.emplace<PermutedLU>();
-            Eigen::AMDOrdering<int> amd;  // on the pattern of A + Aᵀ
-            amd(A, lu.P);
-            lu.P_inverse = lu.P.inverse();
-            lu.lu.analyzePattern(lu.permuted(A));
+            d.backend.emplace<PermutedLU>().analyze(A);
             break;
         }
         case SolverKind::Cholmod:
@@ -168,7 +210,7 @@ void LinearSolver::factorize(const SparseMatrix& A)
     }
     else if (auto* lu = std::get_if<PermutedLU>(&d.backend))
     {
-        lu->lu.factorize(lu->permuted(A));
+        lu->factorize(A);
         if (lu->lu.info() != Eigen::Success)
             throw SolverError("LinearSolver::factorize: " + describe(lu->lu.info()));
     }

@@ -13,7 +13,7 @@
 /// instead: the unknowns U solve (LᵀL)_UU x_U = (Lᵀ δ')_U − (LᵀL)_UH x_H. The matrix depends on
 /// the mesh, the weights and which vertices are constrained, so it is factored once per
 /// constraint set; a pose is then a right-hand side and a back-substitution — or, for the
-/// matrix blend, a fixed linear combination of seven solutions precomputed with the factor
+/// matrix blend, a fixed linear combination of four solutions precomputed with the factor
 /// (see `Deformer::deform`). The volumetric method stacks the graph's rows √α·L_G under L:
 /// the unknowns are then the graph's points, of which the surface vertices are the output.
 ///
@@ -168,7 +168,8 @@ class Deformer
     /// The deformed positions for a handle transform: T_i from the strength field and
     /// `options.interpolation`, q_i = transform.apply(p_i) on the handle, the fixed set at rest.
     /// With the matrix blend, T_i = s_i·A + (1 − s_i)·I and q = A·p + t are linear in (A, t),
-    /// so x = U·Aᵀ + V + w·tᵀ for a basis (U, V, w) solved once per constraint set: a pose
+    /// so x = U·Aᵀ + V + w·tᵀ for a basis (U, V, w) solved once per constraint set (four
+    /// columns: U and w; V = P − U, since the identity pose returns the rest positions P): a pose
     /// costs a pass over #V × 3 numbers, not a back-substitution. Slerp back-substitutes.
     ///
     /// With `options.rotation_iterations` = m > 0 that solution is refined m times: every point

@@ -23,8 +23,9 @@ enum class SolverKind
                ///< `kSupernodalThreshold` unknowns, CHOLMOD supernodal from there; Eigen's
                ///< SimplicialLDLT without CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
-    LU,        ///< Eigen SparseLU with partial pivoting on the AMD-permuted matrix: the report's
-               ///< choice, and an independent cross-check of the Cholesky back ends
+    LU,        ///< Eigen SparseLU on the AMD-permuted matrix, with threshold partial pivoting
+               ///< (a diagonal pivot stays unless below 1 % of its column's largest entry): the
+               ///< report's choice, and an independent cross-check of the Cholesky back ends
     Cholmod,   ///< CHOLMOD supernodal LLᵀ (dense BLAS kernels on supernodes): large systems
     CholmodSimplicial,  ///< CHOLMOD simplicial LDLᵀ
 };
