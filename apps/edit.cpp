@@ -155,6 +155,10 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
             throw InvalidInput("--rotation-tolerance: must be finite and at least 0");
         o.rotation_tolerance = a.rotation_tolerance;
     }
+    // Only the viewer can start a refinement later; elsewhere the tolerance would be ignored.
+    if (o.rotation_tolerance > 0.0 && o.rotation_iterations == 0 && command.get_name() != "view")
+        throw InvalidInput("--rotation-tolerance: needs --rotation-iterations N > 0 (without a "
+                           "refinement there is nothing to stop)");
     for (const auto& [name, w] : {std::pair{"--handle-weight", o.handle_weight},
                                   std::pair{"--fixed-weight", o.fixed_weight},
                                   std::pair{"--graph-weight", o.graph_weight}})

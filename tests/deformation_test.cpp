@@ -744,5 +744,26 @@ TEST(Tiger, RaisingTheHeadWithTheReportPreset)
     EXPECT_LT(tail_largest, 0.5 * head_largest);
 }
 
+// The report's LU keeps its pivots on the diagonal of this positive definite system, so L and U
+// (each with its diagonal) have the pattern of the LDLᵀ's L (strict, D apart) under the same AMD
+// ordering. Partial pivoting at Eigen's default threshold takes off-diagonal pivots here (8 %
+// more non-zeros).
+TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
+{
+    const auto path = shared_mesh("tiger.obj");
+    if (!path)
+        GTEST_SKIP() << shared_meshes_hint;
+    const MeshFile file = read_mesh(*path);
+    const VertexIndices head = select_vertices("group:object11", file.mesh, file.groups);
+    DeformationOptions o = DeformationOptions::report();
+    Deformer lu(file.mesh, o);
+    lu.set_constraints(head, {});
+    o.solver = SolverKind::Cholesky;
+    Deformer ldlt(file.mesh, o);
+    ldlt.set_constraints(head, {});
+    const auto n = static_cast<double>(lu.unknowns());
+    EXPECT_EQ(lu.solver().factor_nonzeros(), 2.0 * (ldlt.solver().factor_nonzeros() + n));
+}
+
 }  // namespace
 }  // namespace lapdeform

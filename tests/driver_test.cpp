@@ -118,6 +118,9 @@ TEST_F(Driver, RotationToleranceEndsTheRefinementEarly)
     EXPECT_LE(report["refinement"]["last_step"].get<double>(), 0.5);
     expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-tolerance -1 --quiet",
                    "--rotation-tolerance");
+    // Without iterations there is no refinement to stop: refused rather than ignored.
+    expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-tolerance 1e-3 --quiet",
+                   "needs --rotation-iterations");
 }
 
 TEST_F(Driver, FramesShareOneFactorisation)
