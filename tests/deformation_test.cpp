@@ -437,7 +437,7 @@ TEST(HardConstraints, EveryVertexHeldNeedsNoFactorisation)
     Deformer deformer(mesh, o);
     deformer.set_constraints(all);
     EXPECT_EQ(deformer.unknowns(), 0);
-    const auto t = HandleTransform::rotation_about({0, 1, 0}, 30, {}, {1, 2, 3});
+    const auto t = HandleTransform::rotation_about({0, 1, 0}, 30, Vec3::Zero(), {1, 2, 3});
     const Positions x = deformer.deform(t);
     for (auto v : mesh.vertices())
         EXPECT_LT((x.row(v.idx()).transpose() - t.apply(point(mesh, v))).norm(), kExact);
@@ -626,7 +626,7 @@ TEST(Deformation, IsolatedVertexKeepsItsPosition)
 {
     Mesh mesh = make_icosphere(1);
     const auto lonely = mesh.add_vertex(Mesh::Point(3, 3, 3));
-    const auto t = HandleTransform::rotation_about({0, 0, 1}, 30, {}, {1, 0, 0});
+    const auto t = HandleTransform::rotation_about({0, 0, 1}, 30, Vec3::Zero(), {1, 0, 0});
     const Positions x = deform(mesh, {0, 1}, {5}, t);
     EXPECT_EQ(x.row(lonely.idx()), Eigen::RowVector3d(3, 3, 3));
     EXPECT_TRUE(x.allFinite());
