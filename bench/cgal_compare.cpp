@@ -16,8 +16,8 @@
 // while the free vertices' rows still reference them, so its matrix is not symmetric and a
 // Cholesky factorisation plugged in as the solver would factor a different (symmetrised) matrix
 // and give wrong shapes. Sparse LU is what is correct for it, and CGAL's default, Eigen SparseLU
-// with COLAMD ordering, is what runs. (The AMD ordering that lapdeform's LU uses is far worse on
-// this unsymmetric matrix: more than 13 minutes on the 36k-vertex Stanford bunny, against
+// with COLAMD ordering, is what runs. (Eigen's AMDOrdering, on A + Aᵀ, is far worse on this
+// unsymmetric matrix: more than 13 minutes on the 36k-vertex Stanford bunny, against
 // seconds with COLAMD.)
 //
 // CGAL is GPL: this program is built only when CGAL is found and nothing else links it.

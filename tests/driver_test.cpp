@@ -119,7 +119,8 @@ TEST_F(Driver, RotationToleranceEndsTheRefinementEarly)
     expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-tolerance -1 --quiet",
                    "--rotation-tolerance");
     // Without iterations there is no refinement to stop: refused rather than ignored.
-    expect_refused("deform creature.obj -o out.obj --handle group:head --rotation-tolerance 1e-3 --quiet",
+    expect_refused("deform creature.obj -o out.obj --handle group:head "
+                   "--rotation-tolerance 1e-3 --quiet",
                    "needs --rotation-iterations");
 }
 

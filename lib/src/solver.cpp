@@ -24,14 +24,15 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 using EigenCholesky = Eigen::SimplicialLDLT<SparseMatrix>;
 // LU of the AMD-permuted matrix P⁻¹AP with SparseLU's natural column order: on the
 // structurally symmetric deformation systems this fills in 40 % less than SparseLU's own COLAMD
-// and factors about 4× faster (tiger, LᵀL + SᵀS: 15 ms against 58 ms). SparseLU with
-// Eigen::AMDOrdering instead is far worse (730 ms).
+// and factors about 4× faster (tiger, LᵀL + SᵀS, measured with Eigen's default pivoting: 15 ms
+// against 58 ms). SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
 using EigenLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
 // Threshold partial pivoting: SparseLU keeps a column's diagonal pivot unless it is below this
-// fraction of the column's largest entry (SuperLU's advice for symmetric patterns). On the
-// positive definite deformation systems the pivots then stay on the diagonal and the factor
-// fills in as the AMD ordering planned; Eigen's default of 1 pivots off the diagonal wherever
-// an entry beats it (tiger: 8 % more non-zeros in L and U).
+// fraction of the column's largest entry (SuperLU's advice for symmetric patterns). A positive
+// definite matrix has |a_ij| ≤ √(a_ii·a_jj), so the pivots leave the diagonal only where
+// diagonal entries differ by more than 10⁴ (and diagonal pivots of such a matrix are stable
+// anyway): on the deformation systems the factor fills in as the AMD ordering planned. Eigen's
+// default of 1 pivots off the diagonal wherever an entry beats it (tiger: 8 % more non-zeros).
 constexpr double kLUPivotThreshold = 0.01;
 using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
@@ -51,18 +52,18 @@ std::string describe(Eigen::ComputationInfo info)
     return "unknown failure";
 }
 
-#ifndef NDEBUG
 // Whether A's pattern equals its transpose's: `LinearSolver::analyze`'s precondition, which the
-// LU's ordering relies on.
-bool structurally_symmetric(const SparseMatrix& A)
+// LU's ordering relies on (checked in Debug builds).
+[[maybe_unused]] bool structurally_symmetric(const SparseMatrix& A)
 {
     SparseMatrix At = A.transpose();
     At.makeCompressed();
+    const auto* outer = At.outerIndexPtr();
+    const auto* inner = At.innerIndexPtr();
     return At.nonZeros() == A.nonZeros() &&
-           std::equal(At.outerIndexPtr(), At.outerIndexPtr() + At.outerSize() + 1, A.outerIndexPtr()) &&
-           std::equal(At.innerIndexPtr(), At.innerIndexPtr() + At.nonZeros(), A.innerIndexPtr());
+           std::equal(outer, outer + At.outerSize() + 1, A.outerIndexPtr()) &&
+           std::equal(inner, inner + At.nonZeros(), A.innerIndexPtr());
 }
-#endif
 
 // Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
 // pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
@@ -76,11 +77,10 @@ struct PermutedLU
 
     void analyze(const SparseMatrix& A)
     {
-        // AMD on A's own pattern: A is symmetric (both triangles), so A + Aᵀ, which
-        // Eigen::AMDOrdering forms first, would be A's pattern again.
+        // AMD on A's own pattern, expanded from its lower triangle: A is symmetric, so A + Aᵀ,
+        // which AMDOrdering forms for a plain matrix, would be A's pattern again.
         assert(A.isCompressed() && structurally_symmetric(A));
-        SparseMatrix pattern = A;
-        Eigen::internal::minimum_degree_ordering(pattern, P);
+        Eigen::AMDOrdering<int>()(A.selfadjointView<Eigen::Lower>(), P);
         P_inverse = P.inverse();
         SparseMatrix index = A;
         for (Eigen::Index k = 0; k < index.nonZeros(); ++k)
@@ -96,6 +96,7 @@ struct PermutedLU
 
     void factorize(const SparseMatrix& A)
     {
+        assert(A.isCompressed() && A.nonZeros() == static_cast<Eigen::Index>(source.size()));
         const double* values = A.valuePtr();
         for (std::size_t j = 0; j < source.size(); ++j)
             PA.valuePtr()[j] = values[source[j]];

@@ -24,8 +24,9 @@ enum class SolverKind
                ///< SimplicialLDLT without CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
     LU,        ///< Eigen SparseLU on the AMD-permuted matrix, with threshold partial pivoting
-               ///< (a diagonal pivot stays unless below 1 % of its column's largest entry): the
-               ///< report's choice, and an independent cross-check of the Cholesky back ends
+               ///< (a diagonal pivot stays unless below 1 % of its column's largest entry), for
+               ///< positive definite systems like the others: the report's choice, and an
+               ///< independent cross-check of the Cholesky back ends
     Cholmod,   ///< CHOLMOD supernodal LLᵀ (dense BLAS kernels on supernodes): large systems
     CholmodSimplicial,  ///< CHOLMOD simplicial LDLᵀ
 };
@@ -86,7 +87,8 @@ class LinearSolver
     /// \pre A is square, compressed and symmetric (both triangles stored)
     void analyze(const Eigen::SparseMatrix<double>& A);
 
-    /// Numeric factorisation of A, which must have the pattern last given to `analyze`.
+    /// Numeric factorisation of A, which must have the pattern last given to `analyze` and be
+    /// compressed.
     /// \throw SolverError when the factorisation fails or, for the Cholesky back ends, A is not
     ///        positive definite (the message names the column: typically a part of the mesh
     ///        with no constraint, or weights that cancel).
