@@ -603,7 +603,9 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         d.rest = positions(mesh);
     }
     const SparseMatrix& K = d.K();
-    d.KtK = SparseMatrix(K.transpose()) * K;
+    // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix, 20–30 %
+    // faster than through a column-major copy of Kᵀ (tiger's LᵀL: 1.7 against 2.4 ms).
+    d.KtK = K.transpose() * K;
     d.delta = K * d.rest;
     if (options.rotation_iterations > 0)
         d.prepare_refinement();
