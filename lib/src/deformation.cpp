@@ -145,35 +145,52 @@ Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_ind
     Blocks b;
     b.unknown.resize(u, u);
     b.coupling.resize(u, static_cast<Eigen::Index>(held.size()));
+    // Column j of a block is column columns[j] of KᵀK restricted to the unknown rows. The
+    // renumbering keeps the rows' order (the unknowns ascend), so each column is written in
+    // place, sorted, into compressed storage; the unknown block's diagonal is stored even
+    // where KᵀK has none.
     auto fill = [&](SparseMatrix& block, const VertexIndices& columns, bool diagonal) {
-        if (block.cols() == 0)
-            return;  // nothing held (or nothing unknown): Eigen's makeCompressed reads past an
-                     // empty matrix's outer index
-        Eigen::VectorXi count(block.cols());
-        for (Eigen::Index j = 0; j < block.cols(); ++j)
+        const Eigen::Index cols = block.cols();
+        if (cols == 0)
+            return;
+        auto* outer = block.outerIndexPtr();
+        outer[0] = 0;
+        for (Eigen::Index j = 0; j < cols; ++j)
         {
             int c = diagonal ? 1 : 0;
             for (SparseMatrix::InnerIterator it(KtK, columns[j]); it; ++it)
                 c += unknown_index[it.row()] >= 0 && it.row() != columns[j];
-            count(j) = c;
+            outer[j + 1] = outer[j] + c;
         }
-        block.reserve(count);
-        for (Eigen::Index j = 0; j < block.cols(); ++j)
+        block.resizeNonZeros(outer[cols]);
+        auto* inner = block.innerIndexPtr();
+        double* value = block.valuePtr();
+        for (Eigen::Index j = 0; j < cols; ++j)
         {
-            if (diagonal)
-                block.insert(j, j) = 0.0;
+            int k = outer[j];
+            bool diagonal_due = diagonal;
             for (SparseMatrix::InnerIterator it(KtK, columns[j]); it; ++it)
             {
                 const int i = unknown_index[it.row()];
                 if (i < 0)
                     continue;
-                if (diagonal && i == j)
-                    block.coeffRef(j, j) = it.value();
-                else
-                    block.insert(i, j) = it.value();
+                if (diagonal_due && i >= j)
+                {
+                    diagonal_due = false;
+                    inner[k] = static_cast<int>(j);
+                    value[k++] = i == j ? it.value() : 0.0;
+                    if (i == j)
+                        continue;
+                }
+                inner[k] = i;
+                value[k++] = it.value();
+            }
+            if (diagonal_due)
+            {
+                inner[k] = static_cast<int>(j);
+                value[k++] = 0.0;
             }
         }
-        block.makeCompressed();
     };
     fill(b.unknown, unknowns, true);
     fill(b.coupling, held, false);
