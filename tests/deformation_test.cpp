@@ -714,14 +714,25 @@ TEST(Deformation, TranslationMovesTheMirrorPlaneHalfway)
             }
 }
 
+// The tiger the report deformed and its head, the report's handle.
+struct TigerHead
+{
+    MeshFile file;
+    VertexIndices head;
+
+    explicit TigerHead(const std::filesystem::path& path)
+        : file(read_mesh(path)), head(select_vertices("group:object11", file.mesh, file.groups))
+    {
+    }
+};
+
 // The report's head edit on the tiger it deformed.
 TEST(Tiger, RaisingTheHeadWithTheReportPreset)
 {
     const auto path = shared_mesh("tiger.obj");
     if (!path)
         GTEST_SKIP() << shared_meshes_hint;
-    const MeshFile file = read_mesh(*path);
-    const VertexIndices head = select_vertices("group:object11", file.mesh, file.groups);
+    const auto [file, head] = TigerHead(*path);
     const auto raise = HandleTransform::rotation_about({1, 0, 0}, -15);
     const Positions P = positions(file.mesh);
     const Positions x = deform(file.mesh, head, {}, raise, DeformationOptions::report());
@@ -754,8 +765,7 @@ TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
     const auto path = shared_mesh("tiger.obj");
     if (!path)
         GTEST_SKIP() << shared_meshes_hint;
-    const MeshFile file = read_mesh(*path);
-    const VertexIndices head = select_vertices("group:object11", file.mesh, file.groups);
+    const auto [file, head] = TigerHead(*path);
     DeformationOptions o = DeformationOptions::report();
     Deformer lu(file.mesh, o);
     lu.set_constraints(head, {});

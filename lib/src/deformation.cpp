@@ -222,7 +222,8 @@ std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
            "; likely cause: " + cause + " [" + e.what() + "]";
 }
 
-// The pose basis of the matrix blend: x = U·Aᵀ + V + w·tᵀ on the #V output rows.
+// The pose basis of the matrix blend: x = U·Aᵀ + V + w·tᵀ, one row per point (a pose reads the
+// `solved_points` it needs).
 struct PoseBasis
 {
     Eigen::MatrixXd U;  // #V × 3
@@ -509,7 +510,7 @@ struct Deformer::Impl
             rhs.noalias() -= coupling * x_held;
         const Eigen::MatrixXd solution = unknowns.empty() ? rhs : solver.solve(rhs);
 
-        const Eigen::Index points = solved_points();
+        const Eigen::Index points = rest.rows();  // every point: a refinement starts from all
         PoseBasis b{Eigen::MatrixXd(points, 3), Eigen::MatrixXd(points, 3), Eigen::VectorXd(points)};
         for (Eigen::Index v = 0; v < points; ++v)
         {
@@ -636,13 +637,10 @@ void Deformer::set_refinement(int iterations, double tolerance)
 {
     check_refinement(iterations, tolerance);
     Impl& d = *impl_;
-    const Eigen::Index rows = d.solved_points();
     d.options.rotation_iterations = iterations;
     d.options.rotation_tolerance = tolerance;
     if (iterations > 0)
         d.prepare_refinement();
-    if (d.basis && d.solved_points() != rows)  // the graph's points join the solution, or leave it
-        d.basis = d.solve_basis();
 }
 
 void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices& fixed,
@@ -760,9 +758,10 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
     {
         const Mat3 A = transform.linear();
         const Vec3 t = transform.apply(Vec3::Zero());
-        x = d.basis->V;
-        x.noalias() += d.basis->U * A.transpose();
-        x.noalias() += d.basis->w * t.transpose();
+        const Eigen::Index rows = d.solved_points();
+        x = d.basis->V.topRows(rows);
+        x.noalias() += d.basis->U.topRows(rows) * A.transpose();
+        x.noalias() += d.basis->w.head(rows) * t.transpose();
         if (!refine)
             return x;
     }

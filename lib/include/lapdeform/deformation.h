@@ -159,9 +159,9 @@ class Deformer
     void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {},
                          const VertexIndices& region = {});
 
-    /// Sets `options().rotation_iterations` and `rotation_tolerance` without refactoring: the
-    /// refinement's weights are built when first needed, and the matrix blend's basis is solved
-    /// again where the solution's rows change (the volumetric method refines every graph point).
+    /// Sets `options().rotation_iterations` and `rotation_tolerance` without refactoring or
+    /// solving: the refinement's weights are built when first needed (the matrix blend's basis
+    /// already holds every graph point that the volumetric method's refinement starts from).
     /// \throw InvalidInput as the constructor does for these two options.
     void set_refinement(int iterations, double tolerance = 0.0);
 
