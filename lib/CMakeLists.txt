@@ -41,6 +41,14 @@ if(LAPDEFORM_WITH_CHOLMOD)
   target_include_directories(lapdeform SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
   # A full path, so the installed package links it too (the static library needs it).
   target_link_libraries(lapdeform PRIVATE ${CHOLMOD_LIBRARY})
+  # libgomp, the OpenMP runtime CHOLMOD runs on, whatever the compiler's own: its loops are kept
+  # on the calling thread through it (src/detail/cholmod_factor.cpp).
+  find_library(GOMP_LIBRARY NAMES libgomp.so.1 gomp)
+  if(NOT GOMP_LIBRARY)
+    message(FATAL_ERROR "LAPDEFORM_WITH_CHOLMOD needs libgomp, the OpenMP runtime CHOLMOD runs on "
+                        "(libgomp1); or configure with -DLAPDEFORM_WITH_CHOLMOD=OFF")
+  endif()
+  target_link_libraries(lapdeform PRIVATE ${GOMP_LIBRARY})
   message(STATUS "lapdeform: CHOLMOD solver back ends on (${CHOLMOD_LIBRARY})")
 else()
   message(STATUS "lapdeform: CHOLMOD not found or off: Eigen's solvers only")

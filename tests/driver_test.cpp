@@ -444,8 +444,8 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #else
     // A 65k-vertex bar loads in a few MB, its factor needs hundreds: an address-space limit makes
     // an allocation fail as an exhausted machine does. Here at 300 MB it is one of CHOLMOD's own;
-    // at 400 MB libgomp's helper threads and at 450 MB OpenBLAS's buffer would fail, which exit
-    // the process and retry forever, unless they are reserved first (`timeout` ends a hang).
+    // at 450 MB OpenBLAS's buffer would fail, which retries forever, unless it is reserved first
+    // (`timeout` ends a hang). CHOLMOD's OpenMP loops start no libgomp thread to fail.
     ASSERT_EQ(run("generate bar --segments 400 --segments-across 40 -o bar.ply --quiet").exit_code, 0);
     for (const char* limit_kb : {"300000", "400000", "450000"})
     {

@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <random>
 
 namespace lapdeform {
@@ -201,6 +202,30 @@ TEST(Solver, AutoPicksACholeskyBySize)
     LinearSolver solver(SolverKind::Auto);
     solver.compute(path_matrix(5));
     EXPECT_EQ(solver.kind(), small);
+}
+
+// The threads of this process (Linux): OpenBLAS starts its own as the library loads.
+std::size_t thread_count()
+{
+    std::size_t count = 0;
+    for ([[maybe_unused]] const auto& task : std::filesystem::directory_iterator("/proc/self/task"))
+        ++count;
+    return count;
+}
+
+// CHOLMOD's OpenMP loops run on the calling thread (`SerialOpenMP` in cholmod_factor.cpp): a
+// supernodal factorisation whose supernodes they would share out starts no thread. ctest runs
+// each test in its own process, so no earlier test has started them.
+TEST(Solver, CholmodSupernodalStartsNoOpenMPThread)
+{
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "this build has no CHOLMOD";
+    const SparseMatrix A = squared_grid_laplacian(14, 3);  // top supernodes of ~400 columns
+    const std::size_t before = thread_count();
+    LinearSolver solver(SolverKind::Cholmod);
+    solver.compute(A);
+    solver.solve(Eigen::MatrixXd::Ones(A.rows(), 3));
+    EXPECT_EQ(thread_count(), before);
 }
 
 TEST(Solver, MissingBackEndOrOrderingIsInvalidInput)

@@ -4,13 +4,17 @@
 
 #include <suitesparse/cholmod.h>
 
-#include <pthread.h>
 #include <sys/mman.h>
 
 #include <cstddef>
 #include <new>
 #include <string>
 #include <utility>
+
+// Two functions of the OpenMP runtime's C API, from libgomp, which CHOLMOD runs on. Declared
+// here rather than through <omp.h>, which is the compiler's own (clang's is for its libomp).
+extern "C" int omp_get_max_active_levels(void);
+extern "C" void omp_set_max_active_levels(int max_levels);
 
 namespace lapdeform::detail {
 
@@ -71,49 +75,50 @@ cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c)
     return factor;
 }
 
-// What the first supernodal factorisation of a thread takes, and keeps, from CHOLMOD's two
-// runtimes, as Debian 12 builds them. OpenBLAS (0.3.21) gives each thread calling it a 128 MiB
-// buffer (BUFFER_SIZE on x86_64, 32 << 22) and, when the address space cannot hold it, retries
-// the mapping forever (fixed upstream in 0.3.30 by exiting); libgomp starts the
-// CHOLMOD_OMP_NUM_THREADS - 1 = 3 helper threads of CHOLMOD's parallel loops and exits the
-// process when it cannot. Both keep what they took, so one small factorisation reserves it.
-// The check counts every helper's stack even where fewer start (OMP_NUM_THREADS=1): under a
-// tight limit it may refuse a factorisation that would just have fitted.
-constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
-constexpr std::size_t kCholmodHelperThreads = CHOLMOD_OMP_NUM_THREADS - 1;
-constexpr int kReserveOrder = 256;  // a supernodal factorisation from order 129 runs CHOLMOD's loops in parallel
-
-// A thread's stack and guard page as libgomp starts it without OMP_STACKSIZE: glibc's default,
-// RLIMIT_STACK's soft limit.
-std::size_t helper_thread_bytes()
+// CHOLMOD's supernodal factorisation zeroes and assembles each large supernode in OpenMP loops
+// that ask for CHOLMOD_OMP_NUM_THREADS = 4 threads, a constant of its build, on any machine. On
+// the 2-core machine those loops made the factorisation 1.9–2.5× slower than on the calling
+// thread alone (233k armadillo: 2.2–2.9 s against 1.2–1.4 s; 477k bunny: 6.5–10.2 s against
+// 4.2–6.4 s), the threads' waits costing more than the loops' work, and that measured with two
+// threads was slower still. So while a call into CHOLMOD runs, this guard sets the calling
+// thread's max-active-levels-var to 0, which makes each parallel region it opens inactive: one
+// thread. The setting is the thread's own (as OpenMP 5.0 and libgomp keep it) and is restored
+// on leaving. OpenBLAS's threads, which do the dense work, are not affected.
+class SerialOpenMP
 {
-    pthread_attr_t attr;
-    std::size_t stack = 0;
-    std::size_t guard = 0;
-    if (pthread_getattr_default_np(&attr) == 0)
-    {
-        pthread_attr_getstacksize(&attr, &stack);
-        pthread_attr_getguardsize(&attr, &guard);
-        pthread_attr_destroy(&attr);
-    }
-    return stack + guard;
-}
+  public:
+    SerialOpenMP() : levels_(omp_get_max_active_levels()) { omp_set_max_active_levels(0); }
+    ~SerialOpenMP() { omp_set_max_active_levels(levels_); }
+    SerialOpenMP(const SerialOpenMP&) = delete;
+    SerialOpenMP& operator=(const SerialOpenMP&) = delete;
 
-// Takes, once per thread, what the runtimes keep (above), so that no factorisation can make
-// them hang or exit: it checks that the address space holds it all (an inaccessible mapping,
-// counted by RLIMIT_AS as theirs are) and then factors a tridiagonal matrix of kReserveOrder,
-// which makes them take it.
+  private:
+    int levels_;
+};
+
+// What the first supernodal factorisation of a thread takes, and keeps, from OpenBLAS (0.3.21)
+// as Debian 12 builds it: a 128 MiB buffer for each thread calling it (BUFFER_SIZE on x86_64,
+// 32 << 22), whose mapping it retries forever when the address space cannot hold it (fixed
+// upstream in 0.3.30 by exiting). CHOLMOD's OpenMP loops run on the calling thread (see
+// `SerialOpenMP`), so libgomp starts no thread to reserve for.
+constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
+constexpr int kReserveOrder = 256;  // a supernodal factorisation of order 256 calls the BLAS
+
+// Takes, once per thread, what OpenBLAS keeps (above), so that no factorisation can make it
+// hang: it checks that the address space holds the buffer (an inaccessible mapping, counted by
+// RLIMIT_AS as OpenBLAS's is) and then factors a tridiagonal matrix of kReserveOrder, which
+// makes OpenBLAS take it.
 // \throw std::bad_alloc when the address space cannot hold it
 void reserve_runtime_memory()
 {
     thread_local bool reserved = false;
     if (reserved)
         return;
-    const std::size_t bytes = kOpenBlasBuffer + kCholmodHelperThreads * helper_thread_bytes();
-    void* probe = mmap(nullptr, bytes, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    void* probe = mmap(nullptr, kOpenBlasBuffer, PROT_NONE,
+                       MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (probe == MAP_FAILED)
         throw std::bad_alloc();
-    munmap(probe, bytes);
+    munmap(probe, kOpenBlasBuffer);
 
     Eigen::SparseMatrix<double> A(kReserveOrder, kReserveOrder);  // its lower triangle suffices
     A.reserve(Eigen::VectorXi::Constant(kReserveOrder, 2));
@@ -185,6 +190,7 @@ CholmodFactor::~CholmodFactor() = default;
 
 Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
 {
+    const SerialOpenMP serial;
     State& s = *state_;
     s.release_workspace();
     cholmod_free_factor(&s.factor, &s.common);
@@ -212,6 +218,7 @@ Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
 
 void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
 {
+    const SerialOpenMP serial;
     State& s = *state_;
     if (s.factor->is_super)
         reserve_runtime_memory();
@@ -248,6 +255,7 @@ void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
     // to simplicial form (cholmod_change_factor) costs about three solves and 4 bytes per entry
     // of L for no gain (233k armadillo, interleaved in one process: 113–131 ms CPU per solve
     // either way, a simplicial LDLᵀ factor 112–120 ms), so the factor stays as it was made.
+    const SerialOpenMP serial;
     State& s = *state_;
     cholmod_dense b = view(B);
     if (!cholmod_solve2(CHOLMOD_A, s.factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
