@@ -43,7 +43,7 @@ if(LAPDEFORM_WITH_CHOLMOD)
   target_link_libraries(lapdeform PRIVATE ${CHOLMOD_LIBRARY})
   # libgomp, the OpenMP runtime CHOLMOD runs on, whatever the compiler's own: its loops are kept
   # on the calling thread through it (src/detail/cholmod_factor.cpp).
-  find_library(GOMP_LIBRARY NAMES libgomp.so.1 gomp)
+  find_library(GOMP_LIBRARY NAMES libgomp.so.1)  # not "gomp": LLVM ships a libgomp.so that is its libomp
   if(NOT GOMP_LIBRARY)
     message(FATAL_ERROR "LAPDEFORM_WITH_CHOLMOD needs libgomp, the OpenMP runtime CHOLMOD runs on "
                         "(libgomp1); or configure with -DLAPDEFORM_WITH_CHOLMOD=OFF")

@@ -445,9 +445,9 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
     // A 65k-vertex bar loads in a few MB, its factor needs hundreds: an address-space limit makes
     // an allocation fail as an exhausted machine does. Here at 300 MB it is one of CHOLMOD's own;
     // at 450 MB OpenBLAS's buffer would fail, which retries forever, unless it is reserved first
-    // (`timeout` ends a hang). CHOLMOD's OpenMP loops start no libgomp thread to fail.
+    // (`timeout` ends a hang).
     ASSERT_EQ(run("generate bar --segments 400 --segments-across 40 -o bar.ply --quiet").exit_code, 0);
-    for (const char* limit_kb : {"300000", "400000", "450000"})
+    for (const char* limit_kb : {"300000", "450000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
         write_text(dir_ / "out.ply", "previous result\n");

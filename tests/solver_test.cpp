@@ -7,6 +7,8 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
 #include <filesystem>
 #include <random>
 
@@ -214,18 +216,28 @@ std::size_t thread_count()
 }
 
 // CHOLMOD's OpenMP loops run on the calling thread (`SerialOpenMP` in cholmod_factor.cpp): a
-// supernodal factorisation whose supernodes they would share out starts no thread. ctest runs
-// each test in its own process, so no earlier test has started them.
+// supernodal factorisation and solve (CHOLMOD opens parallel regions from order 129) start no
+// thread, and leave the thread's OpenMP setting as it was. ctest runs each test in its own
+// process, so no earlier call has started libgomp's threads.
 TEST(Solver, CholmodSupernodalStartsNoOpenMPThread)
 {
     if (!solver_available(SolverKind::Cholmod))
         GTEST_SKIP() << "this build has no CHOLMOD";
-    const SparseMatrix A = squared_grid_laplacian(14, 3);  // top supernodes of ~400 columns
+    // libgomp's, which the library links with CHOLMOD (looked up: the tests link no OpenMP).
+    const auto get_levels =
+        reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "omp_get_max_active_levels"));
+    const auto set_levels =
+        reinterpret_cast<void (*)(int)>(dlsym(RTLD_DEFAULT, "omp_set_max_active_levels"));
+    ASSERT_TRUE(get_levels != nullptr && set_levels != nullptr);
+    constexpr int kLevels = 3;
+    set_levels(kLevels);
+    const SparseMatrix A = squared_grid_laplacian(14, 3);
     const std::size_t before = thread_count();
     LinearSolver solver(SolverKind::Cholmod);
     solver.compute(A);
     solver.solve(Eigen::MatrixXd::Ones(A.rows(), 3));
     EXPECT_EQ(thread_count(), before);
+    EXPECT_EQ(get_levels(), kLevels);
 }
 
 TEST(Solver, MissingBackEndOrOrderingIsInvalidInput)

@@ -76,14 +76,13 @@ cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c)
 }
 
 // CHOLMOD's supernodal factorisation zeroes and assembles each large supernode in OpenMP loops
-// that ask for CHOLMOD_OMP_NUM_THREADS = 4 threads, a constant of its build, on any machine. On
-// the 2-core machine those loops made the factorisation 1.9–2.5× slower than on the calling
-// thread alone (233k armadillo: 2.2–2.9 s against 1.2–1.4 s; 477k bunny: 6.5–10.2 s against
-// 4.2–6.4 s), the threads' waits costing more than the loops' work, and that measured with two
-// threads was slower still. So while a call into CHOLMOD runs, this guard sets the calling
-// thread's max-active-levels-var to 0, which makes each parallel region it opens inactive: one
-// thread. The setting is the thread's own (as OpenMP 5.0 and libgomp keep it) and is restored
-// on leaving. OpenBLAS's threads, which do the dense work, are not affected.
+// that ask for CHOLMOD_OMP_NUM_THREADS = 4 threads, a constant of its build, whatever the
+// machine; their waits cost more than their work shares out (README, Benchmarks). While a call
+// into CHOLMOD runs, this guard sets the calling thread's max-active-levels-var to 0, which makes
+// each parallel region it opens inactive: one thread. The setting is per thread from OpenMP 5.1
+// (libgomp from GCC 11; Debian 12 has GCC 12's), and is restored on leaving. OpenBLAS's threads
+// do the dense work and keep it where OpenBLAS has its own (the pthreads build, Debian's
+// default); an OpenMP build of OpenBLAS would run on this thread alone too.
 class SerialOpenMP
 {
   public:
@@ -102,7 +101,7 @@ class SerialOpenMP
 // upstream in 0.3.30 by exiting). CHOLMOD's OpenMP loops run on the calling thread (see
 // `SerialOpenMP`), so libgomp starts no thread to reserve for.
 constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
-constexpr int kReserveOrder = 256;  // a supernodal factorisation of order 256 calls the BLAS
+constexpr int kReserveOrder = 256;  // small: any supernodal factorisation calls the BLAS
 
 // Takes, once per thread, what OpenBLAS keeps (above), so that no factorisation can make it
 // hang: it checks that the address space holds the buffer (an inaccessible mapping, counted by
