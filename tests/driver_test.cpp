@@ -462,6 +462,32 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #endif
 }
 
+TEST_F(Driver, LuOutOfMemoryIsOneLineNotACrash)
+{
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
+#else
+    // The creature's volumetric graph factors by LU into about 20 times its matrix's non-zeros,
+    // more than SparseLU's first storage by default: under these limits it once outgrew that
+    // storage and crashed (a double free at 350 MB). Each limit now either fits or fails cleanly.
+    for (const char* limit_kb : {"300000", "350000", "400000"})
+    {
+        SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
+        write_text(dir_ / "out.obj", "previous result\n");
+        const Outcome r = test::run_driver(dir_,
+                                           "deform creature.obj -o out.obj --handle group:head "
+                                           "--method vgl --solver lu --quiet",
+                                           std::string("ulimit -v ") + limit_kb + " && timeout 60");
+        ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << "exit " << r.exit_code << ": " << r.err;
+        if (r.exit_code == 1)
+        {
+            EXPECT_EQ(r.err, "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n");
+            EXPECT_EQ(read_text(dir_ / "out.obj"), "previous result\n");
+        }
+    }
+#endif
+}
+
 TEST_F(Driver, FailedRunLeavesAnExistingOutputUntouched)
 {
     write_text(dir_ / "out.obj", "previous result\n");

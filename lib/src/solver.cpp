@@ -10,8 +10,12 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cassert>
+#include <cmath>
+#include <new>
 #include <string>
 #include <variant>
 #include <vector>
@@ -26,7 +30,26 @@ using EigenCholesky = Eigen::SimplicialLDLT<SparseMatrix>;
 // structurally symmetric deformation systems this fills in 40 % less than SparseLU's own COLAMD
 // and factors about 4× faster (tiger, LᵀL + SᵀS, measured with Eigen's default pivoting: 15 ms
 // against 58 ms). SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
-using EigenLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
+using SparseLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
+
+// SparseLU with its storage sized for the factor it will make. SparseLU allocates
+// `fillfactor` × nnz(A) entries for L's and U's values before it factors (default 20) and grows
+// them when the factor outgrows that; Eigen 3.4's growth frees memory it still uses when an
+// allocation fails, so a factor that outgrows its first storage on an exhausted address space
+// crashes (VGL of the creature under `ulimit -v 350000`: a double free). Here the fill factor
+// comes from the factor's size, counted in `analyze`, so the first storage holds it, and the
+// address space is checked for that storage before the first factorisation.
+class EigenLU : public SparseLU
+{
+  public:
+    void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
+    Eigen::Index fill_factor() const { return m_perfv.fillfactor; }
+};
+// The first storage's margin over the Cholesky factor's non-zeros: with diagonal pivots, L's
+// supernodal values (SparseLU's largest array) held 1.06–1.14 of them on the tiger, Igea and an
+// icosphere, U's outside the supernodes 0.85–0.94, L's row indices 0.06–0.22 (a quarter of the
+// margin's storage, as SparseLU sizes it).
+constexpr double kLUStorageMargin = 1.25;
 // Threshold partial pivoting: SparseLU keeps a column's diagonal pivot unless it is below this
 // fraction of the column's largest entry (SuperLU's advice for symmetric patterns). A positive
 // definite matrix has |a_ij| ≤ √(a_ii·a_jj), so the pivots leave the diagonal only where
@@ -65,6 +88,30 @@ std::string describe(Eigen::ComputationInfo info)
            std::equal(inner, inner + At.nonZeros(), A.innerIndexPtr());
 }
 
+// The number of non-zeros of the Cholesky factor of a symmetric matrix with A's pattern (both
+// triangles stored), diagonal included, in A's order: row k of L is the set of nodes reached from
+// row k's entries by climbing the elimination tree, which grows as the rows are visited.
+double cholesky_nonzeros(const SparseMatrix& A)
+{
+    const int n = static_cast<int>(A.cols());
+    std::vector<int> parent(static_cast<std::size_t>(n), -1);
+    std::vector<int> visited(static_cast<std::size_t>(n), -1);  // the last row that reached a node
+    double count = n;
+    for (int k = 0; k < n; ++k)
+    {
+        visited[k] = k;
+        for (SparseMatrix::InnerIterator it(A, k); it; ++it)  // column k above the diagonal = row k
+            for (int i = static_cast<int>(it.row()); i < k && visited[i] != k; i = parent[i])
+            {
+                if (parent[i] == -1)
+                    parent[i] = k;
+                visited[i] = k;
+                ++count;
+            }
+    }
+    return count;
+}
+
 // Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
 // pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
 // values into place instead of permuting the matrix again.
@@ -74,6 +121,8 @@ struct PermutedLU
     Permutation P, P_inverse;
     SparseMatrix PA;
     std::vector<int> source;  // PA.valuePtr()[j] = A.valuePtr()[source[j]]
+    std::size_t storage_bytes = 0;  // what SparseLU allocates for the factor, before it has
+    bool storage_allocated = false;
 
     void analyze(const SparseMatrix& A)
     {
@@ -91,16 +140,35 @@ struct PermutedLU
             source[static_cast<std::size_t>(j)] = static_cast<int>(PA.valuePtr()[j]);
         lu.isSymmetric(true);
         lu.setPivotThreshold(kLUPivotThreshold);
+        // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
+        // indices of U, as many values of L, a quarter as many row indices of L.
+        const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
+        const auto fill = static_cast<Eigen::Index>(
+            std::ceil(kLUStorageMargin * cholesky_nonzeros(PA) / entries));
+        lu.set_fill_factor(std::max<Eigen::Index>(fill, 4));
+        const double stored = static_cast<double>(lu.fill_factor()) * entries;
+        storage_bytes = static_cast<std::size_t>(stored * (2 * sizeof(double) + 1.25 * sizeof(int)));
+        storage_allocated = false;
         lu.analyzePattern(PA);
     }
 
+    // \throw std::bad_alloc when the address space cannot hold the factor's first storage
     void factorize(const SparseMatrix& A)
     {
         assert(A.isCompressed() && A.nonZeros() == static_cast<Eigen::Index>(source.size()));
+        if (!storage_allocated)  // later factorisations reuse it
+        {
+            void* probe = mmap(nullptr, storage_bytes, PROT_NONE,
+                               MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+            if (probe == MAP_FAILED)
+                throw std::bad_alloc();
+            munmap(probe, storage_bytes);
+        }
         const double* values = A.valuePtr();
         for (std::size_t j = 0; j < source.size(); ++j)
             PA.valuePtr()[j] = values[source[j]];
         lu.factorize(PA);
+        storage_allocated = true;
     }
 };
 

@@ -7,7 +7,9 @@
 /// Back ends: Eigen's SimplicialLDLT and SparseLU (always built), and CHOLMOD's simplicial and
 /// supernodal Cholesky when lapdeform is built with SuiteSparse (CMake option
 /// LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found). CHOLMOD's supernodal module is
-/// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms.
+/// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms. CHOLMOD's own
+/// OpenMP loops run on the calling thread (faster, measured on 2 cores: README, Benchmarks); the
+/// BLAS keeps its threads.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
