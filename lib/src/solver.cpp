@@ -2,6 +2,7 @@
 #include <lapdeform/names.h>
 #include <lapdeform/solver.h>
 
+#include "detail/address_space.h"
 #if LAPDEFORM_HAS_CHOLMOD
 #include "detail/cholmod_factor.h"
 #endif
@@ -10,12 +11,9 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <new>
 #include <string>
 #include <variant>
 #include <vector>
@@ -47,8 +45,8 @@ class EigenLU : public SparseLU
 };
 // The first storage's margin over the Cholesky factor's non-zeros: with diagonal pivots, L's
 // supernodal values (SparseLU's largest array) held 1.06–1.14 of them on the tiger, Igea and an
-// icosphere, U's outside the supernodes 0.85–0.94, L's row indices 0.06–0.22 (a quarter of the
-// margin's storage, as SparseLU sizes it).
+// icosphere, U's outside the supernodes 0.85–0.94 and L's row indices 0.06–0.22 (for which
+// SparseLU allocates a quarter as much).
 constexpr double kLUStorageMargin = 1.25;
 // Threshold partial pivoting: SparseLU keeps a column's diagonal pivot unless it is below this
 // fraction of the column's largest entry (SuperLU's advice for symmetric patterns). A positive
@@ -121,8 +119,8 @@ struct PermutedLU
     Permutation P, P_inverse;
     SparseMatrix PA;
     std::vector<int> source;  // PA.valuePtr()[j] = A.valuePtr()[source[j]]
-    std::size_t storage_bytes = 0;  // what SparseLU allocates for the factor, before it has
-    bool storage_allocated = false;
+    std::size_t storage_bytes = 0;   // SparseLU's first storage for the factor
+    bool storage_allocated = false;  // whether it holds that storage yet
 
     void analyze(const SparseMatrix& A)
     {
@@ -157,13 +155,7 @@ struct PermutedLU
     {
         assert(A.isCompressed() && A.nonZeros() == static_cast<Eigen::Index>(source.size()));
         if (!storage_allocated)  // later factorisations reuse it
-        {
-            void* probe = mmap(nullptr, storage_bytes, PROT_NONE,
-                               MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-            if (probe == MAP_FAILED)
-                throw std::bad_alloc();
-            munmap(probe, storage_bytes);
-        }
+            detail::require_address_space(storage_bytes);
         const double* values = A.valuePtr();
         for (std::size_t j = 0; j < source.size(); ++j)
             PA.valuePtr()[j] = values[source[j]];

@@ -1,10 +1,10 @@
 #include "cholmod_factor.h"
 
+#include "address_space.h"
+
 #include <lapdeform/errors.h>
 
 #include <suitesparse/cholmod.h>
-
-#include <sys/mman.h>
 
 #include <cstddef>
 #include <new>
@@ -104,20 +104,15 @@ constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  //
 constexpr int kReserveOrder = 256;  // small: any supernodal factorisation calls the BLAS
 
 // Takes, once per thread, what OpenBLAS keeps (above), so that no factorisation can make it
-// hang: it checks that the address space holds the buffer (an inaccessible mapping, counted by
-// RLIMIT_AS as OpenBLAS's is) and then factors a tridiagonal matrix of kReserveOrder, which
-// makes OpenBLAS take it.
+// hang: it checks that the address space holds the buffer and then factors a tridiagonal matrix
+// of kReserveOrder, which makes OpenBLAS take it.
 // \throw std::bad_alloc when the address space cannot hold it
 void reserve_runtime_memory()
 {
     thread_local bool reserved = false;
     if (reserved)
         return;
-    void* probe = mmap(nullptr, kOpenBlasBuffer, PROT_NONE,
-                       MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (probe == MAP_FAILED)
-        throw std::bad_alloc();
-    munmap(probe, kOpenBlasBuffer);
+    require_address_space(kOpenBlasBuffer);
 
     Eigen::SparseMatrix<double> A(kReserveOrder, kReserveOrder);  // its lower triangle suffices
     A.reserve(Eigen::VectorXi::Constant(kReserveOrder, 2));
