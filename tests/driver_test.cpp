@@ -36,7 +36,21 @@ class Driver : public test::DriverTest
         EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
         EXPECT_FALSE(fs::exists(dir_ / output)) << output;
     }
+
+    // `deform ARGS -o OUTPUT --quiet` over an existing OUTPUT under an address-space limit
+    // (`ulimit -v`, kB), which makes an allocation fail as an exhausted machine does; `timeout`
+    // ends a hang.
+    Outcome deform_under_limit(const std::string& args, const std::string& output,
+                               const char* limit_kb)
+    {
+        write_text(dir_ / output, "previous result\n");
+        return test::run_driver(dir_, "deform " + args + " -o " + output + " --quiet",
+                                std::string("ulimit -v ") + limit_kb + " && timeout 60");
+    }
 };
+
+constexpr const char* kOutOfMemory =
+    "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n";
 
 TEST_F(Driver, ReportsHeadEditOnTheCreature)
 {
@@ -442,21 +456,18 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-    // A 65k-vertex bar loads in a few MB, its factor needs hundreds: an address-space limit makes
-    // an allocation fail as an exhausted machine does. Here at 300 MB it is one of CHOLMOD's own;
-    // at 450 MB OpenBLAS's buffer would fail, which retries forever, unless it is reserved first
-    // (`timeout` ends a hang).
+    // A 65k-vertex bar loads in a few MB, its factor needs hundreds. At 300 MB the allocation
+    // that fails is one of CHOLMOD's own; at 450 MB it would be OpenBLAS's buffer, whose mapping
+    // OpenBLAS retries forever, unless it is reserved first.
     ASSERT_EQ(run("generate bar --segments 400 --segments-across 40 -o bar.ply --quiet").exit_code, 0);
     for (const char* limit_kb : {"300000", "450000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
-        write_text(dir_ / "out.ply", "previous result\n");
-        const Outcome r = test::run_driver(dir_,
-                                           "deform bar.ply -o out.ply --handle slab:longest,0.9,1 "
-                                           "--fixed slab:longest,0,0.1 --rotate z:30 --quiet",
-                                           std::string("ulimit -v ") + limit_kb + " && timeout 60");
+        const Outcome r = deform_under_limit(
+            "bar.ply --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 --rotate z:30",
+            "out.ply", limit_kb);
         EXPECT_EQ(r.exit_code, 1) << r.err;
-        EXPECT_EQ(r.err, "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n");
+        EXPECT_EQ(r.err, kOutOfMemory);
         EXPECT_EQ(read_text(dir_ / "out.ply"), "previous result\n");
     }
 #endif
@@ -467,21 +478,18 @@ TEST_F(Driver, LuOutOfMemoryIsOneLineNotACrash)
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-    // The creature's volumetric graph factors by LU into about 20 times its matrix's non-zeros,
-    // more than SparseLU's first storage by default: under these limits it once outgrew that
-    // storage and crashed (a double free at 350 MB). Each limit now either fits or fails cleanly.
+    // The LU of the creature's volumetric graph outgrows SparseLU's default first storage (20
+    // times the matrix's non-zeros): under these limits it once grew that storage on an exhausted
+    // address space and crashed (a double free at 350 MB). Each limit now fits or fails cleanly.
     for (const char* limit_kb : {"300000", "350000", "400000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
-        write_text(dir_ / "out.obj", "previous result\n");
-        const Outcome r = test::run_driver(dir_,
-                                           "deform creature.obj -o out.obj --handle group:head "
-                                           "--method vgl --solver lu --quiet",
-                                           std::string("ulimit -v ") + limit_kb + " && timeout 60");
+        const Outcome r = deform_under_limit(
+            "creature.obj --handle group:head --method vgl --solver lu", "out.obj", limit_kb);
         ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << "exit " << r.exit_code << ": " << r.err;
         if (r.exit_code == 1)
         {
-            EXPECT_EQ(r.err, "lapdeform: out of memory (a large factorisation shrinks with --constraints hard or a --roi)\n");
+            EXPECT_EQ(r.err, kOutOfMemory);
             EXPECT_EQ(read_text(dir_ / "out.obj"), "previous result\n");
         }
     }
