@@ -41,7 +41,6 @@ class EigenLU : public SparseLU
 {
   public:
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
-    Eigen::Index fill_factor() const { return m_perfv.fillfactor; }
 };
 // The first storage's margin over the Cholesky factor's non-zeros: with diagonal pivots, L's
 // supernodal values (SparseLU's largest array) held 1.06–1.14 of them on the tiger, Igea and an
@@ -141,11 +140,11 @@ struct PermutedLU
         // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
         // indices of U, as many values of L, a quarter as many row indices of L.
         const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
-        const auto fill = static_cast<Eigen::Index>(
-            std::ceil(kLUStorageMargin * cholesky_nonzeros(PA) / entries));
-        lu.set_fill_factor(std::max<Eigen::Index>(fill, 4));
-        const double stored = static_cast<double>(lu.fill_factor()) * entries;
-        storage_bytes = static_cast<std::size_t>(stored * (2 * sizeof(double) + 1.25 * sizeof(int)));
+        const double fill =
+            std::max(4.0, std::ceil(kLUStorageMargin * cholesky_nonzeros(PA) / entries));
+        lu.set_fill_factor(static_cast<Eigen::Index>(fill));
+        storage_bytes =
+            static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int)));
         storage_allocated = false;
         lu.analyzePattern(PA);
     }
