@@ -33,6 +33,10 @@ target_compile_definitions(lapdeform_tests PRIVATE
 if(TARGET lapdeform_driver)
   add_dependencies(lapdeform_tests lapdeform_driver)
 endif()
+if(LAPDEFORM_WITH_CHOLMOD)  # a unit of the CHOLMOD back ends, below the public headers
+  target_sources(lapdeform_tests PRIVATE prefault_test.cpp)
+  target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
+endif()
 if(TARGET lapdeform_render)
   target_sources(lapdeform_tests PRIVATE render_test.cpp)
   target_link_libraries(lapdeform_tests PRIVATE lapdeform::render)

@@ -9,6 +9,7 @@
 
 #include <dlfcn.h>
 
+#include <cmath>
 #include <filesystem>
 #include <random>
 
@@ -238,6 +239,26 @@ TEST(Solver, CholmodSupernodalStartsNoOpenMPThread)
     solver.solve(Eigen::MatrixXd::Ones(A.rows(), 3));
     EXPECT_EQ(thread_count(), before);
     EXPECT_EQ(get_levels(), kLevels);
+}
+
+// A supernodal factor of more than 8 MiB (BackgroundPrefault::kMinBytes in the library) has its
+// pages faulted in by a second thread while CHOLMOD fills it: the factor is as good as one that
+// CHOLMOD allocates itself, which the refactorisation on the same pattern reuses.
+TEST(Solver, CholmodLargeFactorFaultedInMeanwhileSolves)
+{
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "this build has no CHOLMOD";
+    constexpr double kLargeFactor = 1.2e6;  // non-zeros: 9.2 MiB of values
+    const SparseMatrix A = squared_grid_laplacian(140, 2);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(
+        A.rows(), 3, [](Eigen::Index i, Eigen::Index j) { return std::sin(0.37 * double(i + 7 * j)); });
+    LinearSolver solver(SolverKind::Cholmod);
+    solver.compute(A);
+    ASSERT_GT(solver.factor_nonzeros(), kLargeFactor);
+    const Eigen::MatrixXd X = solver.solve(B);
+    EXPECT_LT((A * X - B).norm() / B.norm(), kRoundoff);
+    solver.factorize(A);
+    EXPECT_LT((solver.solve(B) - X).cwiseAbs().maxCoeff(), kRoundoff * X.cwiseAbs().maxCoeff());
 }
 
 TEST(Solver, MissingBackEndOrOrderingIsInvalidInput)
