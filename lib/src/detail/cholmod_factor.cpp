@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <new>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -220,11 +221,13 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
     // The first factorisation after an analysis allocates L's values here rather than inside
     // cholmod_factorize (which would do the same, uninitialised, and zero each supernode as it
     // reaches it), so that a second thread can fault them in from the far end meanwhile.
-    if (s.factor->is_super && s.factor->xtype == CHOLMOD_PATTERN &&
-        !cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, s.factor, &s.common))
-        fail("LinearSolver::factorize", s.common.status);
-    const BackgroundPrefault prefault(s.factor->is_super ? s.factor->x : nullptr,
-                                      s.factor->xsize * sizeof(double));
+    std::optional<BackgroundPrefault> prefault;
+    if (s.factor->is_super && s.factor->xtype == CHOLMOD_PATTERN)
+    {
+        if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, s.factor, &s.common))
+            fail("LinearSolver::factorize", s.common.status);
+        prefault.emplace(s.factor->x, s.factor->xsize * sizeof(double));
+    }
     cholmod_sparse a = view_lower(A);
     cholmod_factorize(&a, s.factor, &s.common);
     // CHOLMOD's supernodal LLᵀ stops at a non-positive pivot; its simplicial LDLᵀ factors

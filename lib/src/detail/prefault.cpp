@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <system_error>
 
 namespace lapdeform::detail {
 
@@ -31,8 +32,16 @@ BackgroundPrefault::BackgroundPrefault(void* data, std::size_t bytes)
     const std::uintptr_t huge_end = round_down(last, kHugePage);
     if (huge_begin < huge_end)
         madvise(reinterpret_cast<void*>(huge_begin), huge_end - huge_begin, MADV_HUGEPAGE);
-    thread_ = std::thread(&BackgroundPrefault::run, this, reinterpret_cast<char*>(begin),
-                          reinterpret_cast<char*>(end));
+    try
+    {
+        thread_ = std::thread(&BackgroundPrefault::run, this, reinterpret_cast<char*>(begin),
+                              reinterpret_cast<char*>(end));
+    }
+    catch (const std::system_error&)
+    {
+        // No thread to be had (its stack does not fit a limited address space, or the process
+        // has its quota of threads): the caller's own writes fault the pages in, as without this.
+    }
 }
 
 BackgroundPrefault::~BackgroundPrefault()

@@ -22,7 +22,7 @@ namespace lapdeform::detail {
 /// /sys/kernel/mm/transparent_hugepage/enabled needs and which is otherwise harmless).
 /// The destructor stops the thread between chunks and joins it: destroy this before the block
 /// is freed. On kernels older than 5.14 (no MADV_POPULATE_WRITE) the thread stops at once and
-/// only the huge-page advice remains.
+/// only the huge-page advice remains; where no thread can be started, there is only the advice.
 class BackgroundPrefault
 {
   public:
