@@ -259,6 +259,15 @@ TEST(Solver, CholmodLargeFactorFaultedInMeanwhileSolves)
     EXPECT_LT((A * X - B).norm() / B.norm(), kRoundoff);
     solver.factorize(A);
     EXPECT_LT((solver.solve(B) - X).cwiseAbs().maxCoeff(), kRoundoff * X.cwiseAbs().maxCoeff());
+
+    // A first factorisation that fails at once, while the thread is still at work, is the same
+    // SolverError as ever, and the next one on the pattern gives the same factor.
+    LinearSolver failing(SolverKind::Cholmod);
+    const SparseMatrix negative = -A;
+    failing.analyze(negative);
+    EXPECT_THROW(failing.factorize(negative), SolverError);
+    failing.factorize(A);
+    EXPECT_LT((failing.solve(B) - X).cwiseAbs().maxCoeff(), kRoundoff * X.cwiseAbs().maxCoeff());
 }
 
 TEST(Solver, MissingBackEndOrOrderingIsInvalidInput)

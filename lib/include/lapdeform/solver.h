@@ -9,9 +9,9 @@
 /// LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found). CHOLMOD's supernodal module is
 /// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms. CHOLMOD's own
 /// OpenMP loops run on the calling thread (faster, measured on 2 cores: README, Benchmarks); the
-/// BLAS keeps its threads. While a supernodal factor of 8 MiB or more is first computed, a thread
-/// of the library's faults its pages in (transparent huge pages where the system has them), so
-/// that the factorisation finds them mapped.
+/// BLAS keeps its threads. While a supernodal factor of 8 MiB or more is computed for the first
+/// time after an analysis, a thread of the library's maps its pages, so that the factorisation
+/// finds them mapped (faster where page faults are dear, as on virtual machines).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

@@ -220,9 +220,11 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
         reserve_runtime_memory();
     // The first factorisation after an analysis allocates L's values here rather than inside
     // cholmod_factorize (which would do the same, uninitialised, and zero each supernode as it
-    // reaches it), so that a second thread can fault them in from the far end meanwhile.
+    // reaches it; the permuted copies of A that it makes first then live beside them as they
+    // did), so that a second thread can fault them in from the far end meanwhile.
     std::optional<BackgroundPrefault> prefault;
-    if (s.factor->is_super && s.factor->xtype == CHOLMOD_PATTERN)
+    const bool allocated = s.factor->is_super && s.factor->xtype == CHOLMOD_PATTERN;
+    if (allocated)
     {
         if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, s.factor, &s.common))
             fail("LinearSolver::factorize", s.common.status);
@@ -230,6 +232,16 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
     }
     cholmod_sparse a = view_lower(A);
     cholmod_factorize(&a, s.factor, &s.common);
+    prefault.reset();
+    // Where CHOLMOD fails before it computes anything (its workspace out of memory), it returns
+    // a factor it allocated to its symbolic form; so does this one, which leaves no values of
+    // garbage to solve with.
+    if (allocated && s.common.status < CHOLMOD_OK)
+    {
+        const int status = s.common.status;
+        cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, s.factor, &s.common);
+        s.common.status = status;
+    }
     // CHOLMOD's supernodal LLᵀ stops at a non-positive pivot; its simplicial LDLᵀ factors
     // indefinite matrices too, so its D is checked here: its diagonal leads each column of L.
     std::size_t minor = s.factor->minor;

@@ -2,27 +2,29 @@
 // Faulting in a large, freshly allocated block on a second thread while the caller fills it.
 //
 // A process's first write to a page costs a page fault. On virtual machines the fault is far
-// dearer than the write: on this project's machine a first touch runs at 0.35 GB/s with 4 KiB
-// pages and at 0.4–1 GB/s with transparent huge pages, whose memory the host has to back, and
-// two threads faulting in parallel take half the time of one. A sparse factor of a few hundred
-// thousand vertices is a gigabyte that its factorisation touches once, front to back, so its
-// faults are a large share of the setup (README, Benchmarks).
+// dearer than the write: on this project's machine a first write to fresh memory runs at
+// 0.35 GB/s with 4 KiB pages and at 0.4–1 GB/s with transparent huge pages, and two threads
+// faulting in parallel take half the time of one (README, Benchmarks). A sparse factor of a few
+// hundred thousand vertices is a gigabyte that its factorisation writes once, front to back, so
+// its faults are a large share of the setup.
+
+#include <pthread.h>
 
 #include <atomic>
 #include <cstddef>
-#include <thread>
 
 namespace lapdeform::detail {
 
 /// While alive, a thread of its own faults the pages of [data, data + bytes) in, from the end
-/// towards the start, chunk by chunk, with madvise(MADV_POPULATE_WRITE): it maps the pages
-/// without writing them, so whatever the caller has written stays as it is, and a page the
-/// caller has touched already costs nothing. Before that thread starts, the block is marked for
-/// transparent huge pages (madvise(MADV_HUGEPAGE), which "madvise" mode of
-/// /sys/kernel/mm/transparent_hugepage/enabled needs and which is otherwise harmless).
-/// The destructor stops the thread between chunks and joins it: destroy this before the block
-/// is freed. On kernels older than 5.14 (no MADV_POPULATE_WRITE) the thread stops at once and
-/// only the huge-page advice remains; where no thread can be started, there is only the advice.
+/// towards the start, a chunk at a time, with madvise(MADV_POPULATE_WRITE): that maps pages
+/// without writing them, so whatever the caller writes meanwhile stays as written, and a page the
+/// caller has touched already costs nothing. The destructor stops the thread between chunks and
+/// joins it: destroy this before the block is freed.
+///
+/// The thread has a small stack, blocks every signal and allocates nothing, so it leaves no
+/// thread stack or malloc arena behind in the address space. Where it cannot be started, or on
+/// kernels older than 5.14 (no MADV_POPULATE_WRITE), the caller's own writes fault the pages in,
+/// as they would without this.
 class BackgroundPrefault
 {
   public:
@@ -35,14 +37,17 @@ class BackgroundPrefault
     BackgroundPrefault(const BackgroundPrefault&) = delete;
     BackgroundPrefault& operator=(const BackgroundPrefault&) = delete;
 
-    /// Waits until every chunk is faulted in (or the kernel refused one); for tests.
+    /// Waits until every chunk is faulted in (or the kernel refused one).
     void wait();
 
   private:
-    void run(char* begin, char* end);
+    static void* run(void* self);
 
+    char* begin_ = nullptr;  // the whole pages of the block
+    char* end_ = nullptr;
     std::atomic<bool> stop_{false};
-    std::thread thread_;
+    pthread_t thread_{};
+    bool running_ = false;  // a thread was started and not yet joined
 };
 
 }  // namespace lapdeform::detail
