@@ -39,7 +39,8 @@ BackgroundPrefault::BackgroundPrefault(void* data, std::size_t bytes)
     pthread_attr_t attributes;
     if (pthread_attr_init(&attributes) != 0)
         return;
-    pthread_attr_setstacksize(&attributes, std::max<std::size_t>(kStack, PTHREAD_STACK_MIN));
+    pthread_attr_setstacksize(&attributes,
+                              std::max(kStack, static_cast<std::size_t>(PTHREAD_STACK_MIN)));
     // Signals are the application's threads' to take: the new thread inherits a full mask.
     sigset_t all, previous;
     sigfillset(&all);
