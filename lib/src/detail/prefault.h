@@ -28,7 +28,8 @@ namespace lapdeform::detail {
 class BackgroundPrefault
 {
   public:
-    /// Blocks smaller than this are left to the caller: their faults cost less than a thread.
+    /// Blocks smaller than this are left to the caller. Faulting 8 MiB in costs 8–23 ms on this
+    /// project's machine, starting and joining the thread 65 µs (median of 201).
     static constexpr std::size_t kMinBytes = std::size_t{8} << 20;
 
     /// Starts faulting [data, data + bytes) in; does nothing for blocks below kMinBytes.
