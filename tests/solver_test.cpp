@@ -187,24 +187,28 @@ TEST(Solver, AutoOrderingTakesMetisOnAVolumeAndAmdOnASurface)
     EXPECT_EQ(eigen.ordering(), Ordering::AMD);
 }
 
-TEST(Solver, AutoPicksACholeskyBySize)
+// `Auto` factors a tridiagonal matrix (under 2 flops per entry of L) simplicially and a
+// volumetric graph's two-ring system supernodally, and solves that small system on a simplicial
+// copy of its factor, which must follow every refactorisation.
+TEST(Solver, AutoPicksSupernodalWhereTheFactorIsDense)
 {
-    EXPECT_EQ(resolve_solver(SolverKind::LU, 10), SolverKind::LU);
-    const SolverKind small = resolve_solver(SolverKind::Auto, kSupernodalThreshold - 1);
-    const SolverKind large = resolve_solver(SolverKind::Auto, kSupernodalThreshold);
-    if (solver_available(SolverKind::Cholmod))
-    {
-        EXPECT_EQ(small, SolverKind::CholmodSimplicial);
-        EXPECT_EQ(large, SolverKind::Cholmod);
-    }
-    else
-    {
-        EXPECT_EQ(small, SolverKind::Cholesky);
-        EXPECT_EQ(large, SolverKind::Cholesky);
-    }
+    const bool cholmod = solver_available(SolverKind::Cholmod);
+    LinearSolver path(SolverKind::Auto);
+    path.compute(path_matrix(5));
+    EXPECT_EQ(path.kind(), cholmod ? SolverKind::CholmodSimplicial : SolverKind::Cholesky);
+
+    SparseMatrix A = squared_grid_laplacian(12, 3);  // 1,728 unknowns: below kSimplicialSolveMaxOrder
+    ASSERT_LT(A.rows(), kSimplicialSolveMaxOrder);
     LinearSolver solver(SolverKind::Auto);
-    solver.compute(path_matrix(5));
-    EXPECT_EQ(solver.kind(), small);
+    solver.compute(A);
+    EXPECT_EQ(solver.kind(), cholmod ? SolverKind::Cholmod : SolverKind::Cholesky);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
+    EXPECT_LT((solver.solve(B) - solve_once(A, B, SolverKind::LU)).cwiseAbs().maxCoeff(), 1e-10);
+
+    for (Eigen::Index k = 0; k < A.outerSize(); ++k)  // new values, same pattern
+        A.coeffRef(k, k) += 1.0 + static_cast<double>(k % 7);
+    solver.factorize(A);
+    EXPECT_LT((solver.solve(B) - solve_once(A, B, SolverKind::LU)).cwiseAbs().maxCoeff(), 1e-10);
 }
 
 // The threads of this process (Linux): OpenBLAS starts its own as the library loads.

@@ -180,15 +180,6 @@ bool solver_available(SolverKind kind)
     return true;
 }
 
-SolverKind resolve_solver(SolverKind kind, Eigen::Index n)
-{
-    if (kind != SolverKind::Auto)
-        return kind;
-    if (!solver_available(SolverKind::Cholmod))
-        return SolverKind::Cholesky;
-    return n >= kSupernodalThreshold ? SolverKind::Cholmod : SolverKind::CholmodSimplicial;
-}
-
 struct LinearSolver::Impl
 {
     // Eigen's solvers are neither copyable nor movable: constructed in place, owned by pointer.
@@ -221,7 +212,8 @@ void LinearSolver::analyze(const SparseMatrix& A)
     Impl& d = *impl_;
     d.n = 0;
     d.factorized = false;
-    kind_ = resolve_solver(requested_, A.rows());
+    kind_ = requested_ == SolverKind::Auto && !solver_available(SolverKind::Cholmod) ? SolverKind::Cholesky
+                                                                                    : requested_;
     ordering_ = requested_ordering_ == Ordering::Auto ? Ordering::AMD : requested_ordering_;
     switch (kind_)
     {
@@ -233,14 +225,17 @@ void LinearSolver::analyze(const SparseMatrix& A)
             d.backend.emplace<PermutedLU>().analyze(A);
             break;
         }
+        case SolverKind::Auto:  // with CHOLMOD: its analysis picks
         case SolverKind::Cholmod:
         case SolverKind::CholmodSimplicial:
 #if LAPDEFORM_HAS_CHOLMOD
-            ordering_ = d.backend.emplace<Cholmod>(kind_ == SolverKind::Cholmod, requested_ordering_).analyze(A);
+        {
+            Cholmod& cholmod = d.backend.emplace<Cholmod>(kind_, requested_ordering_);
+            ordering_ = cholmod.analyze(A);
+            kind_ = cholmod.supernodal() ? SolverKind::Cholmod : SolverKind::CholmodSimplicial;
+        }
 #endif
-            break;
-        case SolverKind::Auto:
-            assert(false && "resolve_solver never returns Auto");
+        break;
     }
     d.n = A.rows();
 }

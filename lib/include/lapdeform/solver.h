@@ -23,9 +23,11 @@ namespace lapdeform {
 /// The factorisation a `LinearSolver` uses.
 enum class SolverKind
 {
-    Auto,      ///< the fastest Cholesky available for the system's size: CHOLMOD simplicial below
-               ///< `kSupernodalThreshold` unknowns, CHOLMOD supernodal from there; Eigen's
-               ///< SimplicialLDLT without CHOLMOD. The default.
+    Auto,      ///< the fastest Cholesky available for the system: CHOLMOD supernodal where its
+               ///< factorisation needs `kSupernodalFlopsPerEntry` flops per non-zero of L or
+               ///< more (its solves on a simplicial copy below `kSimplicialSolveMaxOrder`
+               ///< unknowns), CHOLMOD simplicial otherwise; Eigen's SimplicialLDLT without
+               ///< CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
     LU,        ///< Eigen SparseLU on the AMD-permuted matrix, with threshold partial pivoting
                ///< (a diagonal pivot stays unless below 1 % of its column's largest entry), for
@@ -56,15 +58,23 @@ enum class Ordering
 /// bunny: 1.5·10⁵), while small ones stay with AMD, which METIS would not beat (tiger: 3·10³).
 inline constexpr double kMetisFlopsPerEntry = 2.5e4;
 
-/// From `Auto`, the CHOLMOD supernodal back end serves systems of this order and above.
-inline constexpr Eigen::Index kSupernodalThreshold = 20000;
+/// From `Auto`, CHOLMOD factors supernodally where the analysis counts at least this many flops
+/// per non-zero of L (CHOLMOD's `supernodal_switch`, 40 by its default): dense kernels on
+/// supernodes pay where columns share long runs of rows. Measured (setup, simplicial against
+/// supernodal): tiger LᵀL, 69 flops per entry, 17 against 21 ms; a 2.7k-vertex bar, 87, 8.8
+/// against 7.2 ms; a 10k-vertex icosphere, 306, 198 against 44 ms (README, Benchmarks).
+inline constexpr double kSupernodalFlopsPerEntry = 80.0;
+
+/// From `Auto`, a supernodal factor of a system below this order is copied into simplicial form
+/// after each factorisation (0.2–3 ms), and the solves use the copy: on small systems the
+/// supernodal solve's dense calls per supernode cost more than the simplicial solve's index
+/// reads (tiger: 0.67 against 1.02 ms a pose; a 10k-vertex icosphere 3.0 against 3.4 ms; from
+/// 15k unknowns on, the supernodal solve is the faster).
+inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 10000;
 
 /// Whether this build of lapdeform has the back end (`Cholmod` and `CholmodSimplicial` need
 /// SuiteSparse; the others are always there).
 bool solver_available(SolverKind kind);
-
-/// The back end `kind` stands for on a system of order n: `kind` itself unless it is `Auto`.
-SolverKind resolve_solver(SolverKind kind, Eigen::Index n);
 
 /// A prefactored sparse symmetric linear system A·X = B.
 ///
@@ -87,7 +97,7 @@ class LinearSolver
     LinearSolver& operator=(const LinearSolver&) = delete;
 
     /// Symbolic analysis (fill-reducing ordering, elimination tree) of A's pattern; `Auto`
-    /// picks its back end here, by A's order.
+    /// picks its back end here (see `SolverKind::Auto`).
     /// \pre A is square, compressed and symmetric (both triangles stored)
     void analyze(const Eigen::SparseMatrix<double>& A);
 

@@ -7,6 +7,7 @@
 
 #include <suitesparse/cholmod.h>
 
+#include <cassert>
 #include <cstddef>
 #include <new>
 #include <optional>
@@ -149,6 +150,9 @@ struct CholmodFactor::State
 {
     cholmod_common common{};
     cholmod_factor* factor = nullptr;
+    // `Auto` only: a simplicial copy of a small supernodal factor, which the solves use (see
+    // kSimplicialSolveMaxOrder); the supernodal one stays for refactorisations.
+    cholmod_factor* solve_factor = nullptr;
     // Workspace of cholmod_solve2, kept so a pose allocates nothing (first-touch page faults
     // cost more than the solve's arithmetic on large meshes).
     cholmod_dense* x = nullptr;
@@ -160,6 +164,7 @@ struct CholmodFactor::State
     ~State()
     {
         release_workspace();
+        cholmod_free_factor(&solve_factor, &common);
         cholmod_free_factor(&factor, &common);
         cholmod_finish(&common);
     }
@@ -171,12 +176,18 @@ struct CholmodFactor::State
     }
 };
 
-CholmodFactor::CholmodFactor(bool supernodal, Ordering ordering)
-    : ordering_(ordering), state_(std::make_unique<State>())
+CholmodFactor::CholmodFactor(SolverKind kind, Ordering ordering)
+    : kind_(kind), ordering_(ordering), state_(std::make_unique<State>())
 {
+    assert(kind == SolverKind::Auto || kind == SolverKind::Cholmod || kind == SolverKind::CholmodSimplicial);
     cholmod_common& c = state_->common;
-    c.supernodal = supernodal ? CHOLMOD_SUPERNODAL : CHOLMOD_SIMPLICIAL;
-    c.final_ll = supernodal ? 1 : 0;  // simplicial: LDLᵀ, no square roots
+    c.supernodal = kind == SolverKind::Cholmod             ? CHOLMOD_SUPERNODAL
+                   : kind == SolverKind::CholmodSimplicial ? CHOLMOD_SIMPLICIAL
+                                                           : CHOLMOD_AUTO;
+    c.supernodal_switch = kSupernodalFlopsPerEntry;  // CHOLMOD_AUTO: fl / lnz against it
+    // A supernodal factor is LLᵀ and stays supernodal (final_asis); a simplicial one is LDLᵀ: no
+    // square roots.
+    c.final_ll = 0;
     c.nmethods = 1;  // one ordering per cholmod_analyze; `analyze` chooses between them
     c.postorder = 1;
     c.print = 0;  // failures are reported by status and thrown, never printed
@@ -189,6 +200,7 @@ Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
     const SerialOpenMP serial;
     State& s = *state_;
     s.release_workspace();
+    cholmod_free_factor(&s.solve_factor, &s.common);
     cholmod_free_factor(&s.factor, &s.common);
     cholmod_sparse a = view_lower(A);
     Ordering used = ordering_ == Ordering::METIS ? Ordering::METIS : Ordering::AMD;
@@ -216,6 +228,7 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
 {
     const SerialOpenMP serial;
     State& s = *state_;
+    cholmod_free_factor(&s.solve_factor, &s.common);  // of the last values
     if (s.factor->is_super)
         reserve_runtime_memory();
     // The first factorisation after an analysis allocates L's values here rather than inside
@@ -264,19 +277,26 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
     }
     if (s.common.status < CHOLMOD_OK)
         fail("LinearSolver::factorize", s.common.status);
+    if (kind_ == SolverKind::Auto && s.factor->is_super &&
+        s.factor->n < static_cast<std::size_t>(kSimplicialSolveMaxOrder))
+    {
+        s.solve_factor = cholmod_copy_factor(s.factor, &s.common);
+        if (s.solve_factor == nullptr ||
+            !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, s.solve_factor, &s.common))
+        {
+            cholmod_free_factor(&s.solve_factor, &s.common);
+            fail("LinearSolver::factorize", s.common.status);
+        }
+    }
 }
 
 void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
 {
-    // A supernodal factor serves a pose's three columns as fast as a simplicial one: either
-    // solve streams L from memory twice, the supernodal one with less index data. Converting it
-    // to simplicial form (cholmod_change_factor) costs about three solves and 4 bytes per entry
-    // of L for no gain (233k armadillo, interleaved in one process: 113–131 ms CPU per solve
-    // either way, a simplicial LDLᵀ factor 112–120 ms), so the factor stays as it was made.
     const SerialOpenMP serial;
     State& s = *state_;
+    cholmod_factor* factor = s.solve_factor != nullptr ? s.solve_factor : s.factor;
     cholmod_dense b = view(B);
-    if (!cholmod_solve2(CHOLMOD_A, s.factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
+    if (!cholmod_solve2(CHOLMOD_A, factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
         fail("LinearSolver::solve", s.common.status);
     X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(s.x->x), B.rows(), B.cols());
 }
@@ -284,6 +304,11 @@ void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
 double CholmodFactor::factor_nonzeros() const
 {
     return state_->factor != nullptr ? state_->lnz : 0.0;
+}
+
+bool CholmodFactor::supernodal() const
+{
+    return state_->factor != nullptr && state_->factor->is_super;
 }
 
 }  // namespace lapdeform::detail

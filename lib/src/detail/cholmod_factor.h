@@ -14,7 +14,10 @@ namespace lapdeform::detail {
 class CholmodFactor
 {
   public:
-    CholmodFactor(bool supernodal, Ordering ordering);
+    /// \param kind  `Cholmod` (supernodal), `CholmodSimplicial`, or `Auto`: either, chosen by the
+    ///              analysis (`kSupernodalFlopsPerEntry`), with solves on a simplicial copy of a
+    ///              supernodal factor of order below `kSimplicialSolveMaxOrder`
+    CholmodFactor(SolverKind kind, Ordering ordering);
     ~CholmodFactor();
     CholmodFactor(const CholmodFactor&) = delete;
     CholmodFactor& operator=(const CholmodFactor&) = delete;
@@ -27,9 +30,12 @@ class CholmodFactor
     /// X = A⁻¹ B.
     void solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
     double factor_nonzeros() const;
+    /// \return whether the last analysis gave a supernodal factor.
+    bool supernodal() const;
 
   private:
     struct State;
+    SolverKind kind_;
     Ordering ordering_;
     std::unique_ptr<State> state_;
 };
