@@ -83,6 +83,12 @@ TEST_F(Driver, ReportsHeadEditOnTheCreature)
     EXPECT_EQ(report["options"]["solver"], "lu");
     for (const char* t : {"load", "setup", "deform_median"})
         EXPECT_GE(report["timings_ms"][t].get<double>(), 0.0) << t;
+    // The closed creature's volume change, split by where the surface moved; no fixed set.
+    const auto& swept = report["volume_swept"];
+    ASSERT_TRUE(swept.is_object()) << swept;
+    EXPECT_EQ(swept["fixed"].get<double>(), 0.0);
+    EXPECT_NEAR(swept["handle"].get<double>() + swept["free"].get<double>(),
+                report["metrics"]["volume"].get<double>() - 1.0, 1e-12);
 }
 
 TEST_F(Driver, RepeatedHandlesAreTheUnionAndTheInputMayFollowThem)
@@ -280,6 +286,12 @@ TEST_F(Driver, CompareRefusesWhatCannotBeCompared)
                           "--translate 0,0,1 --weights uniform,cotan --quiet");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("n/a"), std::string::npos) << r.out;
+    // Nor a volume change to split: the deform report says null.
+    ASSERT_EQ(run("deform grid.obj -o out.obj --handle box:5,5,-1,6,6,1 --fixed box:0,0,-1,1,1,1 "
+                  "--translate 0,0,1 --report report.json --quiet").exit_code, 0);
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_TRUE(report["volume_swept"].is_null()) << report["volume_swept"];
+    EXPECT_TRUE(report["metrics"]["volume"].is_null());
 }
 
 TEST_F(Driver, JsonRecordsTakeFileNamesThatAreNotUtf8)

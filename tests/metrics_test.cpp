@@ -272,6 +272,50 @@ TEST(Metrics, CollapsedTriangleIsCountedNotMeasured)
     EXPECT_TRUE(std::isfinite(m.angle_distortion_mean_degrees));
 }
 
+// Over a closed mesh the faces' sweeps add up to the change of the signed volume, for any
+// motion (here random displacements of up to a fifth of the radius), and do not depend on where
+// the origin is.
+TEST(Metrics, SweptVolumesAddUpToTheVolumeChange)
+{
+    const Mesh mesh = make_icosphere(3);
+    const Positions P = positions(mesh);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> offset(-0.2, 0.2);
+    const Positions X = P + Positions::NullaryExpr(P.rows(), 3, [&] { return offset(rng); });
+    const Eigen::VectorXd swept = swept_volumes(mesh, P, X);
+    ASSERT_EQ(swept.size(), static_cast<Eigen::Index>(mesh.n_faces()));
+    EXPECT_NEAR(swept.sum(), signed_volume(mesh, X) - signed_volume(mesh, P), kRoundoff);
+    const Eigen::RowVector3d shift(3.0, -7.0, 11.0);
+    const Eigen::VectorXd shifted = swept_volumes(mesh, P.rowwise() + shift, X.rowwise() + shift);
+    EXPECT_LT((shifted - swept).cwiseAbs().maxCoeff(), kRoundoff);
+}
+
+// Known answers: a translation by t sweeps the prism A_f n_f · t; a scaling by k about the
+// origin sweeps the growth of each face's cone from the origin, (k³ − 1) p₀ · (p₁ × p₂) / 6;
+// a rigid motion of a closed mesh sweeps nothing in all, though each face sweeps some.
+TEST(Metrics, SweptVolumesOfATranslationAScalingAndARotation)
+{
+    const Mesh mesh = make_bar(3.0, 0.5, 7, 5).mesh;
+    const Positions P = positions(mesh);
+    const Vec3 t(0.3, -0.2, 0.7);
+    const Eigen::VectorXd moved = swept_volumes(mesh, P, P.rowwise() + t.transpose());
+    constexpr double k = 1.5;
+    const Eigen::VectorXd scaled = swept_volumes(mesh, P, k * P);
+    for (auto f : mesh.faces())
+    {
+        std::array<Vec3, 3> p;
+        int c = 0;
+        for (auto v : mesh.fv_range(f))
+            p[c++] = P.row(v.idx()).transpose();
+        const Vec3 area_vector = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]);
+        EXPECT_NEAR(moved(f.idx()), area_vector.dot(t), kExact);
+        EXPECT_NEAR(scaled(f.idx()), (k * k * k - 1.0) * p[0].dot(p[1].cross(p[2])) / 6.0, kExact);
+    }
+    const Eigen::VectorXd turned = swept_volumes(mesh, P, random_motion(3)(P));
+    EXPECT_GT(turned.cwiseAbs().maxCoeff(), 0.01);
+    EXPECT_NEAR(turned.sum(), 0.0, kRoundoff);
+}
+
 TEST(Metrics, RejectsMismatchedSizes)
 {
     const Mesh grid = make_grid(2, 2);
@@ -287,6 +331,8 @@ TEST(Metrics, RejectsMismatchedSizes)
     throws_naming([&] { measure(Mesh(), Positions(0, 3)); }, "measure_deformation");
     throws_naming([&] { arap_energy(grid, P.topRows(5)); }, "arap_energy");
     throws_naming([&] { signed_volume(grid, P.topRows(5)); }, "signed_volume");
+    throws_naming([&] { swept_volumes(grid, P, P.topRows(5)); }, "swept_volumes");
+    throws_naming([&] { swept_volumes(grid, P.topRows(5), P); }, "swept_volumes");
 }
 
 }  // namespace

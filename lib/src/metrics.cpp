@@ -161,6 +161,27 @@ double signed_volume(const Mesh& mesh, const Positions& x)
 
 double signed_volume(const Mesh& mesh) { return volume(mesh, positions(mesh)); }
 
+Eigen::VectorXd swept_volumes(const Mesh& mesh, const Positions& before, const Positions& after)
+{
+    check_rows("swept_volumes", mesh, before);
+    check_rows("swept_volumes", mesh, after);
+    Eigen::VectorXd swept(static_cast<Eigen::Index>(mesh.n_faces()));
+    for (auto f : mesh.faces())
+    {
+        const auto v = face_vertices(mesh, f);
+        const Vec3 p0 = row(before, v[0]);
+        const Vec3 d0 = row(after, v[0]) - p0;
+        const Vec3 d1 = row(after, v[1]) - row(before, v[1]);
+        const Vec3 d2 = row(after, v[2]) - row(before, v[2]);
+        const Vec3 e1 = row(before, v[1]) - p0, e2 = row(before, v[2]) - p0;
+        const Vec3 g1 = d1 - d0, g2 = d2 - d0;
+        // ∫₀¹ of the area vector (e₁ + t g₁) × (e₂ + t g₂), dotted with the mean velocity times 3.
+        const Vec3 area = e1.cross(e2) + 0.5 * (e1.cross(g2) + g1.cross(e2)) + g1.cross(g2) / 3.0;
+        swept(f.idx()) = area.dot(d0 + d1 + d2) / 6.0;
+    }
+    return swept;
+}
+
 double negative_cotangent_share(const Mesh& mesh, const MetricsOptions& options)
 {
     return share(reference_laplacian(mesh, options).negative_weights,

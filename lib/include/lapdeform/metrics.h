@@ -79,6 +79,21 @@ double signed_volume(const Mesh& mesh, const Positions& x);
 /// The signed volume of `mesh` at its own points.
 double signed_volume(const Mesh& mesh);
 
+/// The volume each face sweeps as the mesh moves on straight lines from `before` to `after`
+/// (x(t) = before + t·d, d = after − before): the flux of that motion through the moving face,
+///
+///     V_f = ∫₀¹ ∫_{f(t)} v · n dA dt = (N + ½ (e₁ × g₂ + g₁ × e₂) + ⅓ g₁ × g₂) · (d₀ + d₁ + d₂) / 6,
+///
+/// for the face (p₀, p₁, p₂) at `before` with e_k = p_k − p₀, N = e₁ × e₂, g_k = d_k − d₀.
+/// Positive where the face moves outwards (along its normal). It does not depend on the
+/// origin, and over a closed mesh the sweeps add up to the change of `signed_volume` exactly:
+/// where a deformation gains or loses volume, face by face. A translation by t sweeps
+/// A_f n_f · t, a scaling by k about the origin (k³ − 1) p₀ · (p₁ × p₂) / 6.
+/// \param before, after #V × 3 positions
+/// \return one volume per face, by face index
+/// \throw InvalidInput when `before` or `after` does not have one row per vertex.
+Eigen::VectorXd swept_volumes(const Mesh& mesh, const Positions& before, const Positions& after);
+
 /// The share of the edges of `mesh` whose cotangent weight ½ (cot α + cot β) (unclamped) is
 /// negative, out of the edges with at least one non-degenerate triangle.
 /// \return a value in [0, 1]; 0 when no edge has a non-degenerate triangle.
