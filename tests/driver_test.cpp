@@ -4,8 +4,10 @@
 
 #include <lapdeform/colormap.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/metrics.h>
 #include <lapdeform/shapes.h>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -89,6 +91,40 @@ TEST_F(Driver, ReportsHeadEditOnTheCreature)
     EXPECT_EQ(swept["fixed"].get<double>(), 0.0);
     EXPECT_NEAR(swept["handle"].get<double>() + swept["free"].get<double>(),
                 report["metrics"]["volume"].get<double>() - 1.0, 1e-12);
+}
+
+// With hard constraints the head is exactly turned and the body exactly at rest: the head's faces
+// sweep what the rigid turn alone sweeps, the body's nothing.
+TEST_F(Driver, ReportsWhereTheVolumeChanged)
+{
+    ASSERT_EQ(run("deform creature.obj -o turned.obj --handle group:head --fixed group:body "
+                  "--rotate x:-15 --constraints hard --report report.json --quiet").exit_code, 0);
+    const MeshFile in = read_mesh(creature_);
+    const Positions P = positions(in.mesh);
+    const VertexIndices head = in.groups.vertices(in.mesh, "head");
+    const Mat3 R = Eigen::AngleAxisd(-15.0 * M_PI / 180.0, Vec3::UnitX()).toRotationMatrix();
+    Positions turned = P;
+    std::vector<char> in_head(P.rows(), 0);
+    for (int i : head)
+    {
+        turned.row(i) = (R * P.row(i).transpose()).transpose();
+        in_head[i] = 1;
+    }
+    const Eigen::VectorXd swept = swept_volumes(in.mesh, P, turned);
+    double head_swept = 0.0;
+    for (auto f : in.mesh.faces())
+    {
+        bool all = true;
+        for (auto v : in.mesh.fv_range(f))
+            all = all && in_head[v.idx()];
+        if (all)
+            head_swept += swept(f.idx());
+    }
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    const auto& split = report["volume_swept"];
+    EXPECT_NEAR(split["handle"].get<double>(), head_swept / signed_volume(in.mesh), 1e-9);
+    EXPECT_NE(split["handle"].get<double>(), 0.0);
+    EXPECT_EQ(split["fixed"].get<double>(), 0.0);
 }
 
 TEST_F(Driver, RepeatedHandlesAreTheUnionAndTheInputMayFollowThem)
