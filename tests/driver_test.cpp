@@ -250,6 +250,10 @@ TEST_F(Driver, CompareMeasuresEverySchemeOnTheSameEdit)
         lo = std::min(lo, e);
         hi = std::max(hi, e);
         EXPECT_GT(row["metrics"]["volume"].get<double>(), 0.9);  // closed creature: a ratio
+        const auto& swept = row["volume_swept"];  // and its change, split by part
+        EXPECT_NEAR(swept["handle"].get<double>() + swept["fixed"].get<double>() +
+                        swept["free"].get<double>(),
+                    row["metrics"]["volume"].get<double>() - 1.0, 1e-12);
         EXPECT_TRUE(fs::exists(dir_ / "rows" /
                                ("creature_" + row["scheme"].get<std::string>() + "_" +
                                 row["interp"].get<std::string>() + "_" + row["method"].get<std::string>() + ".obj")));
