@@ -310,8 +310,8 @@ void run(const CompareArguments& a, const CLI::App& command)
                                  {"interp", to_string(r.interpolation)},
                                  {"method", to_string(r.method)},
                                  {"metrics", metrics_json(r.metrics)},
-                                 {"volume_swept",
-                                  volume_swept_json(edit.file.mesh, r.x, edit.handle, edit.fixed)},
+                                 {"swept_volume",
+                                  swept_volume_json(edit.file.mesh, r.x, edit.handle, edit.fixed)},
                                  {"timings_ms", {{"setup", r.setup_ms}, {"pose", r.pose_ms}}}});
         outputs.write_json(a.json, j);
     }

@@ -194,7 +194,7 @@ void run(const DeformArguments& a, const CLI::App& command)
              {{"load", edit.load_ms}, {"setup", setup_ms}, {"deform_median", median_ms},
               {"deform", pose_ms}, {"write", write_ms}}},
             {"metrics", metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
-            {"volume_swept", volume_swept_json(mesh, last, edit.handle, edit.fixed)},
+            {"swept_volume", swept_volume_json(mesh, last, edit.handle, edit.fixed)},
         };
         outputs.write_json(a.report, report);
     }

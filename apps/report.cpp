@@ -1,8 +1,11 @@
 #include "report.h"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
+#include <vector>
 
 namespace lapdeform::cli {
 
@@ -45,29 +48,32 @@ nlohmann::json metrics_json(const DeformationMetrics& m)
     return j;
 }
 
-nlohmann::json volume_swept_json(const Mesh& rest, const Positions& deformed,
+nlohmann::json swept_volume_json(const Mesh& rest, const Positions& deformed,
                                  const VertexIndices& handle, const VertexIndices& fixed)
 {
     const Positions P = positions(rest);
     const double volume = is_closed(rest) ? signed_volume(rest, P) : 0.0;
     if (volume == 0.0)
         return nullptr;
-    enum Part : unsigned char { Free = 0, Handle = 1, Fixed = 2 };
-    std::vector<unsigned char> part(rest.n_vertices(), Free);
+    enum Part : std::size_t { Free, Handle, Fixed };
+    std::vector<Part> part(rest.n_vertices(), Free);
     for (int v : handle)
-        part[static_cast<std::size_t>(v)] |= Handle;
+        part[static_cast<std::size_t>(v)] = Handle;
     for (int v : fixed)
-        part[static_cast<std::size_t>(v)] |= Fixed;
+        part[static_cast<std::size_t>(v)] = Fixed;
     const Eigen::VectorXd swept = swept_volumes(rest, P, deformed);
-    double sums[3] = {0.0, 0.0, 0.0};  // free, handle, fixed
+    std::array<double, 3> sums{};  // by Part
     for (auto f : rest.faces())
     {
-        unsigned char common = Handle | Fixed;
+        std::optional<Part> common;  // of the face's corners, Free where they differ
         for (auto v : rest.fv_range(f))
-            common &= part[static_cast<std::size_t>(v.idx())];
-        sums[common == Handle ? 1 : common == Fixed ? 2 : 0] += swept(f.idx());
+        {
+            const Part p = part[static_cast<std::size_t>(v.idx())];
+            common = !common || *common == p ? p : Free;
+        }
+        sums[*common] += swept(f.idx());
     }
-    return {{"handle", sums[1] / volume}, {"fixed", sums[2] / volume}, {"free", sums[0] / volume}};
+    return {{"handle", sums[Handle] / volume}, {"fixed", sums[Fixed] / volume}, {"free", sums[Free] / volume}};
 }
 
 std::string cell(double value)

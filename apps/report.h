@@ -24,11 +24,12 @@ const std::vector<MetricColumn>& metric_columns();
 /// The metrics as a JSON object (volume_ratio null for an open mesh).
 nlohmann::json metrics_json(const DeformationMetrics& m);
 
-/// Where the volume changed: the `swept_volumes` of the faces with every corner in `handle`,
-/// of those with every corner in `fixed`, and of the others, each divided by the rest volume V,
-/// as {"handle", "fixed", "free"} (their sum is V'/V − 1); null when the rest mesh is not closed
-/// or V = 0.
-nlohmann::json volume_swept_json(const Mesh& rest, const Positions& deformed,
+/// What the surface swept (`swept_volumes`), summed over the faces with every corner in
+/// `handle`, over those with every corner in `fixed` and over the others, each divided by the
+/// rest volume V, as {"handle", "fixed", "free"}: their sum is V'/V − 1. Null when the rest mesh
+/// is not closed or V = 0.
+/// \pre `handle` and `fixed` do not overlap
+nlohmann::json swept_volume_json(const Mesh& rest, const Positions& deformed,
                                  const VertexIndices& handle, const VertexIndices& fixed);
 
 /// `value` in a table cell: 5 significant digits, "n/a" for NaN.

@@ -85,17 +85,16 @@ TEST_F(Driver, ReportsHeadEditOnTheCreature)
     EXPECT_EQ(report["options"]["solver"], "lu");
     for (const char* t : {"load", "setup", "deform_median"})
         EXPECT_GE(report["timings_ms"][t].get<double>(), 0.0) << t;
-    // The closed creature's volume change, split by where the surface moved; no fixed set.
-    const auto& swept = report["volume_swept"];
+    // The closed creature's volume change, split by what each part's surface swept.
+    const auto& swept = report["swept_volume"];
     ASSERT_TRUE(swept.is_object()) << swept;
-    EXPECT_EQ(swept["fixed"].get<double>(), 0.0);
-    EXPECT_NEAR(swept["handle"].get<double>() + swept["free"].get<double>(),
+    EXPECT_NEAR(swept["handle"].get<double>() + swept["fixed"].get<double>() + swept["free"].get<double>(),
                 report["metrics"]["volume"].get<double>() - 1.0, 1e-12);
 }
 
 // With hard constraints the head is exactly turned and the body exactly at rest: the head's faces
 // sweep what the rigid turn alone sweeps, the body's nothing.
-TEST_F(Driver, ReportsWhereTheVolumeChanged)
+TEST_F(Driver, ReportsWhatEachPartSwept)
 {
     ASSERT_EQ(run("deform creature.obj -o turned.obj --handle group:head --fixed group:body "
                   "--rotate x:-15 --constraints hard --report report.json --quiet").exit_code, 0);
@@ -121,7 +120,7 @@ TEST_F(Driver, ReportsWhereTheVolumeChanged)
             head_swept += swept(f.idx());
     }
     const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
-    const auto& split = report["volume_swept"];
+    const auto& split = report["swept_volume"];
     EXPECT_NEAR(split["handle"].get<double>(), head_swept / signed_volume(in.mesh), 1e-9);
     EXPECT_NE(split["handle"].get<double>(), 0.0);
     EXPECT_EQ(split["fixed"].get<double>(), 0.0);
@@ -250,7 +249,7 @@ TEST_F(Driver, CompareMeasuresEverySchemeOnTheSameEdit)
         lo = std::min(lo, e);
         hi = std::max(hi, e);
         EXPECT_GT(row["metrics"]["volume"].get<double>(), 0.9);  // closed creature: a ratio
-        const auto& swept = row["volume_swept"];  // and its change, split by part
+        const auto& swept = row["swept_volume"];  // and its change, split by part
         EXPECT_NEAR(swept["handle"].get<double>() + swept["fixed"].get<double>() +
                         swept["free"].get<double>(),
                     row["metrics"]["volume"].get<double>() - 1.0, 1e-12);
@@ -330,7 +329,7 @@ TEST_F(Driver, CompareRefusesWhatCannotBeCompared)
     ASSERT_EQ(run("deform grid.obj -o out.obj --handle box:5,5,-1,6,6,1 --fixed box:0,0,-1,1,1,1 "
                   "--translate 0,0,1 --report report.json --quiet").exit_code, 0);
     const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
-    EXPECT_TRUE(report["volume_swept"].is_null()) << report["volume_swept"];
+    EXPECT_TRUE(report["swept_volume"].is_null()) << report["swept_volume"];
     EXPECT_TRUE(report["metrics"]["volume"].is_null());
 }
 

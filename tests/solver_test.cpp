@@ -188,8 +188,9 @@ TEST(Solver, AutoOrderingTakesMetisOnAVolumeAndAmdOnASurface)
 }
 
 // `Auto` factors a tridiagonal matrix (under 2 flops per entry of L) simplicially and a
-// volumetric graph's two-ring system supernodally, and solves that small system on a simplicial
-// copy of its factor, which must follow every refactorisation.
+// volumetric graph's two-ring system supernodally. That small system's solves from the second on
+// use a simplicial copy of the factor, which must follow every refactorisation, also one after a
+// failed factorisation.
 TEST(Solver, AutoPicksSupernodalWhereTheFactorIsDense)
 {
     const bool cholmod = solver_available(SolverKind::Cholmod);
@@ -202,13 +203,27 @@ TEST(Solver, AutoPicksSupernodalWhereTheFactorIsDense)
     LinearSolver solver(SolverKind::Auto);
     solver.compute(A);
     EXPECT_EQ(solver.kind(), cholmod ? SolverKind::Cholmod : SolverKind::Cholesky);
-    const Eigen::MatrixXd B = Eigen::MatrixXd::Random(A.rows(), 3);
-    EXPECT_LT((solver.solve(B) - solve_once(A, B, SolverKind::LU)).cwiseAbs().maxCoeff(), 1e-10);
+    std::mt19937 rng(23);
+    std::normal_distribution<double> normal;
+    const auto solves_right = [&](const SparseMatrix& M) {
+        for (int pose = 0; pose < 3; ++pose)  // the supernodal factor, then the copy
+        {
+            const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(M.rows(), 3, [&] { return normal(rng); });
+            EXPECT_LT((solver.solve(B) - solve_once(M, B, SolverKind::LU)).cwiseAbs().maxCoeff(), 1e-10)
+                << "solve " << pose;
+        }
+    };
+    solves_right(A);
 
     for (Eigen::Index k = 0; k < A.outerSize(); ++k)  // new values, same pattern
         A.coeffRef(k, k) += 1.0 + static_cast<double>(k % 7);
     solver.factorize(A);
-    EXPECT_LT((solver.solve(B) - solve_once(A, B, SolverKind::LU)).cwiseAbs().maxCoeff(), 1e-10);
+    solves_right(A);
+
+    const SparseMatrix negated = -A;
+    EXPECT_THROW(solver.factorize(negated), SolverError);
+    solver.factorize(A);
+    solves_right(A);
 }
 
 // The threads of this process (Linux): OpenBLAS starts its own as the library loads.

@@ -7,7 +7,8 @@
 
 namespace lapdeform {
 
-/// Every concrete back end this build has (not `Auto`, which resolves to one of them).
+/// Every concrete back end this build has (not `Auto`, which resolves to one of them, with
+/// CHOLMOD sometimes solving on a simplicial copy: solver_test.cpp tests that path).
 inline std::vector<SolverKind> available_solvers()
 {
     std::vector<SolverKind> kinds;

@@ -175,7 +175,8 @@ Eigen::VectorXd swept_volumes(const Mesh& mesh, const Positions& before, const P
         const Vec3 d2 = row(after, v[2]) - row(before, v[2]);
         const Vec3 e1 = row(before, v[1]) - p0, e2 = row(before, v[2]) - p0;
         const Vec3 g1 = d1 - d0, g2 = d2 - d0;
-        // ∫₀¹ of the area vector (e₁ + t g₁) × (e₂ + t g₂), dotted with the mean velocity times 3.
+        // ∫₀¹ of twice the area vector, (e₁ + t g₁) × (e₂ + t g₂), dotted with three times the
+        // mean velocity, over 6.
         const Vec3 area = e1.cross(e2) + 0.5 * (e1.cross(g2) + g1.cross(e2)) + g1.cross(g2) / 3.0;
         swept(f.idx()) = area.dot(d0 + d1 + d2) / 6.0;
     }

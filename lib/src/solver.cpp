@@ -228,14 +228,16 @@ void LinearSolver::analyze(const SparseMatrix& A)
         case SolverKind::Auto:  // with CHOLMOD: its analysis picks
         case SolverKind::Cholmod:
         case SolverKind::CholmodSimplicial:
-#if LAPDEFORM_HAS_CHOLMOD
         {
+#if LAPDEFORM_HAS_CHOLMOD
             Cholmod& cholmod = d.backend.emplace<Cholmod>(kind_, requested_ordering_);
             ordering_ = cholmod.analyze(A);
             kind_ = cholmod.supernodal() ? SolverKind::Cholmod : SolverKind::CholmodSimplicial;
-        }
+#else
+            assert(false && "the constructor refuses CHOLMOD kinds, and Auto is Cholesky here");
 #endif
-        break;
+            break;
+        }
     }
     d.n = A.rows();
 }

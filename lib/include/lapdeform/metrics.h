@@ -80,15 +80,18 @@ double signed_volume(const Mesh& mesh, const Positions& x);
 double signed_volume(const Mesh& mesh);
 
 /// The volume each face sweeps as the mesh moves on straight lines from `before` to `after`
-/// (x(t) = before + t·d, d = after − before): the flux of that motion through the moving face,
+/// (x(t) = before + t·d, d = after − before): the flux through the moving face of the velocity
+/// v = d, interpolated linearly over the face,
 ///
 ///     V_f = ∫₀¹ ∫_{f(t)} v · n dA dt = (N + ½ (e₁ × g₂ + g₁ × e₂) + ⅓ g₁ × g₂) · (d₀ + d₁ + d₂) / 6,
 ///
 /// for the face (p₀, p₁, p₂) at `before` with e_k = p_k − p₀, N = e₁ × e₂, g_k = d_k − d₀.
-/// Positive where the face moves outwards (along its normal). It does not depend on the
-/// origin, and over a closed mesh the sweeps add up to the change of `signed_volume` exactly:
-/// where a deformation gains or loses volume, face by face. A translation by t sweeps
-/// A_f n_f · t, a scaling by k about the origin (k³ − 1) p₀ · (p₁ × p₂) / 6.
+/// Positive where the face moves outwards (along its normal); it does not depend on the origin.
+/// Summed over a closed mesh the sweeps are the change of `signed_volume`, exactly; summed over a
+/// part they are what that part's surface swept, which a rigid motion of the part alone makes
+/// non-zero wherever its boundary is open, and which follows the chords, not the arcs, of a
+/// rotation. A translation by t sweeps A_f n_f · t, a scaling by k about the origin
+/// (k³ − 1) p₀ · (p₁ × p₂) / 6.
 /// \param before, after #V × 3 positions
 /// \return one volume per face, by face index
 /// \throw InvalidInput when `before` or `after` does not have one row per vertex.

@@ -25,7 +25,7 @@ enum class SolverKind
 {
     Auto,      ///< the fastest Cholesky available for the system: CHOLMOD supernodal where its
                ///< factorisation needs `kSupernodalFlopsPerEntry` flops per non-zero of L or
-               ///< more (its solves on a simplicial copy below `kSimplicialSolveMaxOrder`
+               ///< more (solving on a simplicial copy below `kSimplicialSolveMaxOrder`
                ///< unknowns), CHOLMOD simplicial otherwise; Eigen's SimplicialLDLT without
                ///< CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
@@ -60,17 +60,18 @@ inline constexpr double kMetisFlopsPerEntry = 2.5e4;
 
 /// From `Auto`, CHOLMOD factors supernodally where the analysis counts at least this many flops
 /// per non-zero of L (CHOLMOD's `supernodal_switch`, 40 by its default): dense kernels on
-/// supernodes pay where columns share long runs of rows. Measured (setup, simplicial against
-/// supernodal): tiger LᵀL, 69 flops per entry, 17 against 21 ms; a 2.7k-vertex bar, 87, 8.8
-/// against 7.2 ms; a 10k-vertex icosphere, 306, 198 against 44 ms (README, Benchmarks).
+/// supernodes pay where columns share long runs of rows. Setup with either factorisation forced
+/// (simplicial against supernodal): tiger LᵀL, 69 flops per entry, 17.1 against 20.5 ms; a
+/// 2.7k-vertex bar, 87, 8.8 against 7.2 ms; a 10k-vertex icosphere, 306, 198 against 44 ms.
 inline constexpr double kSupernodalFlopsPerEntry = 80.0;
 
 /// From `Auto`, a supernodal factor of a system below this order is copied into simplicial form
-/// after each factorisation (0.2–3 ms), and the solves use the copy: on small systems the
-/// supernodal solve's dense calls per supernode cost more than the simplicial solve's index
-/// reads (tiger: 0.67 against 1.02 ms a pose; a 10k-vertex icosphere 3.0 against 3.4 ms; from
-/// 15k unknowns on, the supernodal solve is the faster).
-inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 10000;
+/// at its second solve (the copy costs about one solve), and that solve and the later ones use
+/// the copy: on small systems the supernodal solve's dense calls per supernode cost more than
+/// the simplicial solve's index reads. Solves on the copy against the supernodal factor: a
+/// 2.7k-vertex bar 0.32 against 0.42 ms, the creature (5.8k) 0.77 against 1.00 ms, a 10k-vertex
+/// icosphere 3.04 against 3.41 ms, but the 14.6k armadillo 5.91 against 5.69 ms.
+inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 12000;
 
 /// Whether this build of lapdeform has the back end (`Cholmod` and `CholmodSimplicial` need
 /// SuiteSparse; the others are always there).
@@ -119,7 +120,8 @@ class LinearSolver
     /// \pre `factorize` succeeded
     Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
-    /// \return the back end: the one given, or for `Auto` the one `analyze` picked.
+    /// \return the back end: the one given, or for `Auto` the one `analyze` picked (`Auto`
+    ///         until an analysis succeeds; `Cholmod` also where the solves use a simplicial copy).
     SolverKind kind() const { return kind_; }
 
     /// \return the ordering: the one given, or for `Ordering::Auto` the one `analyze` picked

@@ -150,9 +150,11 @@ struct CholmodFactor::State
 {
     cholmod_common common{};
     cholmod_factor* factor = nullptr;
-    // `Auto` only: a simplicial copy of a small supernodal factor, which the solves use (see
-    // kSimplicialSolveMaxOrder); the supernodal one stays for refactorisations.
+    // `Auto` only: a simplicial copy of a small supernodal factor, made at the second solve after
+    // a factorisation and used by it and the later ones (see kSimplicialSolveMaxOrder); the
+    // supernodal factor stays for refactorisations.
     cholmod_factor* solve_factor = nullptr;
+    int solves = 0;  // since the last factorisation
     // Workspace of cholmod_solve2, kept so a pose allocates nothing (first-touch page faults
     // cost more than the solve's arithmetic on large meshes).
     cholmod_dense* x = nullptr;
@@ -177,7 +179,7 @@ struct CholmodFactor::State
 };
 
 CholmodFactor::CholmodFactor(SolverKind kind, Ordering ordering)
-    : kind_(kind), ordering_(ordering), state_(std::make_unique<State>())
+    : simplicial_solves_(kind == SolverKind::Auto), ordering_(ordering), state_(std::make_unique<State>())
 {
     assert(kind == SolverKind::Auto || kind == SolverKind::Cholmod || kind == SolverKind::CholmodSimplicial);
     cholmod_common& c = state_->common;
@@ -229,6 +231,7 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
     const SerialOpenMP serial;
     State& s = *state_;
     cholmod_free_factor(&s.solve_factor, &s.common);  // of the last values
+    s.solves = 0;
     if (s.factor->is_super)
         reserve_runtime_memory();
     // The first factorisation after an analysis allocates L's values here rather than inside
@@ -277,7 +280,15 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
     }
     if (s.common.status < CHOLMOD_OK)
         fail("LinearSolver::factorize", s.common.status);
-    if (kind_ == SolverKind::Auto && s.factor->is_super &&
+}
+
+void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
+{
+    const SerialOpenMP serial;
+    State& s = *state_;
+    // The copy costs about one solve: a factor solved once (a one-shot solve, the matrix blend's
+    // basis) goes without it.
+    if (simplicial_solves_ && ++s.solves == 2 && s.factor->is_super &&
         s.factor->n < static_cast<std::size_t>(kSimplicialSolveMaxOrder))
     {
         s.solve_factor = cholmod_copy_factor(s.factor, &s.common);
@@ -285,15 +296,9 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
             !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, s.solve_factor, &s.common))
         {
             cholmod_free_factor(&s.solve_factor, &s.common);
-            fail("LinearSolver::factorize", s.common.status);
+            fail("LinearSolver::solve", s.common.status);
         }
     }
-}
-
-void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
-{
-    const SerialOpenMP serial;
-    State& s = *state_;
     cholmod_factor* factor = s.solve_factor != nullptr ? s.solve_factor : s.factor;
     cholmod_dense b = view(B);
     if (!cholmod_solve2(CHOLMOD_A, factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))

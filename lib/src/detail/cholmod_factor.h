@@ -15,8 +15,9 @@ class CholmodFactor
 {
   public:
     /// \param kind  `Cholmod` (supernodal), `CholmodSimplicial`, or `Auto`: either, chosen by the
-    ///              analysis (`kSupernodalFlopsPerEntry`), with solves on a simplicial copy of a
-    ///              supernodal factor of order below `kSimplicialSolveMaxOrder`
+    ///              analysis (`kSupernodalFlopsPerEntry`), from its second solve on solving on
+    ///              a simplicial copy of a supernodal factor of order below
+    ///              `kSimplicialSolveMaxOrder`
     CholmodFactor(SolverKind kind, Ordering ordering);
     ~CholmodFactor();
     CholmodFactor(const CholmodFactor&) = delete;
@@ -28,6 +29,7 @@ class CholmodFactor
     /// \throw SolverError naming the failing column when A is not positive definite.
     void factorize(const Eigen::SparseMatrix<double>& A);
     /// X = A⁻¹ B.
+    /// \throw std::bad_alloc when the simplicial copy does not fit
     void solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X);
     double factor_nonzeros() const;
     /// \return whether the last analysis gave a supernodal factor.
@@ -35,7 +37,7 @@ class CholmodFactor
 
   private:
     struct State;
-    SolverKind kind_;
+    bool simplicial_solves_;  // `Auto`: small supernodal factors solve on a simplicial copy
     Ordering ordering_;
     std::unique_ptr<State> state_;
 };
