@@ -66,12 +66,14 @@ inline constexpr double kMetisFlopsPerEntry = 2.5e4;
 inline constexpr double kSupernodalFlopsPerEntry = 80.0;
 
 /// From `Auto`, a supernodal factor of a system below this order is copied into simplicial form
-/// at its second solve (the copy costs about one solve), and that solve and the later ones use
-/// the copy: on small systems the supernodal solve's dense calls per supernode cost more than
-/// the simplicial solve's index reads. Solves on the copy against the supernodal factor: a
-/// 2.7k-vertex bar 0.32 against 0.42 ms, the creature (5.8k) 0.77 against 1.00 ms, a 10k-vertex
-/// icosphere 3.04 against 3.41 ms, but the 14.6k armadillo 5.91 against 5.69 ms.
-inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 12000;
+/// at its second solve, and that solve and the later ones use the copy: on small systems the
+/// supernodal solve's dense calls per supernode cost more than the simplicial solve's index
+/// reads. Solves of LᵀL + S (supernodal, copy, simplicial LDLᵀ): a 2.6k-vertex icosphere 0.48,
+/// 0.35, 0.32 ms; the creature (5.8k) 0.90, 0.67, 0.61 ms; a 9.8k-vertex bar 2.00, 1.78,
+/// 1.72 ms; a 10k-vertex icosphere 3.25, 3.67, 4.04 ms. The copy keeps the supernodes' padding
+/// zeros, hence its 4–13 % over LDLᵀ. Making it costs about one solve in memory the
+/// process reuses, and its page faults in fresh memory (7–36 ms for those systems here).
+inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 10000;
 
 /// Whether this build of lapdeform has the back end (`Cholmod` and `CholmodSimplicial` need
 /// SuiteSparse; the others are always there).

@@ -286,8 +286,7 @@ void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
 {
     const SerialOpenMP serial;
     State& s = *state_;
-    // The copy costs about one solve: a factor solved once (a one-shot solve, the matrix blend's
-    // basis) goes without it.
+    // A factor solved once (a one-shot solve, the matrix blend's basis) goes without the copy.
     if (simplicial_solves_ && ++s.solves == 2 && s.factor->is_super &&
         s.factor->n < static_cast<std::size_t>(kSimplicialSolveMaxOrder))
     {
