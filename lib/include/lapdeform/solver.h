@@ -71,7 +71,7 @@ inline constexpr double kSupernodalFlopsPerEntry = 80.0;
 /// reads. Solves of LᵀL + S (supernodal, copy, simplicial LDLᵀ): a 2.6k-vertex icosphere 0.48,
 /// 0.35, 0.32 ms; the creature (5.8k) 0.90, 0.67, 0.61 ms; a 9.8k-vertex bar 2.00, 1.78,
 /// 1.72 ms; a 10k-vertex icosphere 3.25, 3.67, 4.04 ms. The copy keeps the supernodes' padding
-/// zeros, hence its 4–13 % over LDLᵀ. Making it costs about one solve in memory the
+/// zeros, hence its 4–13 % over LDLᵀ. Making it costs one to three solves in memory the
 /// process reuses, and its page faults in fresh memory (7–36 ms for those systems here).
 inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 10000;
 
