@@ -154,7 +154,7 @@ struct CholmodFactor::State
     // a factorisation and used by it and the later ones (see kSimplicialSolveMaxOrder); the
     // supernodal factor stays for refactorisations.
     cholmod_factor* solve_factor = nullptr;
-    int solves = 0;  // since the last factorisation
+    int solves = 0;  // since the last factorisation, counted up to 2
     // Workspace of cholmod_solve2, kept so a pose allocates nothing (first-touch page faults
     // cost more than the solve's arithmetic on large meshes).
     cholmod_dense* x = nullptr;
@@ -287,7 +287,7 @@ void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
     const SerialOpenMP serial;
     State& s = *state_;
     // A factor solved once (a one-shot solve, the matrix blend's basis) goes without the copy.
-    if (simplicial_solves_ && ++s.solves == 2 && s.factor->is_super &&
+    if (simplicial_solves_ && s.solves < 2 && ++s.solves == 2 && s.factor->is_super &&
         s.factor->n < static_cast<std::size_t>(kSimplicialSolveMaxOrder))
     {
         s.solve_factor = cholmod_copy_factor(s.factor, &s.common);
