@@ -6,6 +6,7 @@
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/metrics.h>
 #include <lapdeform/shapes.h>
+#include <lapdeform/solver.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -507,6 +508,8 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "the limits are CHOLMOD's: Eigen's factor of this bar fits in them";
     // A 65k-vertex bar loads in a few MB, its factor needs hundreds. At 300 MB the allocation
     // that fails is one of CHOLMOD's own; at 450 MB it would be OpenBLAS's buffer, whose mapping
     // OpenBLAS retries forever, unless it is reserved first.
