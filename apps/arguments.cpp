@@ -139,6 +139,7 @@ nlohmann::json options_json(const DeformationOptions& o)
         {"fixed_weight", o.fixed_weight},
         {"rotation_iterations", o.rotation_iterations},
         {"rotation_tolerance", o.rotation_tolerance},
+        {"preserve_volume", o.preserve_volume},
     };
 }
 
@@ -161,6 +162,8 @@ std::string option_flags(const DeformationOptions& o)
     if (o.rotation_iterations > 0)
         f += " --rotation-iterations " + std::to_string(o.rotation_iterations) +
              " --rotation-tolerance " + format_exact(o.rotation_tolerance);
+    if (o.preserve_volume)
+        f += " --preserve-volume";
     return f;
 }
 

@@ -303,6 +303,7 @@ void run(const CompareArguments& a, const CLI::App& command)
                             {"handle_weight", options.handle_weight},
                             {"rotation_iterations", options.rotation_iterations},
                             {"rotation_tolerance", options.rotation_tolerance},
+                            {"preserve_volume", options.preserve_volume},
                             {"graph", graph ? graph_json(graph->statistics) : nlohmann::json()},
                             {"rows", nlohmann::json::array()}};
         for (const Row& r : rows)

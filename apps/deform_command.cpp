@@ -141,6 +141,9 @@ void run(const DeformArguments& a, const CLI::App& command)
     if (options.rotation_iterations > 0)
         log.line("refine   " + std::to_string(refinement.iterations) + " iterations, last step " +
                  format_number(refinement.last_step) + " of the bounding-box diagonal");
+    if (options.preserve_volume)
+        log.line("volume   held with " + std::to_string(refinement.volume_solves) +
+                 " back-substitutions in the last pose");
     if (!a.picture.empty())
     {
         // Before, coloured by the strength field; after (the last pose), with the handle in orange.
@@ -187,6 +190,8 @@ void run(const DeformArguments& a, const CLI::App& command)
              options.rotation_iterations > 0
                  ? nlohmann::json{{"iterations", refinement.iterations}, {"last_step", refinement.last_step}}
                  : nlohmann::json()},
+            {"volume_solves", options.preserve_volume ? nlohmann::json(refinement.volume_solves)
+                                                      : nlohmann::json()},
             {"strength",
              {{"max_distance", deformer.strength().max_distance},
               {"unreachable", deformer.strength().unreachable}}},

@@ -93,6 +93,9 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
                        "Stop the refinement early once an iteration moves no point farther than "
                        "this fraction of the bounding-box diagonal (0: every iteration runs)")
             ->capture_default_str();
+        cmd.add_flag("--preserve-volume", a.preserve_volume,
+                     "Hold every connected part's volume at its rest value: the energy's minimiser "
+                     "under that constraint (closed meshes; a few back-substitutions per pose)");
     }
     cmd.add_option("--non-manifold", a.non_manifold,
                    "split|refuse: faces at non-manifold edges or vertices get their own vertex "
@@ -155,6 +158,8 @@ DeformationOptions deformation_options(const EditArguments& a, const CLI::App& c
             throw InvalidInput("--rotation-tolerance: must be finite and at least 0");
         o.rotation_tolerance = a.rotation_tolerance;
     }
+    if (given("--preserve-volume"))
+        o.preserve_volume = a.preserve_volume;
     // Only the viewer can start a refinement later; elsewhere the tolerance would be ignored.
     if (o.rotation_tolerance > 0.0 && o.rotation_iterations == 0 && command.get_name() != "view")
         throw InvalidInput("--rotation-tolerance: needs --rotation-iterations N > 0 (without a "

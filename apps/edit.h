@@ -34,6 +34,7 @@ struct EditArguments
     double fixed_weight = 1.0;
     int rotation_iterations = 0;
     double rotation_tolerance = 0.0;
+    bool preserve_volume = false;
     bool quiet = false;
 };
 
@@ -44,8 +45,8 @@ struct EditOptionSet
     bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
     bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
                             ///< --handle-weight, --fixed-weight, --rotation-iterations,
-                            ///< --rotation-tolerance, --preset, --method and the volumetric
-                            ///< graph's options
+                            ///< --rotation-tolerance, --preserve-volume, --preset, --method and
+                            ///< the volumetric graph's options
 };
 
 /// Adds the input positional and the edit options to `command`.

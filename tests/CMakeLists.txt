@@ -24,6 +24,7 @@ add_executable(lapdeform_tests
   bvh_test.cpp
   volumetric_graph_test.cpp
   volumetric_deformation_test.cpp
+  volume_constraint_test.cpp
   graph_driver_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)

@@ -180,6 +180,26 @@ TEST_F(Driver, RotationToleranceEndsTheRefinementEarly)
                    "needs --rotation-iterations");
 }
 
+TEST_F(Driver, PreserveVolumeHoldsEveryPartsVolumeAndIsReported)
+{
+    const Outcome r = run("deform creature.obj -o held.obj --handle group:tail --fixed group:head --rotate y:40 "
+                          "--pivot centroid --preserve-volume --report report.json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.err.find("volume   held with"), std::string::npos) << r.err;
+    const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
+    EXPECT_EQ(report["options"]["preserve_volume"], true);
+    EXPECT_GT(report["volume_solves"].get<int>(), 1);
+    EXPECT_NEAR(report["metrics"]["volume"].get<double>(), 1.0, 1e-10);
+    // The file holds it to its digits (17 significant).
+    const MeshFile held = read_mesh(dir_ / "held.obj");
+    EXPECT_NEAR(signed_volume(held.mesh) / signed_volume(read_mesh(creature_).mesh), 1.0, 1e-12);
+    // A surface with a boundary has no volume to hold.
+    write_mesh(dir_ / "grid.obj", make_grid(6, 6));
+    expect_refused("deform grid.obj -o out.obj --handle box:5,5,-1,6,6,1 --fixed box:0,0,-1,1,1,1 "
+                   "--translate 0,0,1 --preserve-volume --quiet",
+                   "needs a closed mesh");
+}
+
 TEST_F(Driver, FramesShareOneFactorisation)
 {
     const Outcome r = run("deform creature.obj -o anim.off --handle group:tail --fixed group:head "

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -283,6 +284,36 @@ RotationWeights rotation_weights(const SparseMatrix& L, const VolumetricGraph* g
     return W;
 }
 
+// The volume constraint (`DeformationOptions::preserve_volume`): its iteration stops once a
+// step moves no point farther than this fraction of the bounding-box diagonal, and gives up
+// after this many steps. It contracts by the ratio of the volume's curvature to the system's
+// stiffness, so a converging edit takes a handful (docs/vgl.md).
+constexpr double kVolumeTolerance = 1e-10;
+constexpr int kVolumeIterations = 100;
+
+// The real root of c₀ + c₁μ + c₂μ² + c₃μ³ = 0 that Newton's method reaches from `start` (the
+// one nearest it where the cubic is monotone between them), or NaN if it reaches none.
+double cubic_root(const Eigen::Vector4d& c, double start)
+{
+    double mu = start;
+    for (int step = 0; step < 100; ++step)
+    {
+        const double f = ((c[3] * mu + c[2]) * mu + c[1]) * mu + c[0];
+        const double slope = (3.0 * c[3] * mu + 2.0 * c[2]) * mu + c[1];
+        if (f == 0.0)
+            return mu;
+        if (slope == 0.0 || !std::isfinite(slope))
+            break;
+        const double delta = f / slope;
+        mu -= delta;
+        if (std::abs(delta) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(mu))
+            return mu;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+double det(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
+
 }  // namespace
 
 struct Deformer::Impl
@@ -306,7 +337,13 @@ struct Deformer::Impl
     // `options.rotation_iterations` > 0.
     RotationWeights rotation_weights;
     std::vector<char> unweighted;
-    double diagonal = 0.0;  // of the rest vertices' bounding box: the refinement's unit of step
+    double diagonal = 0.0;  // of the rest vertices' bounding box: the unit of iterations' steps
+    // The volume constraint's parts (only with `options.preserve_volume`): the connected parts
+    // of K's graph joined by the mesh's edges, each with its triangles and its rest volume.
+    std::vector<std::array<int, 3>> triangles;  // the mesh's, as vertex indices
+    std::vector<int> triangle_part;
+    std::vector<int> point_part;  // per point: its part, or -1 if it has no triangle
+    Eigen::VectorXd rest_volume;  // per part: 6 V_c(P)
 
     // The constraint set.
     VertexIndices handle;
@@ -334,13 +371,136 @@ struct Deformer::Impl
             return;
         rotation_weights = lapdeform::rotation_weights(laplacian.L, graph ? &*graph : nullptr,
                                                        options.graph.weighting);
-        const Positions vertices = rest.topRows(n);
-        diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
         unweighted.assign(static_cast<std::size_t>(rest.rows()), 1);
         for (Eigen::Index p = 0; p < rotation_weights.outerSize(); ++p)
             for (RotationWeights::InnerIterator it(rotation_weights, p); it; ++it)
                 if (it.value() > 0.0)
                     unweighted[static_cast<std::size_t>(p)] = 0;
+    }
+
+    // The volume constraint's parts and their rest volumes.
+    // \throw InvalidInput when the mesh has a boundary (its volume would depend on the origin)
+    void prepare_volume()
+    {
+        std::size_t boundary = 0;
+        for (const auto e : mesh.edges())
+            boundary += mesh.is_boundary(e);
+        if (boundary > 0)
+            throw InvalidInput("Deformer: preserve_volume needs a closed mesh; this one has " +
+                               std::to_string(boundary) + " boundary edges");
+        const int points = static_cast<int>(KtK.rows());
+        DisjointSets parts(static_cast<std::size_t>(points));
+        for (int j = 0; j < KtK.outerSize(); ++j)
+            for (SparseMatrix::InnerIterator it(KtK, j); it; ++it)
+                parts.unite(static_cast<int>(it.row()), j);
+        for (const auto f : mesh.faces())
+        {
+            std::array<int, 3> t{};
+            int k = 0;
+            for (const auto v : mesh.fv_range(f))
+                t[static_cast<std::size_t>(k++)] = v.idx();
+            parts.unite(t[0], t[1]);
+            parts.unite(t[1], t[2]);
+            triangles.push_back(t);
+        }
+        std::vector<int> id(static_cast<std::size_t>(points), -1);  // per root: its part
+        int count = 0;
+        for (const auto& t : triangles)
+        {
+            int& part = id[static_cast<std::size_t>(parts.find(t[0]))];
+            if (part < 0)
+                part = count++;
+            triangle_part.push_back(part);
+        }
+        point_part.resize(static_cast<std::size_t>(points));
+        for (int p = 0; p < points; ++p)
+            point_part[static_cast<std::size_t>(p)] = id[static_cast<std::size_t>(parts.find(p))];
+        rest_volume = Eigen::VectorXd::Zero(count);
+        for (std::size_t f = 0; f < triangles.size(); ++f)
+        {
+            const auto& [a, b, c] = triangles[f];
+            rest_volume(triangle_part[f]) += det(rest.row(a), rest.row(b), rest.row(c));
+        }
+    }
+
+    // The minimiser under the volume constraint (see `Deformer::deform`) that starts from the
+    // unconstrained solution x* (`solved_points` rows); counts its back-substitutions.
+    Positions hold_volume(const Positions& x_star, int& solves) const
+    {
+        const auto u = static_cast<Eigen::Index>(unknowns.size());
+        const Eigen::Index parts = rest_volume.size();
+        if (u == 0)
+            return x_star;
+        Positions x = x_star;
+        Eigen::VectorXd lambda = Eigen::VectorXd::Zero(parts);
+        Eigen::MatrixXd gradient(u, 3);  // ∇(6V) over the unknowns
+        const double unit = diagonal > 0.0 ? diagonal : 1.0;
+        for (int iteration = 0; iteration < kVolumeIterations; ++iteration)
+        {
+            gradient.setZero();
+            const auto add = [&](int v, const Vec3& g) {
+                if (const int k = unknown_index[static_cast<std::size_t>(v)]; k >= 0)
+                    gradient.row(k) += g.transpose();
+            };
+            for (const auto& [a, b, c] : triangles)
+            {
+                const Vec3 pa = x.row(a), pb = x.row(b), pc = x.row(c);
+                add(a, pb.cross(pc));
+                add(b, pc.cross(pa));
+                add(c, pa.cross(pb));
+            }
+            const Eigen::MatrixXd direction = solver.solve(gradient);
+            ++solves;
+            const auto moved = [&](int v) -> Vec3 {
+                const int k = unknown_index[static_cast<std::size_t>(v)];
+                return k >= 0 ? Vec3(direction.row(k)) : Vec3::Zero();
+            };
+            // Per part, 6 V_c(x* + μ u_c) = c₀ + c₁μ + c₂μ² + c₃μ³: the determinant is linear in
+            // each of a triangle's three points.
+            Eigen::MatrixX4d cubic = Eigen::MatrixX4d::Zero(parts, 4);
+            for (std::size_t f = 0; f < triangles.size(); ++f)
+            {
+                const auto& [a, b, c] = triangles[f];
+                const Vec3 a0 = x_star.row(a), b0 = x_star.row(b), c0 = x_star.row(c);
+                const Vec3 a1 = moved(a), b1 = moved(b), c1 = moved(c);
+                cubic.row(triangle_part[f]) +=
+                    Eigen::RowVector4d(det(a0, b0, c0),
+                                       det(a1, b0, c0) + det(a0, b1, c0) + det(a0, b0, c1),
+                                       det(a1, b1, c0) + det(a1, b0, c1) + det(a0, b1, c1),
+                                       det(a1, b1, c1));
+            }
+            for (Eigen::Index c = 0; c < parts; ++c)
+            {
+                if (cubic.row(c).tail<3>().isZero(0.0))
+                    continue;  // every point of the part is held: nothing can restore it
+                Eigen::Vector4d coefficients = cubic.row(c).transpose();
+                coefficients[0] -= rest_volume(c);
+                lambda(c) = cubic_root(coefficients, lambda(c));
+            }
+            if (!lambda.allFinite())
+                break;
+            Positions next = x_star;
+            for (Eigen::Index p = 0; p < next.rows(); ++p)
+            {
+                const int k = unknown_index[static_cast<std::size_t>(p)];
+                const int part = point_part[static_cast<std::size_t>(p)];
+                if (k >= 0 && part >= 0)
+                    next.row(p) += lambda(part) * direction.row(k);
+            }
+            const double step = (next - x).rowwise().norm().maxCoeff();
+            x = std::move(next);
+            if (step <= kVolumeTolerance * unit)
+                return x;
+        }
+        throw SolverError("Deformer::deform: the volume constraint did not converge in " +
+                          std::to_string(kVolumeIterations) +
+                          " steps (the free points cannot restore a part's volume)");
+    }
+
+    // A solve's positions under the options' volume constraint, if any.
+    Positions constrained(Positions x, RefinementStatistics& ran) const
+    {
+        return options.preserve_volume ? hold_volume(x, ran.volume_solves) : x;
     }
 
     // The vertex whose transform and strength point p takes.
@@ -446,9 +606,8 @@ struct Deformer::Impl
     // point the fit cannot see keeps initial[a]. `initial` and `scale` hold one entry per vertex.
     Positions refine(Positions x, const std::vector<Mat3>& initial, const std::vector<double>& scale,
                      const Positions& handle_targets, const Positions& fixed_targets,
-                     RefinementStatistics* statistics) const
+                     RefinementStatistics& ran) const
     {
-        RefinementStatistics ran;
         while (ran.iterations < options.rotation_iterations)
         {
             std::vector<Mat3> T = fit_rotations(rotation_weights, rest, x);
@@ -457,7 +616,8 @@ struct Deformer::Impl
                 const auto a = static_cast<std::size_t>(anchor_of(static_cast<int>(p)));
                 T[p] = unweighted[p] ? initial[a] : scale[a] * T[p];
             }
-            Positions next = solve(transformed_coordinates(T, true), handle_targets, fixed_targets);
+            Positions next = constrained(
+                solve(transformed_coordinates(T, true), handle_targets, fixed_targets), ran);
             ++ran.iterations;
             const double step = (next - x).rowwise().norm().maxCoeff();
             ran.last_step = diagonal > 0.0 ? step / diagonal : step;
@@ -465,8 +625,6 @@ struct Deformer::Impl
             if (options.rotation_tolerance > 0.0 && ran.last_step <= options.rotation_tolerance)
                 break;
         }
-        if (statistics)
-            *statistics = ran;
         return x;
     }
 
@@ -625,8 +783,12 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     // faster than through a column-major copy of Kᵀ (tiger's LᵀL: 1.7 against 2.4 ms).
     d.KtK = K.transpose() * K;
     d.delta = K * d.rest;
+    const Positions vertices = d.rest.topRows(d.n);
+    d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
     if (options.rotation_iterations > 0)
         d.prepare_refinement();
+    if (options.preserve_volume)
+        d.prepare_volume();
 }
 
 Deformer::~Deformer() = default;
@@ -750,8 +912,7 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
 {
     const Impl& d = *impl_;
     d.check_constrained();
-    if (statistics)
-        *statistics = {};
+    RefinementStatistics ran;
     const bool refine = d.options.rotation_iterations > 0;
     Positions x;
     if (d.basis)
@@ -763,7 +924,12 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
         x.noalias() += d.basis->U.topRows(rows) * A.transpose();
         x.noalias() += d.basis->w.head(rows) * t.transpose();
         if (!refine)
+        {
+            x = d.constrained(std::move(x), ran);
+            if (statistics)
+                *statistics = ran;
             return x;
+        }
     }
     Positions q(d.handle.size(), 3);
     for (std::size_t k = 0; k < d.handle.size(); ++k)
@@ -789,6 +955,7 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
         }
         x = d.solve(delta_prime, q, f);
     }
+    x = d.constrained(std::move(x), ran);
     if (refine)
     {
         // The stretch's isotropic part, interpolated as slerp interpolates the stretch: k = 1
@@ -798,8 +965,10 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
         std::vector<double> scale(d.strength.strength.size());
         for (std::size_t v = 0; v < scale.size(); ++v)
             scale[v] = 1.0 + d.strength.strength[v] * (stretch - 1.0);
-        x = d.refine(std::move(x), transforms, scale, q, f, statistics);
+        x = d.refine(std::move(x), transforms, scale, q, f, ran);
     }
+    if (statistics)
+        *statistics = ran;
     return d.vertices(std::move(x));
 }
 
@@ -808,8 +977,6 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
 {
     const Impl& d = *impl_;
     d.check_constrained();
-    if (statistics)
-        *statistics = {};
     const auto n = d.n;
     if (static_cast<Eigen::Index>(transforms.size()) != n ||
         handle_targets.rows() != static_cast<Eigen::Index>(d.handle.size()) ||
@@ -817,14 +984,18 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
         throw InvalidInput("Deformer::deform: expected " + std::to_string(n) + " transforms, " +
                            std::to_string(d.handle.size()) + " handle and " +
                            std::to_string(d.fixed.size()) + " fixed targets");
-    Positions x = d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets);
+    RefinementStatistics ran;
+    Positions x = d.constrained(
+        d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets), ran);
     if (d.options.rotation_iterations > 0)
     {
         std::vector<double> scale(transforms.size());
         for (std::size_t v = 0; v < scale.size(); ++v)
             scale[v] = std::cbrt(std::abs(transforms[v].determinant()));
-        x = d.refine(std::move(x), transforms, scale, handle_targets, fixed_targets, statistics);
+        x = d.refine(std::move(x), transforms, scale, handle_targets, fixed_targets, ran);
     }
+    if (statistics)
+        *statistics = ran;
     return d.vertices(std::move(x));
 }
 

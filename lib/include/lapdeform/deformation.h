@@ -102,19 +102,27 @@ struct DeformationOptions
                                       ///< once an iteration moves no point of the system farther
                                       ///< than this fraction of the rest bounding-box diagonal;
                                       ///< default 0: every iteration runs
+    bool preserve_volume = false;  ///< hold the signed volume of every connected part of the
+                                   ///< mesh at its rest value: each solve then gives the
+                                   ///< energy's minimiser under that constraint (see
+                                   ///< `Deformer::deform`); closed meshes only; default off,
+                                   ///< as in the paper (whose graph term only resists the loss)
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
     /// matrix blend, LU, soft constraints of weight 1.
     static DeformationOptions report();
 };
 
-/// What the local/global refinement of one pose did (see `Deformer::deform`).
+/// What the local/global refinement and the volume constraint of one pose did (see
+/// `Deformer::deform`).
 struct RefinementStatistics
 {
     int iterations = 0;      ///< iterations run: `rotation_iterations`, or fewer once converged
     double last_step = 0.0;  ///< the last iteration's largest point displacement, as a fraction
                              ///< of the rest vertices' bounding-box diagonal (in mesh units if
                              ///< the vertices all coincide; 0 when none ran)
+    int volume_solves = 0;   ///< back-substitutions of `preserve_volume`, over every solve of
+                             ///< the pose (0 without it)
 };
 
 /// An interactive Laplacian deformation session.
@@ -131,6 +139,7 @@ class Deformer
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
     /// \throw InvalidInput when the mesh has no vertex, a weight is out of range,
+    ///        `preserve_volume` is asked of a mesh with a boundary,
     ///        `rotation_iterations` is negative, `rotation_tolerance` negative or not
     ///        finite, or as
     ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
@@ -184,9 +193,23 @@ class Deformer
     /// transform. Each iteration costs #points 3 × 3 SVDs and one back-substitution. With
     /// `options.rotation_tolerance` > 0 the iterations stop once one moves no point farther
     /// than that fraction of the rest bounding-box diagonal.
-    /// \param statistics  if given, receives the iterations run and the last one's step
+    ///
+    /// With `options.preserve_volume` every solve (the pose's and each refinement's) is replaced
+    /// by the energy's minimiser under V_c(x) = V_c(P) for every connected part c, V_c the
+    /// signed volume of its triangles: the stationary point of E(x) − Σ_c λ_c (V_c(x) − V_c(P)),
+    /// where the solution x* gains Σ_c λ_c u_c with u = M⁻¹ ∇V(x) over the unknowns (M the
+    /// factored matrix; the parts decouple in it, so one 3-column back-substitution serves
+    /// them all). From x = x* it repeats: u at the current x, each λ_c the root of the cubic
+    /// V_c(x* + λ u_c) = V_c(P) nearest its last value, x = x* + Σ_c λ_c u_c, until a step moves
+    /// no point farther than 1e-10 of the rest bounding-box diagonal; each repetition costs one
+    /// back-substitution (the matrix blend's pose then back-substitutes too). Soft constraints
+    /// yield to it a little (their targets are terms of E); held points do not move.
+    /// \param statistics  if given, receives the iterations run, the last one's step and the
+    ///        volume constraint's back-substitutions
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
+    /// \throw SolverError when the volume constraint's iteration does not converge (a part whose
+    ///        volume its free points cannot restore).
     Positions deform(const HandleTransform& transform, RefinementStatistics* statistics = nullptr) const;
 
     /// The general solve: any per-vertex transforms and any targets.
@@ -196,9 +219,11 @@ class Deformer
     /// \param fixed_targets  |F| × 3 targets, in the order of `fixed()`
     /// With `options.rotation_iterations` > 0 the solution is refined as the pose's is, with
     /// k_p = |det T_a|^⅓ of the point's anchor a.
+    /// With `options.preserve_volume` the volume is held as for the pose.
     /// \param statistics  as for the pose
     /// \return #V × 3 positions
     /// \throw InvalidInput on sizes that do not match, or before constraints are set.
+    /// \throw SolverError as for the pose.
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
                      const Positions& fixed_targets, RefinementStatistics* statistics = nullptr) const;
 
