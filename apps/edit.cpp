@@ -231,6 +231,17 @@ Edit load_edit(const EditArguments& a, const Log& log)
         if (f.severity == Severity::Error)
             throw InvalidInput(a.input + ": " + f.message);
 
+    if (a.preserve_volume)
+    {
+        std::size_t boundary = 0;
+        for (const auto e : edit.file.mesh.edges())
+            boundary += edit.file.mesh.is_boundary(e);
+        if (boundary > 0)
+            throw InvalidInput("--preserve-volume: " + a.input + ": the mesh has " +
+                               std::to_string(boundary) +
+                               " boundary edges; only a closed mesh has a volume to hold");
+    }
+
     edit.handle = union_of(a.handle, edit.file, "--handle");
     edit.fixed = union_of(a.fixed, edit.file, "--fixed");
     edit.region = union_of(a.region, edit.file, "--roi");

@@ -189,15 +189,19 @@ TEST_F(Driver, PreserveVolumeHoldsEveryPartsVolumeAndIsReported)
     const auto report = nlohmann::json::parse(read_text(dir_ / "report.json"));
     EXPECT_EQ(report["options"]["preserve_volume"], true);
     EXPECT_GT(report["volume_solves"].get<int>(), 1);
-    EXPECT_NEAR(report["metrics"]["volume"].get<double>(), 1.0, 1e-10);
-    // The file holds it to its digits (17 significant).
+    // The report measures the solution, the file holds it to 17 significant digits: both keep
+    // the volume to the constraint's tolerance.
+    constexpr double kHeld = 1e-10;
+    EXPECT_NEAR(report["metrics"]["volume"].get<double>(), 1.0, kHeld);
     const MeshFile held = read_mesh(dir_ / "held.obj");
-    EXPECT_NEAR(signed_volume(held.mesh) / signed_volume(read_mesh(creature_).mesh), 1.0, 1e-12);
+    EXPECT_NEAR(signed_volume(held.mesh) / signed_volume(read_mesh(creature_).mesh), 1.0, kHeld);
     // A surface with a boundary has no volume to hold.
     write_mesh(dir_ / "grid.obj", make_grid(6, 6));
     expect_refused("deform grid.obj -o out.obj --handle box:5,5,-1,6,6,1 --fixed box:0,0,-1,1,1,1 "
                    "--translate 0,0,1 --preserve-volume --quiet",
-                   "needs a closed mesh");
+                   "--preserve-volume: grid.obj: the mesh has 24 boundary edges");
+    expect_refused("compare grid.obj --handle box:5,5,-1,6,6,1 --translate 0,0,1 --preserve-volume --quiet",
+                   "--preserve-volume: grid.obj: the mesh has 24 boundary edges");
 }
 
 TEST_F(Driver, FramesShareOneFactorisation)

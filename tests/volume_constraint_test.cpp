@@ -60,6 +60,29 @@ Mesh two_bars()
     return test::make_mesh(points, faces);
 }
 
+// `mesh` with every triangle's orientation reversed (inward-facing: a negative volume), and an
+// isolated vertex appended if `isolated`.
+Mesh variant(const Mesh& mesh, bool reversed, bool isolated)
+{
+    std::vector<Vec3> points;
+    for (auto v : mesh.vertices())
+        points.push_back(point(mesh, v));
+    if (isolated)
+        points.push_back({5, 3, 3});
+    std::vector<std::array<int, 3>> faces;
+    for (auto f : mesh.faces())
+    {
+        std::array<int, 3> t{};
+        int k = 0;
+        for (auto v : mesh.fv_range(f))
+            t[static_cast<std::size_t>(k++)] = v.idx();
+        if (reversed)
+            std::swap(t[1], t[2]);
+        faces.push_back(t);
+    }
+    return test::make_mesh(points, faces);
+}
+
 // The signed volume of the faces whose first vertex satisfies `in_part`.
 double part_volume(const Mesh& mesh, const Positions& x, const std::function<bool(int)>& in_part)
 {
@@ -229,33 +252,102 @@ TEST(VolumeConstraint, EveryBackEndAndPosePathAgree)
                     q.row(k) = bar.bend.apply(P.row(bar.handle[k]).transpose()).transpose();
                 for (std::size_t k = 0; k < bar.fixed.size(); ++k)
                     f.row(k) = P.row(bar.fixed[k]);
-                EXPECT_LT(max_distance(deformer.deform(T, q, f), reference), kExact * diagonal(reference))
+                RefinementStatistics statistics;
+                EXPECT_LT(max_distance(deformer.deform(T, q, f, &statistics), reference), kExact * diagonal(reference))
                     << to_string(m) << ", " << to_string(s) << ", " << to_string(i);
+                EXPECT_GT(statistics.volume_solves, 1);
             }
         }
 }
 
+TEST(VolumeConstraint, CommutesWithTranslatingTheProblem)
+{
+    // Volumes are measured from each part's centre, so an edit far from the origin keeps its
+    // volume as exactly and gives the same shape, translated.
+    const BarBend bar;
+    const Vec3 offset(1e3, -2e3, 5e2);
+    Positions far = positions(bar.mesh);
+    far.rowwise() += offset.transpose();
+    Mesh moved = bar.mesh;
+    set_positions(moved, far);
+    const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, Vec3(9.5, 0, 0) + offset);
+    Positions expected = deform(bar.mesh, bar.handle, bar.fixed, bar.bend, held());
+    expected.rowwise() += offset.transpose();
+    const Positions x = deform(moved, bar.handle, bar.fixed, bend, held());
+    // Measured back at the origin: `signed_volume` sums from the origin, where coordinates of
+    // 2e3 would cancel to 2e-8 of it.
+    Positions back = x;
+    back.rowwise() -= offset.transpose();
+    EXPECT_NEAR(signed_volume(bar.mesh, back) / signed_volume(bar.mesh), 1.0, kVolumeExact);
+    EXPECT_LT(max_distance(x, expected), kExact * diagonal(expected));
+}
+
+TEST(VolumeConstraint, HoldsAnInwardFacingMeshAndSkipsAnIsolatedVertex)
+{
+    const BarBend bar;
+    const Mesh inward = variant(bar.mesh, true, true);
+    ASSERT_LT(signed_volume(inward), 0.0);
+    Deformer deformer(inward, held());
+    deformer.set_constraints(bar.handle, bar.fixed);
+    const Positions x = deformer.deform(bar.bend);
+    EXPECT_NEAR(signed_volume(inward, x) / signed_volume(inward), 1.0, kVolumeExact);
+    const auto isolated = static_cast<Eigen::Index>(inward.n_vertices()) - 1;
+    EXPECT_EQ(x.row(isolated), positions(inward).row(isolated)) << "a vertex of no triangle stays";
+    // The same shape as the outward mesh's, whose volume has the other sign.
+    EXPECT_LT(max_distance(x.topRows(isolated), deform(bar.mesh, bar.handle, bar.fixed, bar.bend, held())),
+              kExact * diagonal(x));
+}
+
 TEST(VolumeConstraint, EachPartKeepsItsOwnVolume)
 {
-    // Two bars, both bent (by one handle over both right ends): one multiplier each.
+    // Two bars bent by one handle over both right ends, about a pivot between them: they lose
+    // different shares of their volume, so one multiplier for both could not hold each.
     const Mesh mesh = two_bars();
     const int n = static_cast<int>(mesh.n_vertices()) / 2;
     const VertexIndices handle = vertices_where(mesh, [](const Vec3& p) { return p.x() > 9.0; });
     const VertexIndices fixed = vertices_where(mesh, [](const Vec3& p) { return p.x() < 1.0; });
     const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, {9.5, 2, 0});
-    Deformer deformer(mesh, held());
-    deformer.set_constraints(handle, fixed);
-    const Positions x = deformer.deform(bend);
     const Positions P = positions(mesh);
-    for (const auto& in_part : {std::function<bool(int)>([n](int v) { return v < n; }),
-                                std::function<bool(int)>([n](int v) { return v >= n; })})
-        EXPECT_NEAR(part_volume(mesh, x, in_part) / part_volume(mesh, P, in_part), 1.0, kVolumeExact);
+    const std::function<bool(int)> first = [n](int v) { return v < n; };
+    const std::function<bool(int)> second = [n](int v) { return v >= n; };
+    const auto ratio = [&](const Positions& x, const std::function<bool(int)>& part) {
+        return part_volume(mesh, x, part) / part_volume(mesh, P, part);
+    };
+    for (Method m : {Method::Surface, Method::Volumetric})
+    {
+        DeformationOptions free = held(m);
+        free.preserve_volume = false;
+        const Positions loose = deform(mesh, handle, fixed, bend, free);
+        ASSERT_GT(std::abs(ratio(loose, first) - ratio(loose, second)), 1e-3) << to_string(m);
+        const Positions x = deform(mesh, handle, fixed, bend, held(m));
+        EXPECT_NEAR(ratio(x, first), 1.0, kVolumeExact) << to_string(m);
+        EXPECT_NEAR(ratio(x, second), 1.0, kVolumeExact) << to_string(m);
+    }
 }
 
-TEST(VolumeConstraint, APartHeldEverywhereIsLeftAsItIs)
+TEST(VolumeConstraint, APartWithEveryPointHeldKeepsWhatItIsGiven)
 {
-    // The second bar lies outside the region of interest: nothing of it can move, so its volume
-    // is not asked of it; the first bar's is held.
+    // Hard constraints, the second bar all handle: scaled by 1.1 it has 1.331 of its volume and
+    // nothing of it can move; the first bar, whose right end the handle moves, is held.
+    const Mesh mesh = two_bars();
+    const int n = static_cast<int>(mesh.n_vertices()) / 2;
+    const VertexIndices handle = vertices_where(mesh, [](const Vec3& p) { return p.x() > 9.0 || p.y() > 2; });
+    const VertexIndices fixed = vertices_where(mesh, [](const Vec3& p) { return p.x() < 1.0 && p.y() < 2; });
+    const auto grow = HandleTransform::from_linear(1.1 * Mat3::Identity(), {5, 4, 0});
+    Deformer deformer(mesh, held(Method::Surface, Interpolation::Slerp, ConstraintMode::Hard));
+    deformer.set_constraints(handle, fixed);
+    const Positions x = deformer.deform(grow);
+    const Positions P = positions(mesh);
+    const std::function<bool(int)> first = [n](int v) { return v < n; };
+    const std::function<bool(int)> second = [n](int v) { return v >= n; };
+    EXPECT_NEAR(part_volume(mesh, x, first) / part_volume(mesh, P, first), 1.0, kVolumeExact);
+    EXPECT_NEAR(part_volume(mesh, x, second) / part_volume(mesh, P, second), 1.331, 1e-12);
+}
+
+TEST(VolumeConstraint, APartOutsideTheRegionStaysAtRest)
+{
+    // The second bar lies outside the region of interest: nothing of it moves; the first bar's
+    // volume is held.
     const Mesh mesh = two_bars();
     const int n = static_cast<int>(mesh.n_vertices()) / 2;
     const VertexIndices handle = vertices_where(mesh, [](const Vec3& p) { return p.x() > 9.0 && p.y() < 2; });
@@ -274,19 +366,26 @@ TEST(VolumeConstraint, APartHeldEverywhereIsLeftAsItIs)
 
 TEST(VolumeConstraint, RefinementHoldsItInEveryStep)
 {
+    // Every refinement's solve is held too (for vgl over every graph point the refinement needs).
     const BarBend bar;
-    for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
-    {
-        DeformationOptions o = held(Method::Surface, i);
-        o.rotation_iterations = 3;
-        Deformer deformer(bar.mesh, o);
-        deformer.set_constraints(bar.handle, bar.fixed);
-        RefinementStatistics statistics;
-        const Positions x = deformer.deform(bar.bend, &statistics);
-        EXPECT_NEAR(bar.volume_ratio(x), 1.0, kVolumeExact) << to_string(i);
-        EXPECT_EQ(statistics.iterations, 3);
-        EXPECT_GE(statistics.volume_solves, 4) << "the first solve and each refinement's";
-    }
+    for (Method m : {Method::Surface, Method::Volumetric})
+        for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
+        {
+            DeformationOptions o = held(m, i);
+            Deformer deformer(bar.mesh, o);
+            deformer.set_constraints(bar.handle, bar.fixed);
+            RefinementStatistics once;
+            deformer.deform(bar.bend, &once);
+            deformer.set_refinement(3);
+            RefinementStatistics statistics;
+            const Positions x = deformer.deform(bar.bend, &statistics);
+            EXPECT_NEAR(bar.volume_ratio(x), 1.0, kVolumeExact) << to_string(m) << ", " << to_string(i);
+            EXPECT_EQ(statistics.iterations, 3);
+            EXPECT_GE(statistics.volume_solves, once.volume_solves + 3) << "each refinement's solve";
+            o.rotation_iterations = 3;
+            EXPECT_LT(max_distance(deform(bar.mesh, bar.handle, bar.fixed, bar.bend, o), x), kExact * diagonal(x))
+                << "a session built with the refinement";
+        }
 }
 
 TEST(VolumeConstraint, AMeshWithABoundaryIsRefused)

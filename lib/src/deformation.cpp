@@ -1,5 +1,7 @@
 #include "detail/disjoint_sets.h"
 
+#include <lapdeform/bvh.h>
+
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
@@ -290,29 +292,36 @@ RotationWeights rotation_weights(const SparseMatrix& L, const VolumetricGraph* g
 // stiffness, so a converging edit takes a handful (docs/vgl.md).
 constexpr double kVolumeTolerance = 1e-10;
 constexpr int kVolumeIterations = 100;
+// Newton's method on a part's cubic: at most this many steps, done once a step is below this
+// many ulps of the root or the cubic's value below this many ulps of its terms' sizes.
+constexpr int kNewtonSteps = 100;
+constexpr double kNewtonUlps = 8.0;
 
-// The real root of c₀ + c₁μ + c₂μ² + c₃μ³ = 0 that Newton's method reaches from `start` (the
-// one nearest it where the cubic is monotone between them), or NaN if it reaches none.
+// The real root of c₀ + c₁μ + c₂μ² + c₃μ³ = 0 that Newton's method converges to from `start`,
+// or NaN if it reaches none.
 double cubic_root(const Eigen::Vector4d& c, double start)
 {
+    const double tolerance = kNewtonUlps * std::numeric_limits<double>::epsilon();
     double mu = start;
-    for (int step = 0; step < 100; ++step)
+    for (int step = 0; step < kNewtonSteps; ++step)
     {
         const double f = ((c[3] * mu + c[2]) * mu + c[1]) * mu + c[0];
+        const double size =
+            std::abs(c[0]) + std::abs(c[1] * mu) + std::abs(c[2] * mu * mu) + std::abs(c[3] * mu * mu * mu);
+        if (std::abs(f) <= tolerance * size)
+            return mu;  // round-off level: no step can do better
         const double slope = (3.0 * c[3] * mu + 2.0 * c[2]) * mu + c[1];
-        if (f == 0.0)
-            return mu;
         if (slope == 0.0 || !std::isfinite(slope))
             break;
         const double delta = f / slope;
         mu -= delta;
-        if (std::abs(delta) <= 4.0 * std::numeric_limits<double>::epsilon() * std::abs(mu))
+        if (std::abs(delta) <= tolerance * std::abs(mu))
             return mu;
     }
     return std::numeric_limits<double>::quiet_NaN();
 }
 
-double det(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
+double triple_product(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
 
 }  // namespace
 
@@ -339,10 +348,13 @@ struct Deformer::Impl
     std::vector<char> unweighted;
     double diagonal = 0.0;  // of the rest vertices' bounding box: the unit of iterations' steps
     // The volume constraint's parts (only with `options.preserve_volume`): the connected parts
-    // of K's graph joined by the mesh's edges, each with its triangles and its rest volume.
-    std::vector<std::array<int, 3>> triangles;  // the mesh's, as vertex indices
+    // of K's graph joined by the mesh's edges, each with its triangles, the centre of its rest
+    // vertices (volumes are measured from it: from the origin, far-off coordinates would cancel
+    // to round-off) and its rest volume.
+    std::vector<Triangle> triangles;  // the mesh's, as vertex indices
     std::vector<int> triangle_part;
     std::vector<int> point_part;  // per point: its part, or -1 if it has no triangle
+    std::vector<Vec3> part_centre;
     Eigen::VectorXd rest_volume;  // per part: 6 V_c(P)
 
     // The constraint set.
@@ -378,7 +390,7 @@ struct Deformer::Impl
                     unweighted[static_cast<std::size_t>(p)] = 0;
     }
 
-    // The volume constraint's parts and their rest volumes.
+    // The volume constraint's parts, their centres and their rest volumes.
     // \throw InvalidInput when the mesh has a boundary (its volume would depend on the origin)
     void prepare_volume()
     {
@@ -393,15 +405,11 @@ struct Deformer::Impl
         for (int j = 0; j < KtK.outerSize(); ++j)
             for (SparseMatrix::InnerIterator it(KtK, j); it; ++it)
                 parts.unite(static_cast<int>(it.row()), j);
-        for (const auto f : mesh.faces())
+        triangles = triangles_of(mesh);
+        for (const auto& [a, b, c] : triangles)
         {
-            std::array<int, 3> t{};
-            int k = 0;
-            for (const auto v : mesh.fv_range(f))
-                t[static_cast<std::size_t>(k++)] = v.idx();
-            parts.unite(t[0], t[1]);
-            parts.unite(t[1], t[2]);
-            triangles.push_back(t);
+            parts.unite(a, b);
+            parts.unite(b, c);
         }
         std::vector<int> id(static_cast<std::size_t>(points), -1);  // per root: its part
         int count = 0;
@@ -415,26 +423,46 @@ struct Deformer::Impl
         point_part.resize(static_cast<std::size_t>(points));
         for (int p = 0; p < points; ++p)
             point_part[static_cast<std::size_t>(p)] = id[static_cast<std::size_t>(parts.find(p))];
+        part_centre.assign(static_cast<std::size_t>(count), Vec3::Zero());
+        std::vector<int> members(static_cast<std::size_t>(count), 0);
+        for (Eigen::Index v = 0; v < n; ++v)
+            if (const int part = point_part[static_cast<std::size_t>(v)]; part >= 0)
+            {
+                part_centre[static_cast<std::size_t>(part)] += rest.row(v).transpose();
+                ++members[static_cast<std::size_t>(part)];
+            }
+        for (int part = 0; part < count; ++part)
+            part_centre[static_cast<std::size_t>(part)] /= members[static_cast<std::size_t>(part)];
         rest_volume = Eigen::VectorXd::Zero(count);
         for (std::size_t f = 0; f < triangles.size(); ++f)
         {
             const auto& [a, b, c] = triangles[f];
-            rest_volume(triangle_part[f]) += det(rest.row(a), rest.row(b), rest.row(c));
+            const Vec3& o = part_centre[static_cast<std::size_t>(triangle_part[f])];
+            rest_volume(triangle_part[f]) += triple_product(rest.row(a).transpose() - o,
+                                                            rest.row(b).transpose() - o,
+                                                            rest.row(c).transpose() - o);
         }
     }
 
     // The minimiser under the volume constraint (see `Deformer::deform`) that starts from the
     // unconstrained solution x* (`solved_points` rows); counts its back-substitutions.
+    // \throw SolverError when a part's cubic has no root Newton's method reaches, or the
+    //        iteration does not converge
     Positions hold_volume(const Positions& x_star, int& solves) const
     {
         const auto u = static_cast<Eigen::Index>(unknowns.size());
         const Eigen::Index parts = rest_volume.size();
-        if (u == 0)
-            return x_star;
+        if (u == 0 || parts == 0 || !x_star.allFinite())
+            return x_star;  // nothing to move or to hold; a non-finite pose stays as it is
+        // The step from x* is μ_c u_c, u = M⁻¹ ∇(6 V) (μ_c is the multiplier λ_c up to the
+        // constant factors of E and V).
         Positions x = x_star;
-        Eigen::VectorXd lambda = Eigen::VectorXd::Zero(parts);
-        Eigen::MatrixXd gradient(u, 3);  // ∇(6V) over the unknowns
+        Eigen::VectorXd mu = Eigen::VectorXd::Zero(parts);
+        Eigen::MatrixXd gradient(u, 3);  // ∇(6 V) over the unknowns
         const double unit = diagonal > 0.0 ? diagonal : 1.0;
+        const auto centred = [&](const Positions& y, int v, int part) -> Vec3 {
+            return y.row(v).transpose() - part_centre[static_cast<std::size_t>(part)];
+        };
         for (int iteration = 0; iteration < kVolumeIterations; ++iteration)
         {
             gradient.setZero();
@@ -442,9 +470,11 @@ struct Deformer::Impl
                 if (const int k = unknown_index[static_cast<std::size_t>(v)]; k >= 0)
                     gradient.row(k) += g.transpose();
             };
-            for (const auto& [a, b, c] : triangles)
+            for (std::size_t f = 0; f < triangles.size(); ++f)
             {
-                const Vec3 pa = x.row(a), pb = x.row(b), pc = x.row(c);
+                const auto& [a, b, c] = triangles[f];
+                const int part = triangle_part[f];
+                const Vec3 pa = centred(x, a, part), pb = centred(x, b, part), pc = centred(x, c, part);
                 add(a, pb.cross(pc));
                 add(b, pc.cross(pa));
                 add(c, pa.cross(pb));
@@ -455,37 +485,41 @@ struct Deformer::Impl
                 const int k = unknown_index[static_cast<std::size_t>(v)];
                 return k >= 0 ? Vec3(direction.row(k)) : Vec3::Zero();
             };
-            // Per part, 6 V_c(x* + μ u_c) = c₀ + c₁μ + c₂μ² + c₃μ³: the determinant is linear in
-            // each of a triangle's three points.
+            // Per part, 6 V_c(x* + μ u_c) = c₀ + c₁μ + c₂μ² + c₃μ³: the triple product is linear
+            // in each of a triangle's three points.
             Eigen::MatrixX4d cubic = Eigen::MatrixX4d::Zero(parts, 4);
             for (std::size_t f = 0; f < triangles.size(); ++f)
             {
                 const auto& [a, b, c] = triangles[f];
-                const Vec3 a0 = x_star.row(a), b0 = x_star.row(b), c0 = x_star.row(c);
+                const int part = triangle_part[f];
+                const Vec3 a0 = centred(x_star, a, part), b0 = centred(x_star, b, part),
+                           c0 = centred(x_star, c, part);
                 const Vec3 a1 = moved(a), b1 = moved(b), c1 = moved(c);
-                cubic.row(triangle_part[f]) +=
-                    Eigen::RowVector4d(det(a0, b0, c0),
-                                       det(a1, b0, c0) + det(a0, b1, c0) + det(a0, b0, c1),
-                                       det(a1, b1, c0) + det(a1, b0, c1) + det(a0, b1, c1),
-                                       det(a1, b1, c1));
+                cubic.row(part) += Eigen::RowVector4d(
+                    triple_product(a0, b0, c0),
+                    triple_product(a1, b0, c0) + triple_product(a0, b1, c0) + triple_product(a0, b0, c1),
+                    triple_product(a1, b1, c0) + triple_product(a1, b0, c1) + triple_product(a0, b1, c1),
+                    triple_product(a1, b1, c1));
             }
-            for (Eigen::Index c = 0; c < parts; ++c)
+            for (Eigen::Index part = 0; part < parts; ++part)
             {
-                if (cubic.row(c).tail<3>().isZero(0.0))
+                if (cubic.row(part).tail<3>().isZero(0.0))
                     continue;  // every point of the part is held: nothing can restore it
-                Eigen::Vector4d coefficients = cubic.row(c).transpose();
-                coefficients[0] -= rest_volume(c);
-                lambda(c) = cubic_root(coefficients, lambda(c));
+                Eigen::Vector4d coefficients = cubic.row(part).transpose();
+                coefficients[0] -= rest_volume(part);
+                mu(part) = cubic_root(coefficients, mu(part));
+                if (!std::isfinite(mu(part)))
+                    throw SolverError("Deformer::deform: the volume constraint found no volume-keeping "
+                                      "step for part " + std::to_string(part) +
+                                      " (Newton's method reached no root of its cubic)");
             }
-            if (!lambda.allFinite())
-                break;
             Positions next = x_star;
             for (Eigen::Index p = 0; p < next.rows(); ++p)
             {
                 const int k = unknown_index[static_cast<std::size_t>(p)];
                 const int part = point_part[static_cast<std::size_t>(p)];
                 if (k >= 0 && part >= 0)
-                    next.row(p) += lambda(part) * direction.row(k);
+                    next.row(p) += mu(part) * direction.row(k);
             }
             const double step = (next - x).rowwise().norm().maxCoeff();
             x = std::move(next);
@@ -493,12 +527,11 @@ struct Deformer::Impl
                 return x;
         }
         throw SolverError("Deformer::deform: the volume constraint did not converge in " +
-                          std::to_string(kVolumeIterations) +
-                          " steps (the free points cannot restore a part's volume)");
+                          std::to_string(kVolumeIterations) + " steps");
     }
 
-    // A solve's positions under the options' volume constraint, if any.
-    Positions constrained(Positions x, RefinementStatistics& ran) const
+    // A solve's positions with the options' volume constraint applied, if any.
+    Positions with_volume_held(Positions x, RefinementStatistics& ran) const
     {
         return options.preserve_volume ? hold_volume(x, ran.volume_solves) : x;
     }
@@ -616,7 +649,7 @@ struct Deformer::Impl
                 const auto a = static_cast<std::size_t>(anchor_of(static_cast<int>(p)));
                 T[p] = unweighted[p] ? initial[a] : scale[a] * T[p];
             }
-            Positions next = constrained(
+            Positions next = with_volume_held(
                 solve(transformed_coordinates(T, true), handle_targets, fixed_targets), ran);
             ++ran.iterations;
             const double step = (next - x).rowwise().norm().maxCoeff();
@@ -912,6 +945,8 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    if (statistics)
+        *statistics = {};  // also when a pose throws
     RefinementStatistics ran;
     const bool refine = d.options.rotation_iterations > 0;
     Positions x;
@@ -925,7 +960,7 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
         x.noalias() += d.basis->w.head(rows) * t.transpose();
         if (!refine)
         {
-            x = d.constrained(std::move(x), ran);
+            x = d.with_volume_held(std::move(x), ran);
             if (statistics)
                 *statistics = ran;
             return x;
@@ -955,7 +990,7 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
         }
         x = d.solve(delta_prime, q, f);
     }
-    x = d.constrained(std::move(x), ran);
+    x = d.with_volume_held(std::move(x), ran);
     if (refine)
     {
         // The stretch's isotropic part, interpolated as slerp interpolates the stretch: k = 1
@@ -977,6 +1012,8 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
 {
     const Impl& d = *impl_;
     d.check_constrained();
+    if (statistics)
+        *statistics = {};  // also when the solve throws
     const auto n = d.n;
     if (static_cast<Eigen::Index>(transforms.size()) != n ||
         handle_targets.rows() != static_cast<Eigen::Index>(d.handle.size()) ||
@@ -985,7 +1022,7 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
                            std::to_string(d.handle.size()) + " handle and " +
                            std::to_string(d.fixed.size()) + " fixed targets");
     RefinementStatistics ran;
-    Positions x = d.constrained(
+    Positions x = d.with_volume_held(
         d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets), ran);
     if (d.options.rotation_iterations > 0)
     {

@@ -102,11 +102,12 @@ struct DeformationOptions
                                       ///< once an iteration moves no point of the system farther
                                       ///< than this fraction of the rest bounding-box diagonal;
                                       ///< default 0: every iteration runs
-    bool preserve_volume = false;  ///< hold the signed volume of every connected part of the
-                                   ///< mesh at its rest value: each solve then gives the
-                                   ///< energy's minimiser under that constraint (see
-                                   ///< `Deformer::deform`); closed meshes only; default off,
-                                   ///< as in the paper (whose graph term only resists the loss)
+    bool preserve_volume = false;  ///< hold the signed volume of every part (a connected part
+                                   ///< of the mesh, or several the system couples) at its rest
+                                   ///< value: each solve then gives the energy's minimiser
+                                   ///< under that constraint (see `Deformer::deform`); closed
+                                   ///< meshes only; default off, as in the paper (whose graph
+                                   ///< term only resists the loss)
 
     /// The report's system: uniform row-normalised weights, hop distance, linear falloff,
     /// matrix blend, LU, soft constraints of weight 1.
@@ -195,21 +196,27 @@ class Deformer
     /// than that fraction of the rest bounding-box diagonal.
     ///
     /// With `options.preserve_volume` every solve (the pose's and each refinement's) is replaced
-    /// by the energy's minimiser under V_c(x) = V_c(P) for every connected part c, V_c the
-    /// signed volume of its triangles: the stationary point of E(x) − Σ_c λ_c (V_c(x) − V_c(P)),
-    /// where the solution x* gains Σ_c λ_c u_c with u = M⁻¹ ∇V(x) over the unknowns (M the
-    /// factored matrix; the parts decouple in it, so one 3-column back-substitution serves
-    /// them all). From x = x* it repeats: u at the current x, each λ_c the root of the cubic
-    /// V_c(x* + λ u_c) = V_c(P) nearest its last value, x = x* + Σ_c λ_c u_c, until a step moves
-    /// no point farther than 1e-10 of the rest bounding-box diagonal; each repetition costs one
-    /// back-substitution (the matrix blend's pose then back-substitutes too). Soft constraints
-    /// yield to it a little (their targets are terms of E); held points do not move.
+    /// by the energy's minimiser under V_c(x) = V_c(P) for every part c, V_c the signed volume of
+    /// its triangles: the stationary point of E(x) − Σ_c λ_c (V_c(x) − V_c(P)). A part is a
+    /// connected part of the mesh, or several that the system couples (a hand-edited graph
+    /// joining them), whose volumes are then held as one sum. The solution x* becomes
+    /// x* + Σ_c μ_c u_c, u = M⁻¹ ∇(6V)(x) over the unknowns (M the factored matrix; the parts
+    /// decouple in it, so one 3-column back-substitution serves them all; μ_c is λ_c up to
+    /// constant factors). From x = x* it repeats: u at the current x, each μ_c the root of the
+    /// cubic V_c(x* + μ u_c) = V_c(P) that Newton's method converges to from its last value (0 at
+    /// first), x = x* + Σ_c μ_c u_c, until a step moves no point farther than 1e-10 of the rest
+    /// bounding-box diagonal. Every iterate has the rest volumes; the repetitions make it
+    /// stationary, each at the cost of one back-substitution (how many a pose takes: docs/vgl.md;
+    /// the matrix blend's pose then back-substitutes too). Soft constraints yield to it a little
+    /// (their targets are terms of E); held points do not move, and a part with every point held
+    /// keeps whatever volume they give it.
     /// \param statistics  if given, receives the iterations run, the last one's step and the
     ///        volume constraint's back-substitutions
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
-    /// \throw SolverError when the volume constraint's iteration does not converge (a part whose
-    ///        volume its free points cannot restore).
+    /// \throw SolverError when the volume constraint's iteration does not converge, or Newton's
+    ///        method reaches no root of a part's cubic (its free points cannot restore its volume);
+    ///        a pose with non-finite positions is returned as the solve gave it.
     Positions deform(const HandleTransform& transform, RefinementStatistics* statistics = nullptr) const;
 
     /// The general solve: any per-vertex transforms and any targets.
