@@ -128,7 +128,7 @@ void run(const BenchArguments& a, const CLI::App& command)
     for (int r = 0; r < a.repetitions; ++r)
     {
         auto start = Clock::now();
-        Deformer deformer(mesh, options);
+        Deformer deformer = new_session(a.edit, edit, options);
         try
         {
             deformer.set_constraints(edit.handle, edit.fixed, edit.region);

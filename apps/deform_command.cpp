@@ -92,7 +92,7 @@ void run(const DeformArguments& a, const CLI::App& command)
     const Mesh& mesh = edit.file.mesh;
 
     auto start = Clock::now();
-    Deformer deformer(mesh, options);
+    Deformer deformer = new_session(a.edit, edit, options);
     try
     {
         deformer.set_constraints(edit.handle, edit.fixed, edit.region);

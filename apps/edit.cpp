@@ -205,6 +205,20 @@ VertexIndices union_of(const std::vector<std::string>& specs, const MeshFile& fi
 
 }  // namespace
 
+Deformer new_session(const EditArguments& a, const Edit& edit, const DeformationOptions& options)
+{
+    try
+    {
+        return Deformer(edit.file.mesh, options);
+    }
+    catch (const InvalidInput& e)
+    {
+        if (options.method != Method::Volumetric)
+            throw;
+        throw InvalidInput("--method vgl: " + a.input + ": " + e.what());
+    }
+}
+
 Edit load_edit(const EditArguments& a, const Log& log)
 {
     // The transform's words first: a typo costs no load.

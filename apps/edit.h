@@ -88,4 +88,8 @@ struct Edit
 /// \throw InvalidInput or IoError naming the option or file.
 Edit load_edit(const EditArguments& arguments, const Log& log);
 
+/// A session on the edit's mesh (for vgl its graph built).
+/// \throw InvalidInput naming `--method vgl` and the input file when the graph refuses the mesh.
+Deformer new_session(const EditArguments& arguments, const Edit& edit, const DeformationOptions& options);
+
 }  // namespace lapdeform::cli

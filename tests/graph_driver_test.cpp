@@ -66,6 +66,16 @@ TEST_F(GraphDriver, RefusesOpenMeshesInOneLine)
     EXPECT_NE(r.err.find("sheet.obj"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("open"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "graph.obj"));
+    // So does every command that solves with vgl, naming the option and the file.
+    for (const char* command : {"deform sheet.obj -o out.obj", "bench sheet.obj", "compare sheet.obj"})
+    {
+        const test::Outcome s = run(std::string(command) + " --handle box:3,3,-1,5,5,1 --method vgl --quiet");
+        EXPECT_EQ(s.exit_code, 1) << command;
+        EXPECT_EQ(s.stderr_lines(), 1) << s.err;
+        EXPECT_NE(s.err.find("--method vgl: sheet.obj: "), std::string::npos) << s.err;
+        EXPECT_NE(s.err.find("open"), std::string::npos) << s.err;
+    }
+    EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
 }
 
 TEST_F(GraphDriver, RefusesBadOptionsAndOutputs)
