@@ -1,7 +1,6 @@
 #include "detail/disjoint_sets.h"
 
 #include <lapdeform/bvh.h>
-
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 

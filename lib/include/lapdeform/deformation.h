@@ -24,7 +24,9 @@
 /// SGP 2007) and Lipman et al. ("Differential Coordinates for Interactive Mesh Editing", SMI
 /// 2004) applied to this energy: a local step fits each point's rotation to its one-ring in the
 /// current solution (`fit_rotations`), a global step solves again with those rotations — a
-/// back-substitution with the same factor.
+/// back-substitution with the same factor. `DeformationOptions::preserve_volume` makes every
+/// solve the minimiser of E under the rest volume of each part, by back-substitutions with the
+/// same factor too.
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
