@@ -21,18 +21,9 @@ namespace {
 constexpr double kExact = 1e-9;  // relative to the mesh's size: what the issue asks of rigid motions
 constexpr double kRelativeStepTolerance = 1e-6;  // a refinement step measured on two scales of one mesh
 
-double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
-
-double max_distance(const Positions& A, const Positions& B) { return (A - B).rowwise().norm().maxCoeff(); }
-
-VertexIndices vertices_where(const Mesh& mesh, const std::function<bool(const Vec3&)>& inside)
-{
-    VertexIndices v;
-    for (auto h : mesh.vertices())
-        if (inside(point(mesh, h)))
-            v.push_back(h.idx());
-    return v;
-}
+using test::diagonal;
+using test::max_distance;
+using test::vertices_where;
 
 // A bar along x, handle = its right end, fixed = its left end.
 struct BarCase

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <vector>
 
@@ -120,6 +121,22 @@ struct RigidMotion
     Positions fixed_targets;
     std::vector<Mat3> transforms;
 };
+
+/// The diagonal of P's bounding box: the unit of the tests' tolerances on positions.
+inline double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
+
+/// The largest distance between corresponding rows of A and B.
+inline double max_distance(const Positions& A, const Positions& B) { return (A - B).rowwise().norm().maxCoeff(); }
+
+/// The vertices of `mesh` whose point satisfies `inside`, ascending.
+inline VertexIndices vertices_where(const Mesh& mesh, const std::function<bool(const Vec3&)>& inside)
+{
+    VertexIndices v;
+    for (auto h : mesh.vertices())
+        if (inside(point(mesh, h)))
+            v.push_back(h.idx());
+    return v;
+}
 
 inline RigidMotion rigid_motion(const Mesh& mesh, const VertexIndices& handle,
                                 const VertexIndices& fixed, const HandleTransform& motion)

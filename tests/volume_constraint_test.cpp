@@ -24,18 +24,9 @@ constexpr double kVolumeExact = 1e-10;  // of V'/V: what the constraint holds
 // iteration stops at steps of 1e-10 of the diagonal; measured on the bar: 2e-10).
 constexpr double kStationary = 1e-8;
 
-double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
-
-double max_distance(const Positions& A, const Positions& B) { return (A - B).rowwise().norm().maxCoeff(); }
-
-VertexIndices vertices_where(const Mesh& mesh, const std::function<bool(const Vec3&)>& inside)
-{
-    VertexIndices v;
-    for (auto h : mesh.vertices())
-        if (inside(point(mesh, h)))
-            v.push_back(h.idx());
-    return v;
-}
+using test::diagonal;
+using test::max_distance;
+using test::vertices_where;
 
 // Two bars along x (10 × 1 × 1), the second 4 units above the first: two closed parts.
 Mesh two_bars()

@@ -17,9 +17,8 @@ namespace {
 
 constexpr double kExact = 1e-9;  // relative to the bounding-box diagonal
 
-double diagonal(const Positions& P) { return (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm(); }
-
-double max_distance(const Positions& A, const Positions& B) { return (A - B).rowwise().norm().maxCoeff(); }
+using test::diagonal;
+using test::max_distance;
 
 // A bar along x (10 × 1 × 1), handle = its right end, fixed = its left end.
 struct BarCase
