@@ -4,7 +4,9 @@
 //   build/bench/lapdeform_bench --benchmark_repetitions=15 --benchmark_report_aggregates_only=true
 //
 // Setup is assembly + analysis + factorisation (Deformer construction and set_constraints);
-// a pose is one `deform` call: T_i, the right-hand side and the back-substitution.
+// a new handle is `set_constraints` again in a session, which reuses the symbolic analysis while
+// the unknowns stay the same (always, for soft constraints on the whole mesh); a pose is one
+// `deform` call: T_i, the right-hand side and the back-substitution.
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/mesh_io.h>
@@ -66,6 +68,15 @@ void setup(benchmark::State& state, const Scene& scene, bool report)
     state.counters["vertices"] = static_cast<double>(scene.mesh.n_vertices());
 }
 
+void new_handle(benchmark::State& state, const Scene& scene, bool report)
+{
+    Deformer deformer(scene.mesh, options_for(report));
+    deformer.set_constraints(scene.handle);
+    for (auto _ : state)
+        deformer.set_constraints(scene.handle);
+    state.counters["vertices"] = static_cast<double>(scene.mesh.n_vertices());
+}
+
 void pose(benchmark::State& state, const Scene& scene, bool report)
 {
     Deformer deformer(scene.mesh, options_for(report));
@@ -85,6 +96,9 @@ void register_scene(const std::string& name, const Scene& scene)
         const std::string system = report ? "report" : "paper";
         benchmark::RegisterBenchmark(("setup/" + name + "/" + system).c_str(),
                                      [&scene, report](benchmark::State& s) { setup(s, scene, report); })
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark(("new-handle/" + name + "/" + system).c_str(),
+                                     [&scene, report](benchmark::State& s) { new_handle(s, scene, report); })
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark(("pose/" + name + "/" + system).c_str(),
                                      [&scene, report](benchmark::State& s) { pose(s, scene, report); })

@@ -5,6 +5,7 @@
 #include "test_printers.h"
 #include "test_solvers.h"
 
+#include <lapdeform/bvh.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/metrics.h>
@@ -39,14 +40,8 @@ Mesh two_bars()
     {
         for (auto v : bar.vertices())
             points.push_back(point(bar, v) + Vec3(0, 4.0 * copy, 0));
-        for (auto f : bar.faces())
-        {
-            std::array<int, 3> t{};
-            int k = 0;
-            for (auto v : bar.fv_range(f))
-                t[static_cast<std::size_t>(k++)] = v.idx() + copy * n;
-            faces.push_back(t);
-        }
+        for (const auto& [a, b, c] : triangles_of(bar))
+            faces.push_back({a + copy * n, b + copy * n, c + copy * n});
     }
     return test::make_mesh(points, faces);
 }
@@ -60,17 +55,10 @@ Mesh variant(const Mesh& mesh, bool reversed, bool isolated)
         points.push_back(point(mesh, v));
     if (isolated)
         points.push_back({5, 3, 3});
-    std::vector<std::array<int, 3>> faces;
-    for (auto f : mesh.faces())
-    {
-        std::array<int, 3> t{};
-        int k = 0;
-        for (auto v : mesh.fv_range(f))
-            t[static_cast<std::size_t>(k++)] = v.idx();
-        if (reversed)
+    std::vector<std::array<int, 3>> faces = triangles_of(mesh);
+    if (reversed)
+        for (auto& t : faces)
             std::swap(t[1], t[2]);
-        faces.push_back(t);
-    }
     return test::make_mesh(points, faces);
 }
 
@@ -78,19 +66,9 @@ Mesh variant(const Mesh& mesh, bool reversed, bool isolated)
 double part_volume(const Mesh& mesh, const Positions& x, const std::function<bool(int)>& in_part)
 {
     double six = 0.0;
-    for (auto f : mesh.faces())
-    {
-        std::array<Vec3, 3> p;
-        std::array<int, 3> v{};
-        int k = 0;
-        for (auto h : mesh.fv_range(f))
-        {
-            v[static_cast<std::size_t>(k)] = h.idx();
-            p[static_cast<std::size_t>(k++)] = x.row(h.idx()).transpose();
-        }
-        if (in_part(v[0]))
-            six += p[0].dot(p[1].cross(p[2]));
-    }
+    for (const auto& [a, b, c] : triangles_of(mesh))
+        if (in_part(a))
+            six += Vec3(x.row(a)).dot(Vec3(x.row(b)).cross(Vec3(x.row(c))));
     return six / 6.0;
 }
 
@@ -171,18 +149,12 @@ TEST(VolumeConstraint, SolutionIsTheConstrainedMinimiser)
             free[static_cast<std::size_t>(v)] = c == ConstraintMode::Soft;
         }
         Positions volume_gradient = Positions::Zero(x.rows(), 3);
-        for (auto f : bar.mesh.faces())
-        {
-            std::array<int, 3> v{};
-            int k = 0;
-            for (auto h : bar.mesh.fv_range(f))
-                v[static_cast<std::size_t>(k++)] = h.idx();
+        for (const auto& t : triangles_of(bar.mesh))
             for (int j = 0; j < 3; ++j)
             {
-                const Vec3 b = x.row(v[(j + 1) % 3]), d = x.row(v[(j + 2) % 3]);
-                volume_gradient.row(v[j]) += b.cross(d).transpose();
+                const Vec3 next = x.row(t[(j + 1) % 3]), last = x.row(t[(j + 2) % 3]);
+                volume_gradient.row(t[j]) += next.cross(last).transpose();
             }
-        }
         for (std::size_t v = 0; v < free.size(); ++v)
             if (!free[v])
             {
