@@ -26,17 +26,19 @@ add_executable(lapdeform_tests
   volumetric_deformation_test.cpp
   volume_constraint_test.cpp
   graph_driver_test.cpp
+  sparse_symbolic_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
+# Some units below the public headers (lib/src/detail) have tests of their own.
+target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(lapdeform_tests PRIVATE
   LAPDEFORM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   $<$<TARGET_EXISTS:lapdeform_driver>:LAPDEFORM_DRIVER="$<TARGET_FILE:lapdeform_driver>">)
 if(TARGET lapdeform_driver)
   add_dependencies(lapdeform_tests lapdeform_driver)
 endif()
-if(LAPDEFORM_WITH_CHOLMOD)  # a unit of the CHOLMOD back ends, below the public headers
+if(LAPDEFORM_WITH_CHOLMOD)  # a unit of the CHOLMOD back ends
   target_sources(lapdeform_tests PRIVATE prefault_test.cpp)
-  target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 endif()
 if(TARGET lapdeform_render)
   target_sources(lapdeform_tests PRIVATE render_test.cpp)

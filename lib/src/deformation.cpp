@@ -37,16 +37,24 @@ using detail::DisjointSets;
 
 constexpr int kUnknown = -1;  // Role::index of a vertex that is not held
 
-// Throws unless every connected part of K's graph (two points coupled by a non-zero entry of
-// KᵀK) holds a constrained point: otherwise the system is singular on that part.
-void check_every_part_constrained(const SparseMatrix& KtK, const std::vector<char>& constrained)
+// Throws unless every connected part of K's graph (two points coupled by a row of K with
+// non-zero entries for both) holds a constrained point: otherwise the system is singular on that
+// part. The rows are K's, not KᵀK's entries: the same parts, from a third as many entries.
+void check_every_part_constrained(const SparseMatrix& K, const std::vector<char>& constrained)
 {
-    const int n = static_cast<int>(KtK.rows());
+    const int n = static_cast<int>(K.cols());
     DisjointSets parts(n);
-    for (int j = 0; j < KtK.outerSize(); ++j)
-        for (SparseMatrix::InnerIterator it(KtK, j); it; ++it)
+    std::vector<int> row_point(static_cast<std::size_t>(K.rows()), -1);  // a point of each row
+    for (int j = 0; j < K.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(K, j); it; ++it)
             if (it.value() != 0.0)
-                parts.unite(static_cast<int>(it.row()), j);
+            {
+                int& point = row_point[static_cast<std::size_t>(it.row())];
+                if (point < 0)
+                    point = j;
+                else
+                    parts.unite(point, j);
+            }
     std::vector<char> part_constrained(n, 0);
     std::vector<int> size(n, 0);
     for (int i = 0; i < n; ++i)
@@ -811,9 +819,12 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         d.rest = positions(mesh);
     }
     const SparseMatrix& K = d.K();
-    // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix, 20–30 %
-    // faster than through a column-major copy of Kᵀ (tiger's LᵀL: 1.7 against 2.4 ms).
-    d.KtK = K.transpose() * K;
+    // Kᵀ as an expression, which Eigen multiplies as a row-major operand (20–30 % faster than
+    // through a column-major copy of Kᵀ), and the product written straight into KtK: a plain
+    // `=` of a sparse product assumes aliasing and copies a temporary (tiger's LᵀL: 1.8 ms
+    // against 2.2).
+    d.KtK = Eigen::Product<Eigen::Transpose<const SparseMatrix>, SparseMatrix, Eigen::AliasFreeProduct>(
+        K.transpose(), K);
     d.delta = K * d.rest;
     const Positions vertices = d.rest.topRows(d.n);
     d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
@@ -888,7 +899,7 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             unknowns.push_back(i);
         }
     }
-    check_every_part_constrained(d.KtK, constrained);
+    check_every_part_constrained(d.K(), constrained);
 
     StrengthField strength = strength_field(d.mesh, handle, d.options.strength, fixed);
 

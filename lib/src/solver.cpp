@@ -3,6 +3,7 @@
 #include <lapdeform/solver.h>
 
 #include "detail/address_space.h"
+#include "detail/sparse_symbolic.h"
 #if LAPDEFORM_HAS_CHOLMOD
 #include "detail/cholmod_factor.h"
 #endif
@@ -85,30 +86,6 @@ std::string describe(Eigen::ComputationInfo info)
            std::equal(inner, inner + At.nonZeros(), A.innerIndexPtr());
 }
 
-// The number of non-zeros of the Cholesky factor of a symmetric matrix with A's pattern (both
-// triangles stored), diagonal included, in A's order: row k of L is the set of nodes reached from
-// row k's entries by climbing the elimination tree, which grows as the rows are visited.
-double cholesky_nonzeros(const SparseMatrix& A)
-{
-    const int n = static_cast<int>(A.cols());
-    std::vector<int> parent(static_cast<std::size_t>(n), -1);
-    std::vector<int> visited(static_cast<std::size_t>(n), -1);  // the last row that reached a node
-    double count = n;
-    for (int k = 0; k < n; ++k)
-    {
-        visited[k] = k;
-        for (SparseMatrix::InnerIterator it(A, k); it; ++it)  // column k above the diagonal = row k
-            for (int i = static_cast<int>(it.row()); i < k && visited[i] != k; i = parent[i])
-            {
-                if (parent[i] == -1)
-                    parent[i] = k;
-                visited[i] = k;
-                ++count;
-            }
-    }
-    return count;
-}
-
 // Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
 // pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
 // values into place instead of permuting the matrix again.
@@ -123,25 +100,22 @@ struct PermutedLU
 
     void analyze(const SparseMatrix& A)
     {
-        // AMD on A's own pattern, expanded from its lower triangle: A is symmetric, so A + Aᵀ,
-        // which AMDOrdering forms for a plain matrix, would be A's pattern again.
+        // AMD on a copy of A's pattern, which already is what Eigen's AMDOrdering builds for
+        // the routine (both triangles and the diagonal): A + Aᵀ of a plain matrix, or a triangle
+        // expanded, would cost a pass more (0.4 ms of the tiger's report setup).
         assert(A.isCompressed() && structurally_symmetric(A));
-        Eigen::AMDOrdering<int>()(A.selfadjointView<Eigen::Lower>(), P);
+        SparseMatrix pattern = A;  // the ordering works in it
+        Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
-        SparseMatrix index = A;
-        for (Eigen::Index k = 0; k < index.nonZeros(); ++k)
-            index.valuePtr()[k] = static_cast<double>(k);
-        PA = index.twistedBy(P_inverse);
-        source.resize(static_cast<std::size_t>(PA.nonZeros()));
-        for (Eigen::Index j = 0; j < PA.nonZeros(); ++j)
-            source[static_cast<std::size_t>(j)] = static_cast<int>(PA.valuePtr()[j]);
+        detail::permute_symmetric(A, P, P_inverse, PA, source);
+        gather(A);
         lu.isSymmetric(true);
         lu.setPivotThreshold(kLUPivotThreshold);
         // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
         // indices of U, as many values of L, a quarter as many row indices of L.
         const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
         const double fill =
-            std::max(4.0, std::ceil(kLUStorageMargin * cholesky_nonzeros(PA) / entries));
+            std::max(4.0, std::ceil(kLUStorageMargin * detail::cholesky_nonzeros(PA) / entries));
         lu.set_fill_factor(static_cast<Eigen::Index>(fill));
         storage_bytes =
             static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int)));
@@ -155,11 +129,17 @@ struct PermutedLU
         assert(A.isCompressed() && A.nonZeros() == static_cast<Eigen::Index>(source.size()));
         if (!storage_allocated)  // later factorisations reuse it
             detail::require_address_space(storage_bytes);
+        gather(A);
+        lu.factorize(PA);
+        storage_allocated = true;
+    }
+
+    // PA's values from A's.
+    void gather(const SparseMatrix& A)
+    {
         const double* values = A.valuePtr();
         for (std::size_t j = 0; j < source.size(); ++j)
             PA.valuePtr()[j] = values[source[j]];
-        lu.factorize(PA);
-        storage_allocated = true;
     }
 };
 

@@ -1,0 +1,26 @@
+#pragma once
+// Symbolic kernels on sparse matrices with a symmetric pattern, for the solver module's LU.
+
+#include <Eigen/SparseCore>
+
+#include <vector>
+
+namespace lapdeform::detail {
+
+/// PA = P⁻¹AP, that is PA(r, c) = A(P(r), P(c)), compressed with ascending rows, and per entry
+/// of PA the index in A's value array of the entry it holds (`source`); PA's values are left
+/// unset (gather them through `source`).
+/// \pre A is compressed, its pattern symmetric (both triangles stored); P_inverse = P⁻¹
+void permute_symmetric(const Eigen::SparseMatrix<double>& A,
+                       const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P,
+                       const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P_inverse,
+                       Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
+
+/// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
+/// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
+/// and Peyton (1994) from the elimination tree and its postorder, as in Davis's CSparse
+/// (cs_counts), in O(nnz(A)·α) steps rather than one per entry of the factor.
+/// \pre A is compressed with ascending rows, its pattern symmetric (both triangles stored)
+double cholesky_nonzeros(const Eigen::SparseMatrix<double>& A);
+
+}  // namespace lapdeform::detail
