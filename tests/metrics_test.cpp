@@ -101,6 +101,30 @@ TEST(Metrics, SignedVolumeOfABarIsLengthTimesWidthSquared)
     EXPECT_NEAR(signed_volume(make_bar(3.0, 0.5, 7, 5).mesh), 0.75, kRoundoff);
 }
 
+// The same closed mesh far from the origin: the volume is translation invariant, and measured
+// about the points' mean it keeps its digits (summed from the origin, products of coordinates of
+// 2e3 cancel to about 1e-8 of it).
+TEST(Metrics, SignedVolumeFarFromTheOriginKeepsItsDigits)
+{
+    constexpr double kFarRoundoff = 1e-11;  // positions of 2e3 hold 4.5e-13 of absolute round-off
+    const Mesh sphere = make_icosphere(3);
+    const Eigen::RowVector3d offset(1e3, -2e3, 5e2);
+    const Positions far = positions(sphere).rowwise() + offset;
+    EXPECT_NEAR(signed_volume(sphere, far) / signed_volume(sphere), 1.0, kFarRoundoff);
+}
+
+// An open mesh keeps the value from the origin: a flat grid of area A at height z spans a cone
+// of volume A·z/3 from the origin, wherever it lies in x and y.
+TEST(Metrics, SignedVolumeOfAnOpenMeshIsTheConeFromTheOrigin)
+{
+    const Mesh grid = make_grid(4, 3, 0.5);  // area 2 × 1.5, normal +z
+    for (const Eigen::RowVector3d& offset : {Eigen::RowVector3d(0, 0, 2), Eigen::RowVector3d(-7, 3, 2)})
+    {
+        const Positions lifted = positions(grid).rowwise() + offset;
+        EXPECT_NEAR(signed_volume(grid, lifted), 3.0 * 2.0 / 3.0, kRoundoff);
+    }
+}
+
 TEST(Metrics, RigidMotionDistortsNothing)
 {
     const std::vector<std::pair<const char*, Mesh>> meshes{

@@ -237,11 +237,7 @@ TEST(VolumeConstraint, CommutesWithTranslatingTheProblem)
     Positions expected = deform(bar.mesh, bar.handle, bar.fixed, bar.bend, held());
     expected.rowwise() += offset.transpose();
     const Positions x = deform(moved, bar.handle, bar.fixed, bend, held());
-    // Measured back at the origin: `signed_volume` sums from the origin, where coordinates of
-    // 2e3 would cancel to 2e-8 of it.
-    Positions back = x;
-    back.rowwise() -= offset.transpose();
-    EXPECT_NEAR(signed_volume(bar.mesh, back) / signed_volume(bar.mesh), 1.0, kVolumeExact);
+    EXPECT_NEAR(signed_volume(bar.mesh, x) / signed_volume(bar.mesh), 1.0, kVolumeExact);
     EXPECT_LT(max_distance(x, expected), kExact * diagonal(expected));
 }
 
