@@ -15,6 +15,7 @@ add_library(lapdeform
   src/validation.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
+  src/detail/cubic.cpp
   src/detail/sparse_symbolic.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)

@@ -1,3 +1,4 @@
+#include "detail/cubic.h"
 #include "detail/disjoint_sets.h"
 
 #include <lapdeform/bvh.h>
@@ -299,35 +300,6 @@ RotationWeights rotation_weights(const SparseMatrix& L, const VolumetricGraph* g
 // stiffness, so a converging edit takes a handful (docs/vgl.md).
 constexpr double kVolumeTolerance = 1e-10;
 constexpr int kVolumeIterations = 100;
-// Newton's method on a part's cubic: at most this many steps, done once a step is below this
-// many ulps of the root or the cubic's value below this many ulps of its terms' sizes.
-constexpr int kNewtonSteps = 100;
-constexpr double kNewtonUlps = 8.0;
-
-// The real root of c₀ + c₁μ + c₂μ² + c₃μ³ = 0 that Newton's method converges to from `start`,
-// or NaN if it reaches none.
-double cubic_root(const Eigen::Vector4d& c, double start)
-{
-    const double tolerance = kNewtonUlps * std::numeric_limits<double>::epsilon();
-    double mu = start;
-    for (int step = 0; step < kNewtonSteps; ++step)
-    {
-        const double f = ((c[3] * mu + c[2]) * mu + c[1]) * mu + c[0];
-        const double size =
-            std::abs(c[0]) + std::abs(c[1] * mu) + std::abs(c[2] * mu * mu) + std::abs(c[3] * mu * mu * mu);
-        if (std::abs(f) <= tolerance * size)
-            return mu;  // round-off level: no step can do better
-        const double slope = (3.0 * c[3] * mu + 2.0 * c[2]) * mu + c[1];
-        if (slope == 0.0 || !std::isfinite(slope))
-            break;
-        const double delta = f / slope;
-        mu -= delta;
-        if (std::abs(delta) <= tolerance * std::abs(mu))
-            return mu;
-    }
-    return std::numeric_limits<double>::quiet_NaN();
-}
-
 double triple_product(const Vec3& a, const Vec3& b, const Vec3& c) { return a.dot(b.cross(c)); }
 
 }  // namespace
@@ -453,8 +425,8 @@ struct Deformer::Impl
 
     // The minimiser under the volume constraint (see `Deformer::deform`) that starts from the
     // unconstrained solution x* (`solved_points` rows); counts its back-substitutions.
-    // \throw SolverError when a part's cubic has no root Newton's method reaches, or the
-    //        iteration does not converge
+    // \throw SolverError when a part's cubic has no real root, or the iteration does not
+    //        converge
     Positions hold_volume(const Positions& x_star, int& solves) const
     {
         const auto u = static_cast<Eigen::Index>(unknowns.size());
@@ -514,11 +486,11 @@ struct Deformer::Impl
                     continue;  // every point of the part is held: nothing can restore it
                 Eigen::Vector4d coefficients = cubic.row(part).transpose();
                 coefficients[0] -= rest_volume(part);
-                mu(part) = cubic_root(coefficients, mu(part));
+                mu(part) = detail::cubic_root(coefficients, mu(part));
                 if (!std::isfinite(mu(part)))
                     throw SolverError("Deformer::deform: the volume constraint found no volume-keeping "
                                       "step for part " + std::to_string(part) +
-                                      " (Newton's method reached no root of its cubic)");
+                                      " (its cubic has no real root)");
             }
             Positions next = x_star;
             for (Eigen::Index p = 0; p < next.rows(); ++p)
