@@ -120,13 +120,13 @@ void run(const DeformArguments& a, const CLI::App& command)
     std::vector<double> pose_ms;
     double write_ms = 0.0;
     Positions last;
-    RefinementStatistics refinement;  // of the last pose
+    PoseStatistics statistics;  // of the last pose
     Mesh result = mesh;
     for (int k = 0; k < a.frames; ++k)
     {
         const double u = a.frames == 1 ? 1.0 : static_cast<double>(k) / (a.frames - 1);
         start = Clock::now();
-        last = deformer.deform(partial_transform(edit.transform, u), &refinement);
+        last = deformer.deform(partial_transform(edit.transform, u), &statistics);
         const Positions& x = last;
         pose_ms.push_back(milliseconds_since(start));
         start = Clock::now();
@@ -139,10 +139,10 @@ void run(const DeformArguments& a, const CLI::App& command)
     }
     const double median_ms = median(pose_ms);
     if (options.rotation_iterations > 0)
-        log.line("refine   " + std::to_string(refinement.iterations) + " iterations, last step " +
-                 format_number(refinement.last_step) + " of the bounding-box diagonal");
+        log.line("refine   " + std::to_string(statistics.iterations) + " iterations, last step " +
+                 format_number(statistics.last_step) + " of the bounding-box diagonal");
     if (options.preserve_volume)
-        log.line("volume   held with " + std::to_string(refinement.volume_solves) +
+        log.line("volume   held with " + std::to_string(statistics.volume_solves) +
                  " back-substitutions in the last pose");
     if (!a.picture.empty())
     {
@@ -188,9 +188,9 @@ void run(const DeformArguments& a, const CLI::App& command)
               {"zero_rows", lap.zero_rows.size()}}},
             {"refinement",
              options.rotation_iterations > 0
-                 ? nlohmann::json{{"iterations", refinement.iterations}, {"last_step", refinement.last_step}}
+                 ? nlohmann::json{{"iterations", statistics.iterations}, {"last_step", statistics.last_step}}
                  : nlohmann::json()},
-            {"volume_solves", options.preserve_volume ? nlohmann::json(refinement.volume_solves)
+            {"volume_solves", options.preserve_volume ? nlohmann::json(statistics.volume_solves)
                                                       : nlohmann::json()},
             {"strength",
              {{"max_distance", deformer.strength().max_distance},

@@ -101,7 +101,7 @@ class Model
     const VertexIndices& handle() const { return handle_; }
     double setup_ms() const { return setup_ms_; }
     double solve_ms() const { return solve_ms_; }
-    const RefinementStatistics& refinement() const { return refinement_; }
+    const PoseStatistics& statistics() const { return statistics_; }
     const std::string& status() const { return status_; }
 
     /// Rebuilds the Deformer: new handle, fixed set or options. On a bad selection the previous
@@ -146,7 +146,7 @@ class Model
         try
         {
             const auto start = Clock::now();
-            current_ = deformer_->deform(transform(), &refinement_);
+            current_ = deformer_->deform(transform(), &statistics_);
             solve_ms_ = milliseconds_since(start);
         }
         catch (const Error& e)
@@ -204,7 +204,7 @@ class Model
     VertexIndices handle_;
     std::unique_ptr<Deformer> deformer_;
     double setup_ms_ = 0.0, solve_ms_ = 0.0;
-    RefinementStatistics refinement_;  // of the current pose
+    PoseStatistics statistics_;  // of the current pose
     std::string status_;
 };
 
@@ -485,8 +485,8 @@ int controls(Model& model, Controls& ui)
         ImGui::Text("setup %s, solve %s", format_ms(model.setup_ms()).c_str(),
                     format_ms(model.solve_ms()).c_str());
         if (o.rotation_iterations > 0)
-            ImGui::Text("%d refinements, last step %s", model.refinement().iterations,
-                        format_number(model.refinement().last_step).c_str());
+            ImGui::Text("%d refinements, last step %s", model.statistics().iterations,
+                        format_number(model.statistics().last_step).c_str());
         ImGui::TextWrapped("%s", model.status().c_str());
     }
     ImGui::Checkbox("strength field colours", &s.show_field);

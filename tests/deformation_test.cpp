@@ -260,7 +260,7 @@ TEST(RotationIterations, StatisticsCountEveryIterationWithoutATolerance)
     {
         Deformer deformer(bar.mesh, refined(iterations));
         deformer.set_constraints(bar.handle, bar.fixed);
-        RefinementStatistics s{-1, -1.0};
+        PoseStatistics s{-1, -1.0};
         deformer.deform(bend, &s);
         EXPECT_EQ(s.iterations, iterations);
         if (iterations == 0)
@@ -282,7 +282,7 @@ TEST(RotationIterations, ToleranceStopsAtTheFirstStepBelowIt)
     o.rotation_tolerance = tolerance;
     Deformer deformer(bar.mesh, o);
     deformer.set_constraints(bar.handle, bar.fixed);
-    RefinementStatistics converged;
+    PoseStatistics converged;
     const Positions x = deformer.deform(bend, &converged);
     ASSERT_LT(converged.iterations, budget);
     ASSERT_GT(converged.iterations, 1);
@@ -292,7 +292,7 @@ TEST(RotationIterations, ToleranceStopsAtTheFirstStepBelowIt)
     {
         Deformer exact(bar.mesh, refined(iterations));
         exact.set_constraints(bar.handle, bar.fixed);
-        RefinementStatistics s;
+        PoseStatistics s;
         const Positions y = exact.deform(bend, &s);
         EXPECT_EQ(s.iterations, iterations);
         if (iterations == converged.iterations)
@@ -315,7 +315,7 @@ TEST(RotationIterations, StepsAreRelativeToTheBoundingBox)
     const double tolerance = 1e-3;
     DeformationOptions o = refined(200);
     o.rotation_tolerance = tolerance;
-    RefinementStatistics steps[2];
+    PoseStatistics steps[2];
     for (int k = 0; k < 2; ++k)
     {
         const double scale = k == 0 ? 1.0 : 1000.0;
@@ -340,7 +340,7 @@ TEST(RotationIterations, SetRefinementEqualsConstructingWithIt)
         o.rotation_tolerance = 1e-3;
         Deformer built(bar.mesh, o);
         built.set_constraints(bar.handle, bar.fixed);
-        RefinementStatistics a, b;
+        PoseStatistics a, b;
         EXPECT_EQ(session.deform(bend, &a), built.deform(bend, &b)) << to_string(i);
         EXPECT_EQ(a.iterations, b.iterations);
         EXPECT_EQ(session.options().rotation_iterations, 4);
@@ -380,7 +380,7 @@ TEST(RotationIterations, TheIdentityConvergesAtOnce)
     o.rotation_tolerance = 1e-12;
     Deformer deformer(bar.mesh, o);
     deformer.set_constraints(bar.handle, bar.fixed);
-    RefinementStatistics s;
+    PoseStatistics s;
     deformer.deform(HandleTransform{}, &s);
     EXPECT_EQ(s.iterations, 1);
     EXPECT_LE(s.last_step, 1e-12);

@@ -106,7 +106,7 @@ TEST(VolumeConstraint, HoldsTheVolumeOfABentBar)
             {
                 Deformer deformer(bar.mesh, held(m, i, c));
                 deformer.set_constraints(bar.handle, bar.fixed);
-                RefinementStatistics statistics;
+                PoseStatistics statistics;
                 const Positions x = deformer.deform(bar.bend, &statistics);
                 EXPECT_NEAR(bar.volume_ratio(x), 1.0, kVolumeExact)
                     << to_string(m) << ", " << to_string(i) << ", " << to_string(c);
@@ -215,7 +215,7 @@ TEST(VolumeConstraint, EveryBackEndAndPosePathAgree)
                     q.row(k) = bar.bend.apply(P.row(bar.handle[k]).transpose()).transpose();
                 for (std::size_t k = 0; k < bar.fixed.size(); ++k)
                     f.row(k) = P.row(bar.fixed[k]);
-                RefinementStatistics statistics;
+                PoseStatistics statistics;
                 EXPECT_LT(max_distance(deformer.deform(T, q, f, &statistics), reference), kExact * diagonal(reference))
                     << to_string(m) << ", " << to_string(s) << ", " << to_string(i);
                 EXPECT_GT(statistics.volume_solves, 1);
@@ -333,10 +333,10 @@ TEST(VolumeConstraint, RefinementHoldsItInEveryStep)
             DeformationOptions o = held(m, i);
             Deformer deformer(bar.mesh, o);
             deformer.set_constraints(bar.handle, bar.fixed);
-            RefinementStatistics once;
+            PoseStatistics once;
             deformer.deform(bar.bend, &once);
             deformer.set_refinement(3);
-            RefinementStatistics statistics;
+            PoseStatistics statistics;
             const Positions x = deformer.deform(bar.bend, &statistics);
             EXPECT_NEAR(bar.volume_ratio(x), 1.0, kVolumeExact) << to_string(m) << ", " << to_string(i);
             EXPECT_EQ(statistics.iterations, 3);

@@ -510,7 +510,7 @@ struct Deformer::Impl
     }
 
     // A solve's positions with the options' volume constraint applied, if any.
-    Positions with_volume_held(Positions x, RefinementStatistics& ran) const
+    Positions with_volume_held(Positions x, PoseStatistics& ran) const
     {
         return options.preserve_volume ? hold_volume(x, ran.volume_solves) : x;
     }
@@ -618,7 +618,7 @@ struct Deformer::Impl
     // point the fit cannot see keeps initial[a]. `initial` and `scale` hold one entry per vertex.
     Positions refine(Positions x, const std::vector<Mat3>& initial, const std::vector<double>& scale,
                      const Positions& handle_targets, const Positions& fixed_targets,
-                     RefinementStatistics& ran) const
+                     PoseStatistics& ran) const
     {
         while (ran.iterations < options.rotation_iterations)
         {
@@ -923,13 +923,13 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
     d.handle = handle;
 }
 
-Positions Deformer::deform(const HandleTransform& transform, RefinementStatistics* statistics) const
+Positions Deformer::deform(const HandleTransform& transform, PoseStatistics* statistics) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
     if (statistics)
         *statistics = {};  // also when a pose throws
-    RefinementStatistics ran;
+    PoseStatistics ran;
     const bool refine = d.options.rotation_iterations > 0;
     Positions x;
     if (d.basis)
@@ -990,7 +990,7 @@ Positions Deformer::deform(const HandleTransform& transform, RefinementStatistic
 }
 
 Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
-                           const Positions& fixed_targets, RefinementStatistics* statistics) const
+                           const Positions& fixed_targets, PoseStatistics* statistics) const
 {
     const Impl& d = *impl_;
     d.check_constrained();
@@ -1003,7 +1003,7 @@ Positions Deformer::deform(const std::vector<Mat3>& transforms, const Positions&
         throw InvalidInput("Deformer::deform: expected " + std::to_string(n) + " transforms, " +
                            std::to_string(d.handle.size()) + " handle and " +
                            std::to_string(d.fixed.size()) + " fixed targets");
-    RefinementStatistics ran;
+    PoseStatistics ran;
     Positions x = d.with_volume_held(
         d.solve(d.transformed_coordinates(transforms), handle_targets, fixed_targets), ran);
     if (d.options.rotation_iterations > 0)

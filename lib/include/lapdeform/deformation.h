@@ -116,9 +116,9 @@ struct DeformationOptions
     static DeformationOptions report();
 };
 
-/// What the local/global refinement and the volume constraint of one pose did (see
-/// `Deformer::deform`).
-struct RefinementStatistics
+/// What one pose ran beyond its solve: the local/global refinement's iterations and the volume
+/// constraint's back-substitutions (see `Deformer::deform`).
+struct PoseStatistics
 {
     int iterations = 0;      ///< iterations run: `rotation_iterations`, or fewer once converged
     double last_step = 0.0;  ///< the last iteration's largest point displacement, as a fraction
@@ -220,7 +220,7 @@ class Deformer
     /// \throw SolverError when the volume constraint's iteration does not converge, or a part's
     ///        cubic has no real root (its free points cannot restore its volume);
     ///        a pose with non-finite positions is returned as the solve gave it.
-    Positions deform(const HandleTransform& transform, RefinementStatistics* statistics = nullptr) const;
+    Positions deform(const HandleTransform& transform, PoseStatistics* statistics = nullptr) const;
 
     /// The general solve: any per-vertex transforms and any targets.
     /// \param transforms     #V linear maps T_i applied to δ_i (a graph point takes its anchor's,
@@ -235,7 +235,7 @@ class Deformer
     /// \throw InvalidInput on sizes that do not match, or before constraints are set.
     /// \throw SolverError as for the pose.
     Positions deform(const std::vector<Mat3>& transforms, const Positions& handle_targets,
-                     const Positions& fixed_targets, RefinementStatistics* statistics = nullptr) const;
+                     const Positions& fixed_targets, PoseStatistics* statistics = nullptr) const;
 
     const DeformationOptions& options() const;      ///< as given to the constructor (the refinement
                                                     ///< as `set_refinement` last set it)
