@@ -359,6 +359,31 @@ TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
     EXPECT_THROW(volumetric_graph(with_isolated), InvalidInput);
 }
 
+// A closed surface folded flat (an icosphere pressed into z = 0) has no inside: refused, also
+// far from the origin, where a volume summed at the origin keeps round-off of the coordinates'
+// size (1.4e-9 here, against the refusal's threshold of 1e-12 of the diagonal cubed, 2.3e-11).
+TEST(VolumetricGraph, RefusesASurfaceWithNoInsideWhereverItLies)
+{
+    for (const Vec3& offset : {Vec3(0, 0, 0), Vec3(2e3, -1e3, 3e3)})
+    {
+        Mesh flat = make_icosphere(2);
+        for (auto v : flat.vertices())
+        {
+            const Mesh::Point p = flat.point(v);
+            flat.set_point(v, Mesh::Point(p[0] + offset.x(), p[1] + offset.y(), offset.z()));
+        }
+        try
+        {
+            volumetric_graph(flat);
+            FAIL() << "a flat closed surface must be refused (offset " << offset.transpose() << ")";
+        }
+        catch (const InvalidInput& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos) << e.what();
+        }
+    }
+}
+
 // In the SharedMeshes suite, which CI leaves out of the sanitizer run (minutes there).
 TEST(SharedMeshes, TigerVolumetricGraphIsConnectedAndInside)
 {

@@ -3,6 +3,8 @@
 #include <lapdeform/metrics.h>
 #include <lapdeform/transform.h>
 
+#include "detail/signed_volume.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
 
@@ -106,23 +108,12 @@ RotationFit fit_reference_rotations(const Eigen::SparseMatrix<double>& L, const 
     return fit;
 }
 
-// Σ_f p0 · (p1 × p2) / 6 from a centre c: with p = p' + c each term is p0'·(p1' × p2') + c·N_f,
-// N_f = (p1 − p0) × (p2 − p0), so the sum is exact whatever c is, but the products of coordinates
-// far from the origin (which would cancel to round-off of their size) are taken near it, and the
-// c·ΣN_f term, zero for a closed mesh, only keeps an open mesh's value the one from the origin.
 double volume(const Mesh& mesh, const Positions& x)
 {
-    const Vec3 c = x.rows() > 0 ? Vec3(x.colwise().mean()) : Vec3::Zero();
-    double six_volume = 0.0;
-    Vec3 twice_area = Vec3::Zero();  // ΣN_f
-    for (auto f : mesh.faces())
-    {
-        const auto v = face_vertices(mesh, f);
-        const Vec3 p0 = row(x, v[0]) - c, p1 = row(x, v[1]) - c, p2 = row(x, v[2]) - c;
-        six_volume += p0.dot(p1.cross(p2));
-        twice_area += (p1 - p0).cross(p2 - p0);
-    }
-    return (six_volume + c.dot(twice_area)) / 6.0;
+    return detail::six_signed_volume(x, mesh.n_faces(), [&](std::size_t f) {
+               return face_vertices(mesh, Mesh::FaceHandle(static_cast<int>(f)));
+           }) /
+           6.0;
 }
 
 // The edges that have a non-degenerate triangle: the only ones with a defined cotangent weight.

@@ -1,6 +1,7 @@
 #include <lapdeform/volumetric_graph.h>
 
 #include "detail/disjoint_sets.h"
+#include "detail/signed_volume.h"
 
 #include <lapdeform/bvh.h>
 #include <lapdeform/errors.h>
@@ -61,13 +62,9 @@ void check_options(const VolumetricGraphOptions& o)
 
 double signed_volume_of(const Positions& x, const std::vector<Triangle>& triangles, const std::vector<int>& faces)
 {
-    double six_volume = 0.0;
-    for (int f : faces)
-    {
-        const Triangle& t = triangles[f];
-        six_volume += x.row(t[0]).dot(x.row(t[1]).cross(x.row(t[2])));
-    }
-    return six_volume / 6.0;
+    return detail::six_signed_volume(x, faces.size(),
+                                     [&](std::size_t k) { return triangles[static_cast<std::size_t>(faces[k])]; }) /
+           6.0;
 }
 
 // The mesh's connected parts, after checking that the graph can be built on it.

@@ -72,8 +72,8 @@ bool is_closed(const Mesh& mesh);
 
 /// The signed volume Σ_f p0 · (p1 × p2) / 6 over the faces (p0, p1, p2) of `mesh` at positions
 /// `x`: the enclosed volume for a closed, outward-oriented mesh, its negative for an inward one
-/// (for an open mesh, the volume of the cone from the origin). The products are formed about the
-/// points' mean, so a mesh far from the origin loses no digits to it.
+/// (for an open mesh, the volume of the cone from the origin). The products are formed about a
+/// point of the surface, so a mesh far from the origin loses no digits to it.
 /// \param x #V × 3 positions
 /// \throw InvalidInput when `x` does not have one row per vertex.
 double signed_volume(const Mesh& mesh, const Positions& x);
