@@ -16,6 +16,7 @@ add_library(lapdeform
   src/bvh.cpp
   src/volumetric_graph.cpp
   src/detail/cubic.cpp
+  src/detail/signed_volume.cpp
   src/detail/sparse_symbolic.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)

@@ -102,11 +102,11 @@ TEST(Metrics, SignedVolumeOfABarIsLengthTimesWidthSquared)
 }
 
 // The same closed mesh far from the origin: the volume is translation invariant, and measured
-// about the points' mean it keeps its digits (summed from the origin, products of coordinates of
-// 2e3 cancel to about 1e-8 of it).
+// about a point of the surface it keeps its digits (summed from the origin, products of
+// coordinates of 2e3 cancel to 1.4e-8 of it, measured).
 TEST(Metrics, SignedVolumeFarFromTheOriginKeepsItsDigits)
 {
-    constexpr double kFarRoundoff = 1e-11;  // positions of 2e3 hold 4.5e-13 of absolute round-off
+    constexpr double kFarRoundoff = 1e-11;  // doubles near 2e3 are 2.3e-13 apart
     const Mesh sphere = make_icosphere(3);
     const Eigen::RowVector3d offset(1e3, -2e3, 5e2);
     const Positions far = positions(sphere).rowwise() + offset;
@@ -118,7 +118,8 @@ TEST(Metrics, SignedVolumeFarFromTheOriginKeepsItsDigits)
 TEST(Metrics, SignedVolumeOfAnOpenMeshIsTheConeFromTheOrigin)
 {
     const Mesh grid = make_grid(4, 3, 0.5);  // area 2 × 1.5, normal +z
-    for (const Eigen::RowVector3d& offset : {Eigen::RowVector3d(0, 0, 2), Eigen::RowVector3d(-7, 3, 2)})
+    for (const Eigen::RowVector3d& offset :
+         {Eigen::RowVector3d(0, 0, 2), Eigen::RowVector3d(-7, 3, 2)})
     {
         const Positions lifted = positions(grid).rowwise() + offset;
         EXPECT_NEAR(signed_volume(grid, lifted), 3.0 * 2.0 / 3.0, kRoundoff);

@@ -2,6 +2,7 @@
 // permutation the LU factors and the Cholesky fill count that sizes its storage.
 #include "detail/sparse_symbolic.h"
 
+#include <lapdeform/errors.h>
 #include <lapdeform/laplacian.h>
 #include <lapdeform/shapes.h>
 
@@ -9,6 +10,7 @@
 #include <Eigen/SparseCholesky>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
@@ -16,7 +18,6 @@ namespace lapdeform::detail {
 namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
 // A symmetric matrix from its lower-triangle entries (i ≥ j), both triangles stored, with
 // distinct values, so that a permuted entry shows where it came from.
@@ -89,6 +90,23 @@ TEST(CholeskyNonzeros, KnownFill)
     EXPECT_EQ(cholesky_nonzeros(symmetric(n, arrow_last)), 2 * n - 1);
     EXPECT_EQ(cholesky_nonzeros(symmetric(n, arrow_first)), n * (n + 1) / 2);
     EXPECT_EQ(cholesky_nonzeros(symmetric(n, {})), n);  // diagonal: n trees of one node
+    EXPECT_EQ(cholesky_nonzeros(SparseMatrix(0, 0)), 0);
+}
+
+TEST(CholeskyNonzeros, AForestCountsEachTree)
+{
+    // Blocks with no entry between them, their nodes interleaved: a path of 4 (7 entries in L),
+    // an arrow of 5 whose first column meets every other (15, full) and three lone nodes, 2, 5
+    // and 8 (1 each).
+    const std::vector<int> path{0, 3, 6, 9}, arrow{1, 4, 7, 10, 11};
+    std::vector<std::pair<int, int>> lower;
+    for (std::size_t k = 1; k < path.size(); ++k)
+        lower.emplace_back(path[k], path[k - 1]);
+    for (std::size_t k = 1; k < arrow.size(); ++k)
+        lower.emplace_back(arrow[k], arrow[0]);
+    const SparseMatrix A = symmetric(12, lower);
+    EXPECT_EQ(cholesky_nonzeros(A), 7 + 15 + 3);
+    EXPECT_EQ(cholesky_nonzeros(A), factor_nonzeros(A));
 }
 
 TEST(CholeskyNonzeros, EqualsTheFactorsOfRandomPatterns)
@@ -111,7 +129,8 @@ TEST(CholeskyNonzeros, EqualsTheFactorOfAnOrderedMeshSystem)
     SparseMatrix PA;
     PA = A.twistedBy(P.inverse());
     EXPECT_EQ(cholesky_nonzeros(PA), factor_nonzeros(PA));
-    EXPECT_EQ(cholesky_nonzeros(A), factor_nonzeros(A));  // the mesh's own order, far more fill
+    EXPECT_EQ(cholesky_nonzeros(A), factor_nonzeros(A));  // the mesh's own order
+    EXPECT_GT(cholesky_nonzeros(A), 2.0 * cholesky_nonzeros(PA));  // fills in far more than AMD's
 }
 
 TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
@@ -147,6 +166,31 @@ TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
     }
 }
 
+TEST(PermuteSymmetric, RefusesAPatternThatIsNotSymmetric)
+{
+    std::vector<std::pair<int, int>> path;
+    for (int i = 1; i < 12; ++i)
+        path.emplace_back(i, i - 1);
+    SparseMatrix A = symmetric(12, path);
+    A.insert(11, 0) = 1.0;  // below the diagonal only: column 0 holds 3 entries, row 0 two
+    A.makeCompressed();
+    const Permutation P = random_permutation(12, 4);
+    SparseMatrix PA;
+    std::vector<int> source;
+    EXPECT_THROW(permute_symmetric(A, P, P.inverse(), PA, source), InvalidInput);
+}
+
+TEST(PermuteSymmetric, EmptyMatrix)
+{
+    const SparseMatrix A(0, 0);
+    Permutation P(0);
+    SparseMatrix PA;
+    std::vector<int> source;
+    permute_symmetric(A, P, P, PA, source);
+    EXPECT_EQ(PA.rows(), 0);
+    EXPECT_TRUE(source.empty());
+}
+
 TEST(PermuteSymmetric, IdentityKeepsTheMatrix)
 {
     const SparseMatrix A = random_symmetric(25, 0.3, 7);
@@ -157,7 +201,8 @@ TEST(PermuteSymmetric, IdentityKeepsTheMatrix)
     permute_symmetric(A, P, P, PA, source);
     for (std::size_t k = 0; k < source.size(); ++k)
         EXPECT_EQ(source[k], static_cast<int>(k));
-    EXPECT_TRUE(std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), PA.innerIndexPtr()));
+    EXPECT_TRUE(
+        std::equal(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros(), PA.innerIndexPtr()));
 }
 
 }  // namespace

@@ -361,7 +361,8 @@ TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
 
 // A closed surface folded flat (an icosphere pressed into z = 0) has no inside: refused, also
 // far from the origin, where a volume summed at the origin keeps round-off of the coordinates'
-// size (1.4e-9 here, against the refusal's threshold of 1e-12 of the diagonal cubed, 2.3e-11).
+// size (1.4e-9, measured, against the refusal's threshold of 1e-12 of the diagonal cubed,
+// 2.3e-11).
 TEST(VolumetricGraph, RefusesASurfaceWithNoInsideWhereverItLies)
 {
     for (const Vec3& offset : {Vec3(0, 0, 0), Vec3(2e3, -1e3, 3e3)})
@@ -379,7 +380,8 @@ TEST(VolumetricGraph, RefusesASurfaceWithNoInsideWhereverItLies)
         }
         catch (const InvalidInput& e)
         {
-            EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos) << e.what();
+            EXPECT_NE(std::string(e.what()).find("encloses no volume"), std::string::npos)
+                << e.what();
         }
     }
 }

@@ -1,3 +1,4 @@
+#include <lapdeform/bvh.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/laplacian.h>
 #include <lapdeform/metrics.h>
@@ -110,10 +111,7 @@ RotationFit fit_reference_rotations(const Eigen::SparseMatrix<double>& L, const 
 
 double volume(const Mesh& mesh, const Positions& x)
 {
-    return detail::six_signed_volume(x, mesh.n_faces(), [&](std::size_t f) {
-               return face_vertices(mesh, Mesh::FaceHandle(static_cast<int>(f)));
-           }) /
-           6.0;
+    return detail::six_signed_volume(x, triangles_of(mesh)) / 6.0;
 }
 
 // The edges that have a non-degenerate triangle: the only ones with a defined cotangent weight.

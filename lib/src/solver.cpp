@@ -100,9 +100,9 @@ struct PermutedLU
 
     void analyze(const SparseMatrix& A)
     {
-        // AMD on a copy of A's pattern, which already is what Eigen's AMDOrdering builds for
-        // the routine (both triangles and the diagonal): A + Aᵀ of a plain matrix, or a triangle
-        // expanded, would cost a pass more (0.4 ms of the tiger's report setup).
+        // AMD on a copy of A: the routine behind Eigen's AMDOrdering (internal, but the one the
+        // functor calls) wants both triangles and the diagonal, which A already stores, where
+        // the functor would first form A + Aᵀ or expand a triangle.
         assert(A.isCompressed() && structurally_symmetric(A));
         SparseMatrix pattern = A;  // the ordering works in it
         Eigen::internal::minimum_degree_ordering(pattern, P);

@@ -60,11 +60,14 @@ void check_options(const VolumetricGraphOptions& o)
                            std::to_string(o.step_refinements));
 }
 
-double signed_volume_of(const Positions& x, const std::vector<Triangle>& triangles, const std::vector<int>& faces)
+double signed_volume_of(const Positions& x, const std::vector<Triangle>& triangles,
+                        const std::vector<int>& faces)
 {
-    return detail::six_signed_volume(x, faces.size(),
-                                     [&](std::size_t k) { return triangles[static_cast<std::size_t>(faces[k])]; }) /
-           6.0;
+    std::vector<Triangle> part;
+    part.reserve(faces.size());
+    for (const int f : faces)
+        part.push_back(triangles[static_cast<std::size_t>(f)]);
+    return detail::six_signed_volume(x, part) / 6.0;
 }
 
 // The mesh's connected parts, after checking that the graph can be built on it.

@@ -206,9 +206,9 @@ class Deformer
     /// decouple in it, so one 3-column back-substitution serves them all; μ_c is λ_c up to
     /// constant factors). From x = x* it repeats: u at the current x, each μ_c the root of the
     /// cubic V_c(x* + μ u_c) = V_c(P) that Newton's method converges to from its last value (0 at
-    /// first; where Newton does not converge, the root bisected in the nearest bracket found
-    /// outwards from that value), x = x* + Σ_c μ_c u_c, until a step moves no point farther than 1e-10 of the rest
-    /// bounding-box diagonal. Every iterate has the rest volumes; the repetitions make it
+    /// first; where Newton does not converge, a root bisected in the first sign change found
+    /// outwards from that value), x = x* + Σ_c μ_c u_c, until a step moves no point farther than
+    /// 1e-10 of the rest bounding-box diagonal. Every iterate has the rest volumes; the repetitions make it
     /// stationary, each at the cost of one back-substitution (how many a pose takes: docs/vgl.md;
     /// the matrix blend's pose then back-substitutes too). Soft constraints yield to it a little
     /// (their targets are terms of E); held points do not move, and a part with every point held
@@ -218,7 +218,8 @@ class Deformer
     /// \return #V × 3 positions
     /// \throw InvalidInput when no `set_constraints` call has succeeded.
     /// \throw SolverError when the volume constraint's iteration does not converge, or a part's
-    ///        cubic has no real root (its free points cannot restore its volume);
+    ///        cubic has no real root (its free points cannot restore its volume) or non-finite
+    ///        coefficients;
     ///        a pose with non-finite positions is returned as the solve gave it.
     Positions deform(const HandleTransform& transform, PoseStatistics* statistics = nullptr) const;
 

@@ -1,5 +1,6 @@
 #include "cubic.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -14,7 +15,10 @@ constexpr double kNewtonUlps = 8.0;
 // The bracket's first half-width, relative to max(1, |start|).
 constexpr double kFirstReach = 0x1p-20;
 
-double value(const Eigen::Vector4d& c, double mu) { return ((c[3] * mu + c[2]) * mu + c[1]) * mu + c[0]; }
+double value(const Eigen::Vector4d& c, double mu)
+{
+    return ((c[3] * mu + c[2]) * mu + c[1]) * mu + c[0];
+}
 
 }  // namespace
 
@@ -28,8 +32,8 @@ double cubic_root(const Eigen::Vector4d& c, double start)
     for (int step = 0; step < kNewtonSteps && std::isfinite(mu); ++step)
     {
         const double f = value(c, mu);
-        const double size =
-            std::abs(c[0]) + std::abs(c[1] * mu) + std::abs(c[2] * mu * mu) + std::abs(c[3] * mu * mu * mu);
+        const double size = std::abs(c[0]) + std::abs(c[1] * mu) + std::abs(c[2] * mu * mu) +
+                            std::abs(c[3] * mu * mu * mu);
         if (std::abs(f) <= tolerance * size)
             return mu;  // round-off level: no step can do better
         const double slope = (3.0 * c[3] * mu + 2.0 * c[2]) * mu + c[1];
@@ -45,10 +49,12 @@ double cubic_root(const Eigen::Vector4d& c, double start)
     if (f_start == 0.0)
         return start;
     double low = start, high = nan;
-    for (double reach = kFirstReach * std::max(1.0, std::abs(start)); std::isfinite(reach); reach *= 2.0)
+    for (double reach = kFirstReach * std::max(1.0, std::abs(start)); std::isfinite(reach);
+         reach *= 2.0)
     {
         for (const double candidate : {start - reach, start + reach})
-            if (std::isfinite(candidate) && std::signbit(value(c, candidate)) != std::signbit(f_start))
+            if (std::isfinite(candidate) &&
+                std::signbit(value(c, candidate)) != std::signbit(f_start))
             {
                 high = candidate;
                 break;
@@ -62,7 +68,7 @@ double cubic_root(const Eigen::Vector4d& c, double start)
     // until the two ends are adjacent doubles.
     while (true)
     {
-        const double middle = 0.5 * (low + high);
+        const double middle = low + 0.5 * (high - low);  // no overflow near the largest doubles
         if (middle == low || middle == high)
             return middle;
         const double f = value(c, middle);

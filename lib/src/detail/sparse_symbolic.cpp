@@ -1,11 +1,13 @@
 #include "sparse_symbolic.h"
 
+#include <lapdeform/errors.h>
+
 #include <cstddef>
+#include <string>
 
 namespace lapdeform::detail {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
-using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
 void permute_symmetric(const SparseMatrix& A, const Permutation& P, const Permutation& P_inverse,
                        SparseMatrix& PA, std::vector<int>& source)
@@ -27,6 +29,14 @@ void permute_symmetric(const SparseMatrix& A, const Permutation& P, const Permut
     for (int j = 0; j < n; ++j)
         for (int k = outer[j]; k < outer[j + 1]; ++k)
             transposed[static_cast<std::size_t>(k)] = next[static_cast<std::size_t>(inner[k])]++;
+    // Row i's entries counted equal column i's: every index above stays within its column.
+    for (int i = 0; i < n; ++i)
+        if (next[static_cast<std::size_t>(i)] != outer[i + 1])
+            throw InvalidInput("LinearSolver::analyze: the matrix's pattern is not symmetric "
+                               "(row " + std::to_string(i) + " holds " +
+                               std::to_string(next[static_cast<std::size_t>(i)] - outer[i]) +
+                               " entries, column " + std::to_string(i) + " " +
+                               std::to_string(outer[i + 1] - outer[i]) + ")");
     PA.resize(n, n);
     PA.resizeNonZeros(static_cast<Eigen::Index>(entries));
     int* permuted_outer = PA.outerIndexPtr();

@@ -7,14 +7,18 @@
 
 namespace lapdeform::detail {
 
+using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
+
 /// PA = P⁻¹AP, that is PA(r, c) = A(P(r), P(c)), compressed with ascending rows, and per entry
 /// of PA the index in A's value array of the entry it holds (`source`); PA's values are left
-/// unset (gather them through `source`).
-/// \pre A is compressed, its pattern symmetric (both triangles stored); P_inverse = P⁻¹
-void permute_symmetric(const Eigen::SparseMatrix<double>& A,
-                       const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P,
-                       const Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>& P_inverse,
-                       Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
+/// unset (gather them through `source`). Two passes over A's entries, no sort.
+/// \pre A is compressed with ascending rows (as Eigen keeps them), its pattern symmetric (both
+///      triangles stored); P_inverse = P⁻¹
+/// \throw InvalidInput when a row and the column of the same index hold different numbers of
+///        entries. A pattern asymmetric otherwise is not detected, but its indices stay in range.
+void permute_symmetric(const Eigen::SparseMatrix<double>& A, const Permutation& P,
+                       const Permutation& P_inverse, Eigen::SparseMatrix<double>& PA,
+                       std::vector<int>& source);
 
 /// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
 /// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
