@@ -344,5 +344,14 @@ TEST(Solver, SingularMatrixIsASolverError)
         EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError) << to_string(kind);
 }
 
+TEST(Solver, TheLUOfAPatternThatIsNotSymmetricIsInvalidInput)
+{
+    SparseMatrix A = path_matrix(4);
+    A.insert(3, 0) = -0.5;  // below the diagonal only
+    A.makeCompressed();
+    LinearSolver lu(SolverKind::LU);
+    EXPECT_THROW(lu.analyze(A), InvalidInput);
+}
+
 }  // namespace
 }  // namespace lapdeform

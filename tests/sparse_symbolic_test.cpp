@@ -142,7 +142,7 @@ TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
         const Permutation P_inverse = P.inverse();
         SparseMatrix PA;
         std::vector<int> source;
-        permute_symmetric(A, P, P_inverse, PA, source);
+        permute_symmetric(A, transpose_positions(A), P, P_inverse, PA, source);
         ASSERT_EQ(source.size(), static_cast<std::size_t>(A.nonZeros()));
         for (std::size_t k = 0; k < source.size(); ++k)
             PA.valuePtr()[k] = A.valuePtr()[source[k]];
@@ -166,18 +166,37 @@ TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
     }
 }
 
-TEST(PermuteSymmetric, RefusesAPatternThatIsNotSymmetric)
+TEST(TransposePositions, PointEveryEntryAtItsTranspose)
+{
+    const SparseMatrix A = random_symmetric(20, 0.25, 9);
+    const std::vector<int> transposed = transpose_positions(A);
+    ASSERT_EQ(transposed.size(), static_cast<std::size_t>(A.nonZeros()));
+    for (int j = 0; j < 20; ++j)
+        for (int k = A.outerIndexPtr()[j]; k < A.outerIndexPtr()[j + 1]; ++k)
+        {
+            const int t = transposed[static_cast<std::size_t>(k)];
+            const int i = A.innerIndexPtr()[k];
+            EXPECT_EQ(A.innerIndexPtr()[t], j);  // entry t is (j, i): row j ...
+            EXPECT_TRUE(A.outerIndexPtr()[i] <= t && t < A.outerIndexPtr()[i + 1]);  // ... of column i
+        }
+}
+
+TEST(TransposePositions, RefuseAPatternThatIsNotSymmetric)
 {
     std::vector<std::pair<int, int>> path;
     for (int i = 1; i < 12; ++i)
         path.emplace_back(i, i - 1);
     SparseMatrix A = symmetric(12, path);
-    A.insert(11, 0) = 1.0;  // below the diagonal only: column 0 holds 3 entries, row 0 two
+    A.insert(11, 0) = 1.0;  // below the diagonal only
     A.makeCompressed();
-    const Permutation P = random_permutation(12, 4);
-    SparseMatrix PA;
-    std::vector<int> source;
-    EXPECT_THROW(permute_symmetric(A, P, P.inverse(), PA, source), InvalidInput);
+    EXPECT_THROW(transpose_positions(A), InvalidInput);
+    // Every row as long as its column, and still not symmetric: a cycle 0 → 1 → 2 → 0 of single
+    // entries, (1, 0), (2, 1) and (0, 2), beside the diagonal.
+    std::vector<Eigen::Triplet<double>> t{{0, 0, 1}, {1, 1, 1}, {2, 2, 1}, {1, 0, 1}, {2, 1, 1}, {0, 2, 1}};
+    SparseMatrix cycle(3, 3);
+    cycle.setFromTriplets(t.begin(), t.end());
+    cycle.makeCompressed();
+    EXPECT_THROW(transpose_positions(cycle), InvalidInput);
 }
 
 TEST(PermuteSymmetric, EmptyMatrix)
@@ -186,7 +205,7 @@ TEST(PermuteSymmetric, EmptyMatrix)
     Permutation P(0);
     SparseMatrix PA;
     std::vector<int> source;
-    permute_symmetric(A, P, P, PA, source);
+    permute_symmetric(A, transpose_positions(A), P, P, PA, source);
     EXPECT_EQ(PA.rows(), 0);
     EXPECT_TRUE(source.empty());
 }
@@ -198,7 +217,7 @@ TEST(PermuteSymmetric, IdentityKeepsTheMatrix)
     P.setIdentity();
     SparseMatrix PA;
     std::vector<int> source;
-    permute_symmetric(A, P, P, PA, source);
+    permute_symmetric(A, transpose_positions(A), P, P, PA, source);
     for (std::size_t k = 0; k < source.size(); ++k)
         EXPECT_EQ(source[k], static_cast<int>(k));
     EXPECT_TRUE(

@@ -73,19 +73,6 @@ std::string describe(Eigen::ComputationInfo info)
     return "unknown failure";
 }
 
-// Whether A's pattern equals its transpose's: `LinearSolver::analyze`'s precondition, which the
-// LU's ordering relies on (checked in Debug builds).
-[[maybe_unused]] bool structurally_symmetric(const SparseMatrix& A)
-{
-    SparseMatrix At = A.transpose();
-    At.makeCompressed();
-    const auto* outer = At.outerIndexPtr();
-    const auto* inner = At.innerIndexPtr();
-    return At.nonZeros() == A.nonZeros() &&
-           std::equal(outer, outer + At.outerSize() + 1, A.outerIndexPtr()) &&
-           std::equal(inner, inner + At.nonZeros(), A.innerIndexPtr());
-}
-
 // Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
 // pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
 // values into place instead of permuting the matrix again.
@@ -103,11 +90,12 @@ struct PermutedLU
         // AMD on a copy of A: the routine behind Eigen's AMDOrdering (internal, but the one the
         // functor calls) wants both triangles and the diagonal, which A already stores, where
         // the functor would first form A + Aᵀ or expand a triangle.
-        assert(A.isCompressed() && structurally_symmetric(A));
+        assert(A.isCompressed());
+        const std::vector<int> transposed = detail::transpose_positions(A);  // checks symmetry
         SparseMatrix pattern = A;  // the ordering works in it
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
-        detail::permute_symmetric(A, P, P_inverse, PA, source);
+        detail::permute_symmetric(A, transposed, P, P_inverse, PA, source);
         gather(A);
         lu.isSymmetric(true);
         lu.setPivotThreshold(kLUPivotThreshold);

@@ -102,8 +102,7 @@ class LinearSolver
     /// Symbolic analysis (fill-reducing ordering, elimination tree) of A's pattern; `Auto`
     /// picks its back end here (see `SolverKind::Auto`).
     /// \pre A is square, compressed and symmetric (both triangles stored)
-    /// \throw InvalidInput (the LU back end) when a row of A holds more or fewer entries than the
-    ///        column of the same index: a pattern that is not symmetric
+    /// \throw InvalidInput (the LU back end) when A's pattern is not symmetric
     void analyze(const Eigen::SparseMatrix<double>& A);
 
     /// Numeric factorisation of A, which must have the pattern last given to `analyze` and be

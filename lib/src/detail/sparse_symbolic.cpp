@@ -9,34 +9,42 @@ namespace lapdeform::detail {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-void permute_symmetric(const SparseMatrix& A, const Permutation& P, const Permutation& P_inverse,
-                       SparseMatrix& PA, std::vector<int>& source)
+std::vector<int> transpose_positions(const SparseMatrix& A)
 {
-    // PA is filled row by row, each row r in one sweep of column P(r) of A (the pattern is
-    // symmetric), so every column's rows ascend without a sort; the entry held, A(P(r), i) for
-    // the entry (i, P(r)) swept, is its transpose, which `transposed` finds.
     const int n = static_cast<int>(A.cols());
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
-    const int* old_of = P.indices().data();        // new → old
-    const int* new_of = P_inverse.indices().data();  // old → new
-    const auto entries = static_cast<std::size_t>(A.nonZeros());
-    // transposed[k]: the index of entry (j, i) for entry k = (i, j). Column i holds the rows j
-    // of the columns j that hold row i, in ascending order: as j ascends, the transposes of the
-    // entries (i, j) met are column i's entries in turn.
-    std::vector<int> transposed(entries);
+    // As j ascends, the entries (i, j) met are the transposes of column i's entries in turn.
+    std::vector<int> transposed(static_cast<std::size_t>(A.nonZeros()));
     std::vector<int> next(outer, outer + n);  // per column: its first entry not yet matched
     for (int j = 0; j < n; ++j)
         for (int k = outer[j]; k < outer[j + 1]; ++k)
-            transposed[static_cast<std::size_t>(k)] = next[static_cast<std::size_t>(inner[k])]++;
-    // Row i's entries counted equal column i's: every index above stays within its column.
-    for (int i = 0; i < n; ++i)
-        if (next[static_cast<std::size_t>(i)] != outer[i + 1])
-            throw InvalidInput("LinearSolver::analyze: the matrix's pattern is not symmetric "
-                               "(row " + std::to_string(i) + " holds " +
-                               std::to_string(next[static_cast<std::size_t>(i)] - outer[i]) +
-                               " entries, column " + std::to_string(i) + " " +
-                               std::to_string(outer[i + 1] - outer[i]) + ")");
+        {
+            const int i = inner[k];
+            const int t = next[static_cast<std::size_t>(i)]++;
+            if (t >= outer[i + 1] || inner[t] != j)
+                throw InvalidInput("LinearSolver::analyze: the matrix's pattern is not symmetric "
+                                   "(entry (" + std::to_string(i) + ", " + std::to_string(j) +
+                                   ") has no entry (" + std::to_string(j) + ", " +
+                                   std::to_string(i) + "), or the rows are not sorted)");
+            transposed[static_cast<std::size_t>(k)] = t;
+        }
+    return transposed;
+}
+
+void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed,
+                       const Permutation& P, const Permutation& P_inverse, SparseMatrix& PA,
+                       std::vector<int>& source)
+{
+    // PA is filled row by row, each row r in one sweep of column P(r) of A (the pattern is
+    // symmetric), so every column's rows ascend without a sort; the entry held, A(P(r), i) for
+    // the entry (i, P(r)) swept, is its transpose.
+    const int n = static_cast<int>(A.cols());
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const int* old_of = P.indices().data();          // new → old
+    const int* new_of = P_inverse.indices().data();  // old → new
+    const auto entries = static_cast<std::size_t>(A.nonZeros());
     PA.resize(n, n);
     PA.resizeNonZeros(static_cast<Eigen::Index>(entries));
     int* permuted_outer = PA.outerIndexPtr();

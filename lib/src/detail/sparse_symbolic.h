@@ -9,16 +9,21 @@ namespace lapdeform::detail {
 
 using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
 
+/// Per entry k = (i, j) of A, the index in A's arrays of the entry (j, i): A's transpose as
+/// positions, found in one pass (column i's rows ascend, and so do the columns j that hold
+/// row i).
+/// \pre A is compressed with ascending rows (as Eigen keeps them)
+/// \throw InvalidInput when A's pattern is not symmetric: an entry has no transpose
+std::vector<int> transpose_positions(const Eigen::SparseMatrix<double>& A);
+
 /// PA = P⁻¹AP, that is PA(r, c) = A(P(r), P(c)), compressed with ascending rows, and per entry
 /// of PA the index in A's value array of the entry it holds (`source`); PA's values are left
-/// unset (gather them through `source`). Two passes over A's entries, no sort.
-/// \pre A is compressed with ascending rows (as Eigen keeps them), its pattern symmetric (both
-///      triangles stored); P_inverse = P⁻¹
-/// \throw InvalidInput when a row and the column of the same index hold different numbers of
-///        entries. A pattern asymmetric otherwise is not detected, but its indices stay in range.
-void permute_symmetric(const Eigen::SparseMatrix<double>& A, const Permutation& P,
-                       const Permutation& P_inverse, Eigen::SparseMatrix<double>& PA,
-                       std::vector<int>& source);
+/// unset (gather them through `source`). One pass over A's entries, no sort.
+/// \pre A is compressed with ascending rows, `transposed` = transpose_positions(A) (so A's
+///      pattern is symmetric), P_inverse = P⁻¹
+void permute_symmetric(const Eigen::SparseMatrix<double>& A, const std::vector<int>& transposed,
+                       const Permutation& P, const Permutation& P_inverse,
+                       Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
 
 /// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
 /// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
