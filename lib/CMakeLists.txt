@@ -23,9 +23,11 @@ add_library(lapdeform::lapdeform ALIAS lapdeform)
 target_include_directories(lapdeform PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Threads: a session's setup runs its independent steps on a second thread (deformation.cpp).
+find_package(Threads REQUIRED)
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings>)
+  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)
 # CHOLMOD (SuiteSparse) back ends of the solver module: optional. Its supernodal module is GPL:
 # a lapdeform built with it is distributed under the GPL's terms (see solver.h).
 find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h)
@@ -52,9 +54,6 @@ if(LAPDEFORM_WITH_CHOLMOD)
                         "(libgomp1); or configure with -DLAPDEFORM_WITH_CHOLMOD=OFF")
   endif()
   target_link_libraries(lapdeform PRIVATE ${GOMP_LIBRARY})
-  # A thread faults a large factor's pages in while CHOLMOD fills it (src/detail/prefault.h).
-  find_package(Threads REQUIRED)
-  target_link_libraries(lapdeform PRIVATE Threads::Threads)
   message(STATUS "lapdeform: CHOLMOD solver back ends on (${CHOLMOD_LIBRARY})")
 else()
   message(STATUS "lapdeform: CHOLMOD not found or off: Eigen's solvers only")

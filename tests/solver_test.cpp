@@ -344,6 +344,42 @@ TEST(Solver, SingularMatrixIsASolverError)
         EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError) << to_string(kind);
 }
 
+// The LU solves four right-hand sides a pass over its factor: every width, up to and past two
+// passes, gives a dense LU's solution.
+TEST(Solver, LUSolvesAnyNumberOfColumnsAsADenseLU)
+{
+    const SparseMatrix A = random_spd(300, 17);  // supernodes of several columns
+    const Eigen::PartialPivLU<Eigen::MatrixXd> dense{Eigen::MatrixXd(A)};
+    LinearSolver lu(SolverKind::LU);
+    lu.compute(A);
+    std::mt19937 rng(23);
+    std::normal_distribution<double> normal;
+    for (int columns = 1; columns <= 9; ++columns)
+    {
+        const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(300, columns, [&] { return normal(rng); });
+        EXPECT_LT((lu.solve(B) - dense.solve(B)).cwiseAbs().maxCoeff(), 1e-10) << columns << " columns";
+    }
+}
+
+// A matrix with no diagonal makes SparseLU pivot on rows off the diagonal: the solve must undo
+// those row interchanges as well as the ordering. tridiag(a, 0, a) of even order is regular.
+TEST(Solver, LUSolvesThroughRowInterchanges)
+{
+    constexpr int n = 12;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i + 1 < n; ++i)
+    {
+        t.emplace_back(i, i + 1, 1.0 + 0.1 * i);
+        t.emplace_back(i + 1, i, 1.0 + 0.1 * i);
+    }
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    const Eigen::MatrixXd X = Eigen::MatrixXd::NullaryExpr(n, 6, [&] { return value(rng); });
+    EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
+}
+
 TEST(Solver, TheLUOfAPatternThatIsNotSymmetricIsInvalidInput)
 {
     SparseMatrix A = path_matrix(4);

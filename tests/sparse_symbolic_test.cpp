@@ -144,8 +144,8 @@ TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
         std::vector<int> source;
         permute_symmetric(A, transpose_positions(A), P, P_inverse, PA, source);
         ASSERT_EQ(source.size(), static_cast<std::size_t>(A.nonZeros()));
-        for (std::size_t k = 0; k < source.size(); ++k)
-            PA.valuePtr()[k] = A.valuePtr()[source[k]];
+        for (std::size_t k = 0; k < source.size(); ++k)  // gathering A's values again holds PA's
+            EXPECT_EQ(PA.valuePtr()[k], A.valuePtr()[source[k]]) << "entry " << k;
         SparseMatrix expected;
         expected = A.twistedBy(P_inverse);
         ASSERT_TRUE(PA.isCompressed());

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <limits>
 #include <optional>
 #include <string>
@@ -149,13 +150,29 @@ struct Blocks
     SparseMatrix coupling;  // |U| × |H|
 };
 
+// Whether every column of A (compressed, rows ascending) stores its diagonal entry.
+bool stores_diagonal(const SparseMatrix& A)
+{
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    for (int j = 0; j < static_cast<int>(A.cols()); ++j)
+        if (!std::binary_search(inner + outer[j], inner + outer[j + 1], j))
+            return false;
+    return true;
+}
+
 Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_index,
                     const VertexIndices& unknowns, const VertexIndices& held)
 {
     const auto u = static_cast<Eigen::Index>(unknowns.size());
     Blocks b;
-    b.unknown.resize(u, u);
     b.coupling.resize(u, static_cast<Eigen::Index>(held.size()));
+    if (held.empty() && stores_diagonal(KtK))  // every point unknown (as with soft constraints)
+    {
+        b.unknown = KtK;
+        return b;
+    }
+    b.unknown.resize(u, u);
     // Column j of a block is column columns[j] of KᵀK restricted to the unknown rows. The
     // renumbering keeps the rows' order (the unknowns ascend), so each column is written in
     // place, sorted, into compressed storage; the unknown block's diagonal is stored even
@@ -869,9 +886,14 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             unknowns.push_back(i);
         }
     }
-    check_every_part_constrained(d.K(), constrained);
-
-    StrengthField strength = strength_field(d.mesh, handle, d.options.strength, fixed);
+    // The part check and the strength field run on a second thread (where one can start) while
+    // this one splits the system and analyses a new pattern into a solver of its own: the session
+    // changes only once the check has passed.
+    std::future<StrengthField> checked_strength =
+        std::async(std::launch::async | std::launch::deferred, [&] {
+            check_every_part_constrained(d.K(), constrained);
+            return strength_field(d.mesh, handle, d.options.strength, fixed);
+        });
 
     Blocks blocks = split_blocks(d.KtK, unknown_index, unknowns, held);
     Eigen::VectorXd soft_weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknowns.size()));
@@ -886,18 +908,26 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
         }
     }
 
+    const bool analyze = !unknowns.empty() && unknowns != d.analyzed;
+    std::optional<LinearSolver> analyzed;
+    if (analyze)
+    {
+        analyzed.emplace(d.options.solver, d.options.ordering);
+        analyzed->analyze(blocks.unknown);
+    }
+    StrengthField strength = checked_strength.get();
+
     // A failed factorisation leaves no usable one: forget the old constraints with it, so that
     // deform() refuses instead of solving with a broken factor.
     d.handle.clear();
     d.basis.reset();
+    if (analyze)
+    {
+        d.solver = std::move(*analyzed);
+        d.analyzed = unknowns;
+    }
     if (!unknowns.empty())  // with every point held there is nothing to factor
     {
-        if (unknowns != d.analyzed)
-        {
-            d.analyzed.clear();
-            d.solver.analyze(blocks.unknown);
-            d.analyzed = unknowns;
-        }
         try
         {
             d.solver.factorize(blocks.unknown);

@@ -38,10 +38,62 @@ using SparseLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
 // crashes (VGL of the creature under `ulimit -v 350000`: a double free). Here the fill factor
 // comes from the factor's size, counted in `analyze`, so the first storage holds it, and the
 // address space is checked for that storage before the first factorisation.
+//
+// Its solve reads the factor once for up to four right-hand sides. SparseLU's own solve runs its
+// dense kernels on every supernode (a few columns each here) and reads U's entries outside the
+// supernodes once per right-hand side; the factor of the tiger's LᵀL + S is 6 MB.
 class EigenLU : public SparseLU
 {
   public:
+    /// Solves of at most this many right-hand sides share one pass over the factor.
+    static constexpr int kPassColumns = 4;
+    using Pass = Eigen::Matrix<double, Eigen::Dynamic, kPassColumns, Eigen::RowMajor>;
+
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
+
+    // X ← U⁻¹ L⁻¹ X, with X in SparseLU's row order (its pivots Pr) and the solution in its
+    // column order (Pc, the identity in its symmetric mode): each row of X holds one unknown's
+    // right-hand sides.
+    void solve_in_place(Pass& X) const
+    {
+        const SCMatrix& L = m_Lstore;  // supernodes: L below U on the diagonal blocks
+        const double* values = L.valuePtr();
+        const int* column_start = L.colIndexPtr();
+        const int* rows = L.rowIndex();
+        const int* row_start = L.rowIndexPtr();
+        const int* first = L.supToCol();
+        const Eigen::Index supernodes = L.nsuper() + 1;
+        for (Eigen::Index k = 0; k < supernodes; ++k)  // forward: L is unit lower triangular
+        {
+            const int f = first[k], width = first[k + 1] - f;
+            const int height = row_start[f + 1] - row_start[f];  // the diagonal block's rows first
+            const int* row = rows + row_start[f];
+            for (int c = 0; c < width; ++c)
+            {
+                const double* l = values + column_start[f + c];  // column f + c, `height` rows
+                const Eigen::Matrix<double, 1, kPassColumns> x = X.row(f + c);
+                for (int r = c + 1; r < height; ++r)
+                    X.row(row[r]) -= l[r] * x;
+            }
+        }
+        const int* u_start = m_Ustore.outerIndexPtr();  // U above the blocks, by column
+        const int* u_row = m_Ustore.innerIndexPtr();
+        const double* u_value = m_Ustore.valuePtr();
+        for (Eigen::Index k = supernodes - 1; k >= 0; --k)  // backward
+        {
+            const int f = first[k], width = first[k + 1] - f;
+            for (int c = width - 1; c >= 0; --c)
+            {
+                const double* u = values + column_start[f + c];  // its block's rows f, f + 1, …
+                X.row(f + c) /= u[c];
+                const Eigen::Matrix<double, 1, kPassColumns> x = X.row(f + c);
+                for (int r = 0; r < c; ++r)
+                    X.row(f + r) -= u[r] * x;
+                for (int e = u_start[f + c]; e < u_start[f + c + 1]; ++e)
+                    X.row(u_row[e]) -= u_value[e] * x;
+            }
+        }
+    }
 };
 // The first storage's margin over the Cholesky factor's non-zeros: with diagonal pivots, L's
 // supernodal values (SparseLU's largest array) held 1.06–1.14 of them on the tiger, Igea and an
@@ -96,7 +148,6 @@ struct PermutedLU
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
         detail::permute_symmetric(A, transposed, P, P_inverse, PA, source);
-        gather(A);
         lu.isSymmetric(true);
         lu.setPivotThreshold(kLUPivotThreshold);
         // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
@@ -120,6 +171,29 @@ struct PermutedLU
         gather(A);
         lu.factorize(PA);
         storage_allocated = true;
+    }
+
+    // X with A·X = B: B's rows in the factor's row order (P, then SparseLU's pivots Pr), solved,
+    // and returned from its column order (SparseLU's Pc, then P), four columns a pass.
+    Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const
+    {
+        const Eigen::Index n = B.rows();
+        const int* p = P.indices().data();
+        const int* pivot_row = lu.rowsPermutation().indices().data();
+        const int* column = lu.colsPermutation().indices().data();
+        Eigen::MatrixXd X(n, B.cols());
+        EigenLU::Pass pass(n, EigenLU::kPassColumns);
+        for (Eigen::Index j = 0; j < B.cols(); j += EigenLU::kPassColumns)
+        {
+            const Eigen::Index width = std::min<Eigen::Index>(EigenLU::kPassColumns, B.cols() - j);
+            pass.setZero();
+            for (Eigen::Index i = 0; i < n; ++i)
+                pass.row(pivot_row[i]).head(width) = B.row(p[i]).segment(j, width);
+            lu.solve_in_place(pass);
+            for (Eigen::Index i = 0; i < n; ++i)
+                X.row(p[i]).segment(j, width) = pass.row(column[i]).head(width);
+        }
+        return X;
     }
 
     // PA's values from A's.
@@ -266,9 +340,7 @@ Eigen::MatrixXd LinearSolver::solve(const Eigen::MatrixXd& B) const
     }
     else if (const auto* lu = std::get_if<PermutedLU>(&d.backend))
     {
-        X = lu->P * Eigen::MatrixXd(lu->lu.solve(lu->P_inverse * B));
-        if (lu->lu.info() != Eigen::Success)
-            throw SolverError("LinearSolver::solve: " + describe(lu->lu.info()));
+        X = lu->solve(B);
     }
 #if LAPDEFORM_HAS_CHOLMOD
     else if (auto* cholmod = std::get_if<Cholmod>(&d.backend))

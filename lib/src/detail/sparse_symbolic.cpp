@@ -42,6 +42,7 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
     const int n = static_cast<int>(A.cols());
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
+    const double* value = A.valuePtr();
     const int* old_of = P.indices().data();          // new → old
     const int* new_of = P_inverse.indices().data();  // old → new
     const auto entries = static_cast<std::size_t>(A.nonZeros());
@@ -49,6 +50,7 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
     PA.resizeNonZeros(static_cast<Eigen::Index>(entries));
     int* permuted_outer = PA.outerIndexPtr();
     int* permuted_inner = PA.innerIndexPtr();
+    double* permuted_value = PA.valuePtr();
     permuted_outer[0] = 0;
     for (int c = 0; c < n; ++c)
         permuted_outer[c + 1] = permuted_outer[c] + outer[old_of[c] + 1] - outer[old_of[c]];
@@ -58,8 +60,10 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
         for (int k = outer[old_of[r]]; k < outer[old_of[r] + 1]; ++k)
         {
             const int slot = fill[static_cast<std::size_t>(new_of[inner[k]])]++;
+            const int held = transposed[static_cast<std::size_t>(k)];
             permuted_inner[slot] = r;
-            source[static_cast<std::size_t>(slot)] = transposed[static_cast<std::size_t>(k)];
+            permuted_value[slot] = value[held];
+            source[static_cast<std::size_t>(slot)] = held;
         }
 }
 

@@ -17,8 +17,8 @@ using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int
 std::vector<int> transpose_positions(const Eigen::SparseMatrix<double>& A);
 
 /// PA = P⁻¹AP, that is PA(r, c) = A(P(r), P(c)), compressed with ascending rows, and per entry
-/// of PA the index in A's value array of the entry it holds (`source`); PA's values are left
-/// unset (gather them through `source`). One pass over A's entries, no sort.
+/// of PA the index in A's value array of the entry it holds (`source`, through which later
+/// values of the same pattern are gathered). One pass over A's entries, no sort.
 /// \pre A is compressed with ascending rows, `transposed` = transpose_positions(A) (so A's
 ///      pattern is symmetric), P_inverse = P⁻¹
 void permute_symmetric(const Eigen::SparseMatrix<double>& A, const std::vector<int>& transposed,
