@@ -886,11 +886,12 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             unknowns.push_back(i);
         }
     }
-    // The part check and the strength field run on a second thread (where one can start) while
-    // this one splits the system and analyses a new pattern into a solver of its own: the session
-    // changes only once the check has passed.
-    std::future<StrengthField> checked_strength =
-        std::async(std::launch::async | std::launch::deferred, [&] {
+    // A new pattern is analysed into a solver of its own, and meanwhile the part check and the
+    // strength field run on a second thread (where one can start): the session changes only once
+    // the check has passed. Without an analysis to hide them behind they run on this thread.
+    const bool analyze = !unknowns.empty() && unknowns != d.analyzed;
+    std::future<StrengthField> checked_strength = std::async(
+        analyze ? std::launch::async | std::launch::deferred : std::launch::deferred, [&] {
             check_every_part_constrained(d.K(), constrained);
             return strength_field(d.mesh, handle, d.options.strength, fixed);
         });
@@ -908,7 +909,6 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
         }
     }
 
-    const bool analyze = !unknowns.empty() && unknowns != d.analyzed;
     std::optional<LinearSolver> analyzed;
     if (analyze)
     {
