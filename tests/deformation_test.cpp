@@ -107,6 +107,21 @@ TEST_P(EveryConfiguration, ResolveAfterNewPoseEqualsFreshSolve)
     EXPECT_LT(max_distance(resolved, fresh), kExact * diagonal(fresh));
 }
 
+// The session's own sets given back (to factor them again) are the sets, not what is left of
+// them once the session starts to change.
+TEST_P(EveryConfiguration, ConstraintsSetFromTheSessionsOwnAreKept)
+{
+    const BarCase bar;
+    Deformer session(bar.mesh, options());
+    session.set_constraints(bar.handle, bar.fixed);
+    const auto transform = HandleTransform::rotation_about({0, 0, 1}, 20, {10, 0, 0});
+    const Positions before = session.deform(transform);
+    session.set_constraints(session.handle(), session.fixed());
+    EXPECT_EQ(session.handle(), bar.handle);
+    EXPECT_EQ(session.fixed(), bar.fixed);
+    EXPECT_LT(max_distance(session.deform(transform), before), kExact * diagonal(before));
+}
+
 INSTANTIATE_TEST_SUITE_P(
     Deformation, EveryConfiguration,
     ::testing::Combine(::testing::Values(Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue),

@@ -380,6 +380,30 @@ TEST(Solver, LUSolvesThroughRowInterchanges)
     EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
 }
 
+TEST(Solver, SolveWithNothingFactoredIsASolverError)
+{
+    SparseMatrix singular = path_matrix(3);  // without its Dirichlet ends, as above
+    singular.coeffRef(0, 0) = 1.0;
+    singular.coeffRef(2, 2) = 1.0;
+    const Eigen::MatrixXd B = Eigen::MatrixXd::Ones(3, 1);
+    for (SolverKind kind : available_solvers())
+    {
+        LinearSolver never(kind);
+        EXPECT_THROW(never.solve(B), SolverError) << to_string(kind);
+        LinearSolver failed(kind);
+        failed.compute(path_matrix(3));
+        failed.analyze(singular);
+        try
+        {
+            failed.factorize(singular);
+        }
+        catch (const SolverError&)
+        {
+            EXPECT_THROW(failed.solve(B), SolverError) << to_string(kind);  // not the old factor
+        }
+    }
+}
+
 TEST(Solver, TheLUOfAPatternThatIsNotSymmetricIsInvalidInput)
 {
     SparseMatrix A = path_matrix(4);

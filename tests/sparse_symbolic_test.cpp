@@ -19,8 +19,9 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 
-// A symmetric matrix from its lower-triangle entries (i ≥ j), both triangles stored, with
-// distinct values, so that a permuted entry shows where it came from.
+// A matrix of symmetric pattern from its lower-triangle entries (i ≥ j), both triangles stored,
+// with distinct values (an upper entry's differs from its transpose's), so that a permuted entry
+// shows where it came from.
 SparseMatrix symmetric(int n, const std::vector<std::pair<int, int>>& lower)
 {
     std::vector<Eigen::Triplet<double>> t;
@@ -31,7 +32,7 @@ SparseMatrix symmetric(int n, const std::vector<std::pair<int, int>>& lower)
         {
             const double v = 1.0 + i + 0.001 * j;
             t.emplace_back(i, j, v);
-            t.emplace_back(j, i, v);
+            t.emplace_back(j, i, v + 0.5);
         }
     SparseMatrix A(n, n);
     A.setFromTriplets(t.begin(), t.end());

@@ -839,6 +839,8 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
                                const VertexIndices& region)
 {
     Impl& d = *impl_;
+    if (&handle == &d.handle || &fixed == &d.fixed)  // the session's own sets, which change below
+        return set_constraints(VertexIndices(handle), VertexIndices(fixed), region);
     const int n = static_cast<int>(d.n);
     const int points = static_cast<int>(d.KtK.rows());
     if (handle.empty())
@@ -896,34 +898,44 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             return strength_field(d.mesh, handle, d.options.strength, fixed);
         });
 
-    Blocks blocks = split_blocks(d.KtK, unknown_index, unknowns, held);
-    Eigen::VectorXd soft_weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknowns.size()));
-    for (std::size_t k = 0; k < unknowns.size(); ++k)
+    Blocks blocks;
+    Eigen::VectorXd soft_weight;
+    std::optional<LinearSolver> fresh;  // analysed for a new pattern
+    try
     {
-        const Role::Kind kind = role[unknowns[k]].kind;
-        if (kind == Role::SoftHandle || kind == Role::SoftFixed)
+        blocks = split_blocks(d.KtK, unknown_index, unknowns, held);
+        soft_weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(unknowns.size()));
+        for (std::size_t k = 0; k < unknowns.size(); ++k)
         {
-            soft_weight(k) = kind == Role::SoftHandle ? d.options.handle_weight
-                                                      : d.options.fixed_weight;
-            blocks.unknown.coeffRef(k, k) += soft_weight(k);
+            const Role::Kind kind = role[unknowns[k]].kind;
+            if (kind == Role::SoftHandle || kind == Role::SoftFixed)
+            {
+                soft_weight(k) = kind == Role::SoftHandle ? d.options.handle_weight
+                                                          : d.options.fixed_weight;
+                blocks.unknown.coeffRef(k, k) += soft_weight(k);
+            }
+        }
+        if (analyze)
+        {
+            fresh.emplace(d.options.solver, d.options.ordering);
+            fresh->analyze(blocks.unknown);
         }
     }
-
-    std::optional<LinearSolver> analyzed;
-    if (analyze)
+    catch (...)
     {
-        analyzed.emplace(d.options.solver, d.options.ordering);
-        analyzed->analyze(blocks.unknown);
+        checked_strength.get();  // a refused constraint set first, as when the check ran first
+        throw;
     }
+
     StrengthField strength = checked_strength.get();
 
     // A failed factorisation leaves no usable one: forget the old constraints with it, so that
     // deform() refuses instead of solving with a broken factor.
     d.handle.clear();
     d.basis.reset();
-    if (analyze)
+    if (fresh)
     {
-        d.solver = std::move(*analyzed);
+        d.solver = std::move(*fresh);
         d.analyzed = unknowns;
     }
     if (!unknowns.empty())  // with every point held there is nothing to factor

@@ -52,8 +52,8 @@ class EigenLU : public SparseLU
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
 
     // X ← U⁻¹ L⁻¹ X, with X in SparseLU's row order (its pivots Pr) and the solution in its
-    // column order (Pc, the identity in its symmetric mode): each row of X holds one unknown's
-    // right-hand sides.
+    // column order (Pc: the identity here, from the natural ordering and no postorder in the
+    // symmetric mode): each row of X holds one unknown's right-hand sides.
     void solve_in_place(Pass& X) const
     {
         const SCMatrix& L = m_Lstore;  // supernodes: L below U on the diagonal blocks
@@ -329,7 +329,9 @@ void LinearSolver::compute(const SparseMatrix& A)
 Eigen::MatrixXd LinearSolver::solve(const Eigen::MatrixXd& B) const
 {
     Impl& d = *impl_;
-    assert(d.factorized && "factorize() before solve()");
+    if (!d.factorized)
+        throw SolverError("LinearSolver::solve: nothing is factored (factorize() failed or was "
+                          "not called)");
     assert(B.rows() == d.n);
     Eigen::MatrixXd X;
     if (const auto* ldlt = std::get_if<EigenCholesky>(&d.backend))

@@ -159,8 +159,9 @@ class Deformer
 
     /// Sets the handle and fixed sets, and optionally a region of interest: computes the
     /// handle's strength field and factors the system. The only call that factorises; the
-    /// symbolic analysis is reused while the set of unknowns stays the same. The check that
-    /// every part is constrained and the strength field run on a second thread meanwhile.
+    /// symbolic analysis is reused while the set of unknowns stays the same. Beside a new
+    /// analysis, the check that every part is constrained and the strength field run on a
+    /// second thread.
     /// \param region the vertices that may move (the handle always may); the others stay at
     ///        rest and are eliminated, so a local edit of a large mesh factors only its region.
     ///        Empty: every vertex may move.

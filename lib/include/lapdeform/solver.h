@@ -119,8 +119,8 @@ class LinearSolver
 
     /// \param B  n × k right-hand sides (k = 3 for x, y, z)
     /// \return X with A·X = B
-    /// \throw SolverError when the solve fails or gives a non-finite value.
-    /// \pre `factorize` succeeded
+    /// \throw SolverError when nothing is factored (`factorize` failed or was not called), or
+    ///        the solve fails or gives a non-finite value.
     Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
     /// \return the back end: the one given, or for `Auto` the one `analyze` picked (`Auto`

@@ -60,10 +60,10 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
         for (int k = outer[old_of[r]]; k < outer[old_of[r] + 1]; ++k)
         {
             const int slot = fill[static_cast<std::size_t>(new_of[inner[k]])]++;
-            const int held = transposed[static_cast<std::size_t>(k)];
+            const int from = transposed[static_cast<std::size_t>(k)];
             permuted_inner[slot] = r;
-            permuted_value[slot] = value[held];
-            source[static_cast<std::size_t>(slot)] = held;
+            permuted_value[slot] = value[from];
+            source[static_cast<std::size_t>(slot)] = from;
         }
 }
 
