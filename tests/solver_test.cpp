@@ -392,14 +392,8 @@ TEST(Solver, SolveWithNothingFactoredIsASolverError)
         EXPECT_THROW(never.solve(B), SolverError) << to_string(kind);
         LinearSolver failed(kind);
         failed.analyze(singular);
-        try
-        {
-            failed.factorize(singular);
-        }
-        catch (const SolverError&)  // where the back end refuses it here rather than at solve
-        {
-            EXPECT_THROW(failed.solve(B), SolverError) << to_string(kind);
-        }
+        EXPECT_THROW(failed.factorize(singular), SolverError) << to_string(kind);
+        EXPECT_THROW(failed.solve(B), SolverError) << to_string(kind);
     }
 }
 

@@ -839,8 +839,6 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
                                const VertexIndices& region)
 {
     Impl& d = *impl_;
-    if (&handle == &d.handle || &fixed == &d.fixed)  // the session's own sets, which change below
-        return set_constraints(VertexIndices(handle), VertexIndices(fixed), region);
     const int n = static_cast<int>(d.n);
     const int points = static_cast<int>(d.KtK.rows());
     if (handle.empty())
@@ -929,37 +927,46 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
 
     StrengthField strength = checked_strength.get();
 
-    // A failed factorisation leaves no usable one: forget the old constraints with it, so that
-    // deform() refuses instead of solving with a broken factor.
-    d.handle.clear();
+    // The old constraints go with the old factor: until the new ones are in place, a failure
+    // (a factorisation that fails, memory) leaves the session with none, so that deform()
+    // refuses instead of solving with a broken factor. `handle` and `fixed` may be the session's
+    // own sets, so they are read before the session's are replaced.
     d.basis.reset();
-    if (fresh)
+    try
     {
-        d.solver = std::move(*fresh);
-        d.analyzed = unknowns;
+        if (fresh)
+        {
+            d.solver = std::move(*fresh);
+            d.analyzed = unknowns;
+        }
+        if (!unknowns.empty())  // with every point held there is nothing to factor
+        {
+            try
+            {
+                d.solver.factorize(blocks.unknown);
+            }
+            catch (const SolverError& e)
+            {
+                throw SolverError(explain_failure(e, unknowns, d.laplacian, d.options), e.column());
+            }
+        }
+        d.strength = std::move(strength);
+        d.role = std::move(role);
+        d.unknown_index = std::move(unknown_index);
+        d.unknowns = std::move(unknowns);
+        d.held = std::move(held);
+        d.soft_weight = std::move(soft_weight);
+        d.coupling = std::move(blocks.coupling);
+        if (d.options.interpolation == Interpolation::MatrixBlend)
+            d.basis = d.solve_basis();
+        d.fixed = fixed;
     }
-    if (!unknowns.empty())  // with every point held there is nothing to factor
+    catch (...)
     {
-        try
-        {
-            d.solver.factorize(blocks.unknown);
-        }
-        catch (const SolverError& e)
-        {
-            throw SolverError(explain_failure(e, unknowns, d.laplacian, d.options), e.column());
-        }
+        d.handle.clear();
+        d.basis.reset();
+        throw;
     }
-
-    d.fixed = fixed;
-    d.strength = std::move(strength);
-    d.role = std::move(role);
-    d.unknown_index = std::move(unknown_index);
-    d.unknowns = std::move(unknowns);
-    d.held = std::move(held);
-    d.soft_weight = std::move(soft_weight);
-    d.coupling = std::move(blocks.coupling);
-    if (d.options.interpolation == Interpolation::MatrixBlend)
-        d.basis = d.solve_basis();
     d.handle = handle;
 }
 
