@@ -380,6 +380,32 @@ TEST(Solver, LUSolvesThroughRowInterchanges)
     EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
 }
 
+// Diagonals a millionth of the entries beside them take the LU's threshold pivoting off the
+// diagonal in most columns: a dense LU's solution, to within the system's conditioning.
+TEST(Solver, LUSolvesAWeakDiagonalThroughOffDiagonalPivots)
+{
+    constexpr int n = 200;
+    std::mt19937 rng(31);
+    std::uniform_int_distribution<int> index(0, n - 1);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i < n; ++i)
+        t.emplace_back(i, i, 1e-6 * value(rng));
+    for (int k = 0; k < 3 * n; ++k)  // a symmetric pattern with unrelated values
+    {
+        const int i = index(rng), j = index(rng);
+        t.emplace_back(i, j, value(rng));
+        t.emplace_back(j, i, value(rng));
+    }
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    const Eigen::PartialPivLU<Eigen::MatrixXd> dense{Eigen::MatrixXd(A)};
+    ASSERT_GT(dense.rcond(), 1e-8);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, 5, [&] { return value(rng); });
+    EXPECT_LT((solve_once(A, B, SolverKind::LU) - dense.solve(B)).cwiseAbs().maxCoeff(),
+              kRoundoff / dense.rcond());
+}
+
 TEST(Solver, SolveWithNothingFactoredIsASolverError)
 {
     SparseMatrix singular = path_matrix(3);  // without its Dirichlet ends, as above

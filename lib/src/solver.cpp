@@ -51,9 +51,23 @@ class EigenLU : public SparseLU
 
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
 
+    // SparseLU's analysis of an n × n matrix factored in its own column order, in O(n).
+    // `analyzePattern` copies the matrix and builds its column elimination tree (0.5 ms on the
+    // tiger's LᵀL + S), which `factorize` reads for one thing only: it ends each panel of
+    // columns (at most `panel_size`, 16) before a leaf of the tree. Every column's structure
+    // it finds itself. Given a chain instead (column j's parent is j + 1, so the first column
+    // is the one leaf), every panel is full; the deformation systems factor as fast. Pc stays
+    // the identity (no postorder).
+    void analyze_in_order(Eigen::Index n)
+    {
+        m_perm_c.resize(0);
+        m_etree = IndexVector::LinSpaced(n, 1, static_cast<int>(n));
+        m_analysisIsOk = true;
+    }
+
     // X ← U⁻¹ L⁻¹ X, with X in SparseLU's row order (its pivots Pr) and the solution in its
-    // column order (Pc: the identity here, from the natural ordering and no postorder in the
-    // symmetric mode): each row of X holds one unknown's right-hand sides.
+    // column order (Pc, the identity after `analyze_in_order`): each row of X holds one
+    // unknown's right-hand sides.
     void solve_in_place(Pass& X) const
     {
         const SCMatrix& L = m_Lstore;  // supernodes: L below U on the diagonal blocks
@@ -148,7 +162,6 @@ struct PermutedLU
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
         detail::permute_symmetric(A, transposed, P, P_inverse, PA, source);
-        lu.isSymmetric(true);
         lu.setPivotThreshold(kLUPivotThreshold);
         // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
         // indices of U, as many values of L, a quarter as many row indices of L.
@@ -159,7 +172,7 @@ struct PermutedLU
         storage_bytes =
             static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int)));
         storage_allocated = false;
-        lu.analyzePattern(PA);
+        lu.analyze_in_order(PA.cols());
     }
 
     // \throw std::bad_alloc when the address space cannot hold the factor's first storage
