@@ -49,12 +49,20 @@ class EigenLU : public SparseLU
     static constexpr int kPassColumns = 4;
     using Pass = Eigen::Matrix<double, Eigen::Dynamic, kPassColumns, Eigen::RowMajor>;
 
+    // The factorisation updates panels of this many columns at once (Eigen's default, 16).
+    // Interleaved in one process, with full panels (below), 8 factored the tiger's LᵀL + S
+    // 2.5 % faster and the Stanford bunny's and a 14k armadillo's as fast (ratios 0.99); 2 was
+    // 5 % faster on the tiger but 5–10 % slower on the others.
+    static constexpr int kPanelColumns = 8;
+
+    EigenLU() { m_perfv.panel_size = kPanelColumns; }
+
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
 
     // SparseLU's analysis of an n × n matrix factored in its own column order, in O(n).
     // `analyzePattern` copies the matrix and builds its column elimination tree (0.5 ms on the
     // tiger's LᵀL + S), which `factorize` reads for one thing only: it ends each panel of
-    // columns (at most `panel_size`, 16) before a leaf of the tree. Every column's structure
+    // columns before a leaf of the tree. Every column's structure
     // it finds itself. Given a chain instead (column j's parent is j + 1, so the first column
     // is the one leaf), every panel is full; the deformation systems factor as fast. Pc stays
     // the identity (no postorder).
@@ -153,12 +161,20 @@ struct PermutedLU
 
     void analyze(const SparseMatrix& A)
     {
-        // AMD on a copy of A: the routine behind Eigen's AMDOrdering (internal, but the one the
-        // functor calls) wants both triangles and the diagonal, which A already stores, where
-        // the functor would first form A + Aᵀ or expand a triangle.
+        // AMD on a copy of A's pattern: the routine behind Eigen's AMDOrdering (internal, but
+        // the one the functor calls) wants both triangles and the diagonal, which A already
+        // stores, where the functor would first form A + Aᵀ or expand a triangle. It works in
+        // the copy with a fifth more entries and 2n of room, and never reads its values: held
+        // as bytes and reserved up front, the copy is not reallocated (0.15 ms less on the
+        // tiger, 3.4 against 3.5 ms).
         assert(A.isCompressed());
         const std::vector<int> transposed = detail::transpose_positions(A);  // checks symmetry
-        SparseMatrix pattern = A;  // the ordering works in it
+        const Eigen::Index n = A.cols(), stored = A.nonZeros();
+        Eigen::SparseMatrix<char, Eigen::ColMajor, int> pattern(n, n);
+        pattern.reserve(stored + stored / 5 + 2 * n);
+        pattern.resizeNonZeros(stored);
+        std::copy_n(A.outerIndexPtr(), n + 1, pattern.outerIndexPtr());
+        std::copy_n(A.innerIndexPtr(), stored, pattern.innerIndexPtr());
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
         detail::permute_symmetric(A, transposed, P, P_inverse, PA, source);
