@@ -134,7 +134,7 @@ TEST(CholeskyNonzeros, EqualsTheFactorOfAnOrderedMeshSystem)
     EXPECT_GT(cholesky_nonzeros(A), 2.0 * cholesky_nonzeros(PA));  // fills in far more than AMD's
 }
 
-TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
+TEST(PermuteSymmetricPattern, GathersEigensSymmetricPermutation)
 {
     for (unsigned seed = 1; seed <= 10; ++seed)
     {
@@ -143,10 +143,10 @@ TEST(PermuteSymmetric, EqualsEigensSymmetricPermutation)
         const Permutation P_inverse = P.inverse();
         SparseMatrix PA;
         std::vector<int> source;
-        permute_symmetric(A, transpose_positions(A), P, P_inverse, PA, source);
+        permute_symmetric_pattern(A, transpose_positions(A), P, P_inverse, PA, source);
         ASSERT_EQ(source.size(), static_cast<std::size_t>(A.nonZeros()));
-        for (std::size_t k = 0; k < source.size(); ++k)  // gathering A's values again holds PA's
-            EXPECT_EQ(PA.valuePtr()[k], A.valuePtr()[source[k]]) << "entry " << k;
+        for (std::size_t k = 0; k < source.size(); ++k)  // the caller's gather
+            PA.valuePtr()[k] = A.valuePtr()[source[k]];
         SparseMatrix expected;
         expected = A.twistedBy(P_inverse);
         ASSERT_TRUE(PA.isCompressed());
@@ -200,25 +200,25 @@ TEST(TransposePositions, RefuseAPatternThatIsNotSymmetric)
     EXPECT_THROW(transpose_positions(cycle), InvalidInput);
 }
 
-TEST(PermuteSymmetric, EmptyMatrix)
+TEST(PermuteSymmetricPattern, EmptyMatrix)
 {
     const SparseMatrix A(0, 0);
     Permutation P(0);
     SparseMatrix PA;
     std::vector<int> source;
-    permute_symmetric(A, transpose_positions(A), P, P, PA, source);
+    permute_symmetric_pattern(A, transpose_positions(A), P, P, PA, source);
     EXPECT_EQ(PA.rows(), 0);
     EXPECT_TRUE(source.empty());
 }
 
-TEST(PermuteSymmetric, IdentityKeepsTheMatrix)
+TEST(PermuteSymmetricPattern, IdentityKeepsTheMatrix)
 {
     const SparseMatrix A = random_symmetric(25, 0.3, 7);
     Permutation P(25);
     P.setIdentity();
     SparseMatrix PA;
     std::vector<int> source;
-    permute_symmetric(A, transpose_positions(A), P, P, PA, source);
+    permute_symmetric_pattern(A, transpose_positions(A), P, P, PA, source);
     for (std::size_t k = 0; k < source.size(); ++k)
         EXPECT_EQ(source[k], static_cast<int>(k));
     EXPECT_TRUE(

@@ -177,7 +177,7 @@ struct PermutedLU
         std::copy_n(A.innerIndexPtr(), stored, pattern.innerIndexPtr());
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
-        detail::permute_symmetric(A, transposed, P, P_inverse, PA, source);
+        detail::permute_symmetric_pattern(A, transposed, P, P_inverse, PA, source);
         lu.setPivotThreshold(kLUPivotThreshold);
         // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
         // indices of U, as many values of L, a quarter as many row indices of L.

@@ -32,17 +32,17 @@ std::vector<int> transpose_positions(const SparseMatrix& A)
     return transposed;
 }
 
-void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed,
-                       const Permutation& P, const Permutation& P_inverse, SparseMatrix& PA,
-                       std::vector<int>& source)
+void permute_symmetric_pattern(const SparseMatrix& A, const std::vector<int>& transposed,
+                               const Permutation& P, const Permutation& P_inverse, SparseMatrix& PA,
+                               std::vector<int>& source)
 {
     // PA is filled row by row, each row r in one sweep of column P(r) of A (the pattern is
     // symmetric), so every column's rows ascend without a sort; the entry held, A(P(r), i) for
-    // the entry (i, P(r)) swept, is its transpose.
+    // the entry (i, P(r)) swept, is its transpose. The values are left to the gather, which
+    // the factorisation does anyway (writing them here too cost a third more time).
     const int n = static_cast<int>(A.cols());
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
-    const double* value = A.valuePtr();
     const int* old_of = P.indices().data();          // new → old
     const int* new_of = P_inverse.indices().data();  // old → new
     const auto entries = static_cast<std::size_t>(A.nonZeros());
@@ -50,7 +50,6 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
     PA.resizeNonZeros(static_cast<Eigen::Index>(entries));
     int* permuted_outer = PA.outerIndexPtr();
     int* permuted_inner = PA.innerIndexPtr();
-    double* permuted_value = PA.valuePtr();
     permuted_outer[0] = 0;
     for (int c = 0; c < n; ++c)
         permuted_outer[c + 1] = permuted_outer[c] + outer[old_of[c] + 1] - outer[old_of[c]];
@@ -60,10 +59,8 @@ void permute_symmetric(const SparseMatrix& A, const std::vector<int>& transposed
         for (int k = outer[old_of[r]]; k < outer[old_of[r] + 1]; ++k)
         {
             const int slot = fill[static_cast<std::size_t>(new_of[inner[k]])]++;
-            const int from = transposed[static_cast<std::size_t>(k)];
             permuted_inner[slot] = r;
-            permuted_value[slot] = value[from];
-            source[static_cast<std::size_t>(slot)] = from;
+            source[static_cast<std::size_t>(slot)] = transposed[static_cast<std::size_t>(k)];
         }
 }
 

@@ -16,14 +16,15 @@ using Permutation = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int
 /// \throw InvalidInput when A's pattern is not symmetric: an entry has no transpose
 std::vector<int> transpose_positions(const Eigen::SparseMatrix<double>& A);
 
-/// PA = P⁻¹AP, that is PA(r, c) = A(P(r), P(c)), compressed with ascending rows, and per entry
-/// of PA the index in A's value array of the entry it holds (`source`, through which later
-/// values of the same pattern are gathered). One pass over A's entries, no sort.
+/// The pattern of PA = P⁻¹AP, that is of PA(r, c) = A(P(r), P(c)), compressed with ascending
+/// rows, and per entry of PA the index in A's value array of the entry it holds (`source`:
+/// PA's values are A.valuePtr()[source[k]], gathered by the caller; until then they are unset).
+/// One pass over A's entries, no sort.
 /// \pre A is compressed with ascending rows, `transposed` = transpose_positions(A) (so A's
 ///      pattern is symmetric), P_inverse = P⁻¹
-void permute_symmetric(const Eigen::SparseMatrix<double>& A, const std::vector<int>& transposed,
-                       const Permutation& P, const Permutation& P_inverse,
-                       Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
+void permute_symmetric_pattern(const Eigen::SparseMatrix<double>& A, const std::vector<int>& transposed,
+                               const Permutation& P, const Permutation& P_inverse,
+                               Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
 
 /// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
 /// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
