@@ -299,9 +299,29 @@ LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weight
     result.degenerate_triangles = weights.degenerate_triangles;
     result.negative_weights = weights.negative_weights;
 
+    // Filled in place rather than through triplets and setFromTriplets: the setup waits on it.
     const int n = static_cast<int>(connectivity.n_vertices());
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(connectivity.n_vertices() + connectivity.n_halfedges());
+    auto& L = result.L;
+    L.resize(n, n);
+    L.resizeNonZeros(static_cast<Eigen::Index>(n + connectivity.n_halfedges()));
+    int* const outer = L.outerIndexPtr();
+    int* const row = L.innerIndexPtr();
+    double* const value = L.valuePtr();
+
+    // The pattern is symmetric: column j holds the diagonal and one row per halfedge into j. Rows
+    // are visited in ascending order, so every column fills sorted, as a transposed copy does.
+    std::vector<int> end(n, 1);
+    for (auto h : connectivity.halfedges())
+        ++end[h.to().idx()];
+    for (int j = 0; j < n; ++j)
+    {
+        outer[j + 1] = outer[j] + end[j];
+        end[j] = outer[j];
+    }
+    const auto append = [&](int i, int j, double x) {
+        row[end[j]] = i;
+        value[end[j]++] = x;
+    };
     for (auto v : connectivity.vertices())
     {
         double sum = 0.0;
@@ -311,12 +331,31 @@ LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weight
         if (zero_row)
             result.zero_rows.push_back(v.idx());
         const double scale = zero_row ? 0.0 : normalization == Normalization::Row ? 1.0 / sum : 1.0;
-        triplets.emplace_back(v.idx(), v.idx(), scale * sum);
+        append(v.idx(), v.idx(), scale * sum);
         for (auto h : v.outgoing_halfedges())
-            triplets.emplace_back(v.idx(), h.to().idx(), -scale * w[h.idx()]);
+            append(v.idx(), h.to().idx(), -scale * w[h.idx()]);
     }
-    result.L.resize(n, n);
-    result.L.setFromTriplets(triplets.begin(), triplets.end());
+
+    // Two halfedges i → j leave two adjacent rows i in column j: summed, as setFromTriplets sums
+    // duplicates (none when no two halfedges share their ends).
+    int out = 0;
+    for (int j = 0; j < n; ++j)
+    {
+        const int begin = outer[j];
+        outer[j] = out;
+        for (int k = begin; k < end[j]; ++k)
+        {
+            if (out > outer[j] && row[out - 1] == row[k])
+                value[out - 1] += value[k];
+            else
+            {
+                row[out] = row[k];
+                value[out++] = value[k];
+            }
+        }
+    }
+    outer[n] = out;
+    L.resizeNonZeros(out);
     return result;
 }
 
