@@ -6,7 +6,9 @@
 // Setup is assembly + analysis + factorisation (Deformer construction and set_constraints);
 // a new handle is `set_constraints` again in a session, which reuses the symbolic analysis while
 // the unknowns stay the same (always, for soft constraints on the whole mesh); a pose is one
-// `deform` call: T_i, the right-hand side and the back-substitution.
+// `deform` call: T_i, the right-hand side and the back-substitution. Freed memory stays in the
+// process, as in the driver (apps/main.cpp): otherwise each setup's timing would include the
+// kernel faulting the previous session's workspaces in again (tiger, report: 0.8–1.5 ms).
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/mesh_io.h>
@@ -19,6 +21,10 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace {
 
@@ -110,6 +116,10 @@ void register_scene(const std::string& name, const Scene& scene)
 
 int main(int argc, char** argv)
 {
+#if defined(__GLIBC__)
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
     static const Scene generated = creature();
     static const std::optional<Scene> report_tiger = tiger();
     register_scene("creature", generated);
