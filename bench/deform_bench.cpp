@@ -8,7 +8,7 @@
 // the unknowns stay the same (always, for soft constraints on the whole mesh); a pose is one
 // `deform` call: T_i, the right-hand side and the back-substitution. Freed memory stays in the
 // process, as in the driver (apps/main.cpp): otherwise each setup's timing would include the
-// kernel faulting the previous session's workspaces in again (tiger, report: 0.8–1.5 ms).
+// kernel faulting the previous session's workspaces in again (tiger, report: 0.9–1.5 ms).
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/mesh_io.h>
@@ -116,7 +116,7 @@ void register_scene(const std::string& name, const Scene& scene)
 
 int main(int argc, char** argv)
 {
-#if defined(__GLIBC__)
+#if defined(__GLIBC__)  // the driver's thresholds (apps/main.cpp, keep_freed_memory)
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace lapdeform {
@@ -166,12 +167,37 @@ TEST_P(EveryScheme, LinearPrecisionOnAnIrregularPlanarMeshUnlessUniform)
     }
 }
 
+// Whether L stores entry (i, j), zero or not.
+bool stores(const Eigen::SparseMatrix<double>& L, int i, int j)
+{
+    const int* rows = L.innerIndexPtr();
+    return std::binary_search(rows + L.outerIndexPtr()[j], rows + L.outerIndexPtr()[j + 1], i);
+}
+
+// Compressed, with every column's rows strictly ascending (as Eigen's storage requires), and
+// exactly the diagonal and both directions of every edge (of the intrinsic triangulation, whose
+// flips change the edges but not their number): on a closed mesh and on a grid with a boundary.
 TEST_P(EveryScheme, PatternIsDiagonalPlusBothDirectionsOfEveryEdge)
 {
     const auto [w, n] = GetParam();
-    const Mesh mesh = jittered_sphere();
-    const auto L = laplacian_matrix(mesh, with(w, n)).L;
-    EXPECT_EQ(L.nonZeros(), static_cast<Eigen::Index>(mesh.n_vertices() + 2 * mesh.n_edges()));
+    for (const Mesh& mesh : {jittered_sphere(), make_grid(5, 4)})
+    {
+        const auto L = laplacian_matrix(mesh, with(w, n)).L;
+        ASSERT_TRUE(L.isCompressed());
+        EXPECT_EQ(L.nonZeros(), static_cast<Eigen::Index>(mesh.n_vertices() + 2 * mesh.n_edges()));
+        for (int j = 0; j < L.cols(); ++j)
+            for (int k = L.outerIndexPtr()[j] + 1; k < L.outerIndexPtr()[j + 1]; ++k)
+                EXPECT_LT(L.innerIndexPtr()[k - 1], L.innerIndexPtr()[k]) << "column " << j;
+        for (auto v : mesh.vertices())
+            EXPECT_TRUE(stores(L, v.idx(), v.idx())) << "vertex " << v.idx();
+        if (w == Weighting::IntrinsicDelaunay)
+            continue;
+        for (auto e : mesh.edges())
+        {
+            const int a = e.v0().idx(), b = e.v1().idx();
+            EXPECT_TRUE(stores(L, a, b) && stores(L, b, a)) << "edge " << a << "–" << b;
+        }
+    }
 }
 
 TEST_P(EveryScheme, ScalingTheMeshScalesTheOperatorAsItsUnitsSay)
@@ -417,6 +443,28 @@ TEST(Laplacian, IsolatedVertexHasZeroRow)
         const auto lap = laplacian_matrix(mesh, with(w));
         ASSERT_EQ(lap.zero_rows, VertexIndices{3});
         EXPECT_EQ(dense(lap.L).row(3).cwiseAbs().sum(), 0.0);
+    }
+}
+
+// A deleted vertex (its faces deleted with it, not yet collected) keeps an empty row and column;
+// the rest is the operator of the mesh without it.
+TEST(Laplacian, DeletedVertexKeepsAnEmptyRowAndColumn)
+{
+    Mesh mesh = make_icosphere(1);
+    mesh.request_vertex_status();
+    mesh.request_edge_status();
+    mesh.request_halfedge_status();
+    mesh.request_face_status();
+    mesh.delete_vertex(Mesh::VertexHandle(0), false);
+    const auto L = laplacian_matrix(mesh, with(Weighting::Uniform, Normalization::Row)).L;
+    ASSERT_TRUE(L.isCompressed());
+    EXPECT_EQ(L.col(0).nonZeros(), 0);
+    EXPECT_EQ(Eigen::SparseMatrix<double>(L.transpose()).col(0).nonZeros(), 0);
+    EXPECT_EQ(L.nonZeros(), static_cast<Eigen::Index>(mesh.n_vertices() - 1 + 2 * (mesh.n_edges() - 5)));
+    for (auto v : mesh.vertices())  // rows of the remaining mesh: 1 on the diagonal, summing to 0
+    {
+        EXPECT_DOUBLE_EQ(L.coeff(v.idx(), v.idx()), 1.0);
+        EXPECT_NEAR(L.row(v.idx()).sum(), 0.0, kRoundoff);
     }
 }
 

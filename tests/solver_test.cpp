@@ -380,8 +380,9 @@ TEST(Solver, LUSolvesThroughRowInterchanges)
     EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
 }
 
-// Diagonals a millionth of the entries beside them take the LU's threshold pivoting off the
-// diagonal in most columns: a dense LU's solution, to within the system's conditioning.
+// Diagonals a millionth of the entries beside them, far below the LU's pivot threshold: its
+// pivots leave the diagonal, and it still gives a dense LU's solution, to within the system's
+// conditioning.
 TEST(Solver, LUSolvesAWeakDiagonalThroughOffDiagonalPivots)
 {
     constexpr int n = 200;
@@ -404,6 +405,16 @@ TEST(Solver, LUSolvesAWeakDiagonalThroughOffDiagonalPivots)
     const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(n, 5, [&] { return value(rng); });
     EXPECT_LT((solve_once(A, B, SolverKind::LU) - dense.solve(B)).cwiseAbs().maxCoeff(),
               kRoundoff / dense.rcond());
+}
+
+TEST(Solver, EveryBackEndSolvesAOneByOneSystem)
+{
+    SparseMatrix A(1, 1);
+    A.insert(0, 0) = 4.0;
+    A.makeCompressed();
+    const Eigen::MatrixXd B = (Eigen::MatrixXd(1, 3) << 2.0, -1.0, 8.0).finished();
+    for (SolverKind kind : available_solvers())
+        EXPECT_LT((solve_once(A, B, kind) - B / 4.0).cwiseAbs().maxCoeff(), kRoundoff) << to_string(kind);
 }
 
 TEST(Solver, SolveWithNothingFactoredIsASolverError)

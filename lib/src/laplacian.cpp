@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cassert>
 #include <functional>
 #include <cmath>
 #include <string>
@@ -299,7 +300,9 @@ LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weight
     result.degenerate_triangles = weights.degenerate_triangles;
     result.negative_weights = weights.negative_weights;
 
-    // Filled in place rather than through triplets and setFromTriplets: the setup waits on it.
+    // The compressed arrays are filled in place: the pattern is symmetric, so column j holds
+    // the diagonal and one row per halfedge into j, and the rows, visited in ascending order,
+    // fill every column sorted. OpenMesh keeps one halfedge per ordered pair of vertices.
     const int n = static_cast<int>(connectivity.n_vertices());
     auto& L = result.L;
     L.resize(n, n);
@@ -307,20 +310,19 @@ LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weight
     int* const outer = L.outerIndexPtr();
     int* const row = L.innerIndexPtr();
     double* const value = L.valuePtr();
-
-    // The pattern is symmetric: column j holds the diagonal and one row per halfedge into j. Rows
-    // are visited in ascending order, so every column fills sorted, as a transposed copy does.
-    std::vector<int> end(n, 1);
+    std::vector<int> next(n, 0);  // per column: its entries, then its next free slot
+    for (auto v : connectivity.vertices())  // a deleted vertex's column stays empty
+        next[v.idx()] = 1;
     for (auto h : connectivity.halfedges())
-        ++end[h.to().idx()];
+        ++next[h.to().idx()];
     for (int j = 0; j < n; ++j)
     {
-        outer[j + 1] = outer[j] + end[j];
-        end[j] = outer[j];
+        outer[j + 1] = outer[j] + next[j];
+        next[j] = outer[j];
     }
     const auto append = [&](int i, int j, double x) {
-        row[end[j]] = i;
-        value[end[j]++] = x;
+        row[next[j]] = i;
+        value[next[j]++] = x;
     };
     for (auto v : connectivity.vertices())
     {
@@ -335,27 +337,8 @@ LaplacianMatrix assemble(const Mesh& connectivity, const HalfedgeWeights& weight
         for (auto h : v.outgoing_halfedges())
             append(v.idx(), h.to().idx(), -scale * w[h.idx()]);
     }
-
-    // Two halfedges i → j leave two adjacent rows i in column j: summed, as setFromTriplets sums
-    // duplicates (none when no two halfedges share their ends).
-    int out = 0;
     for (int j = 0; j < n; ++j)
-    {
-        const int begin = outer[j];
-        outer[j] = out;
-        for (int k = begin; k < end[j]; ++k)
-        {
-            if (out > outer[j] && row[out - 1] == row[k])
-                value[out - 1] += value[k];
-            else
-            {
-                row[out] = row[k];
-                value[out++] = value[k];
-            }
-        }
-    }
-    outer[n] = out;
-    L.resizeNonZeros(out);
+        assert(next[j] == outer[j + 1]);  // every halfedge met once, from its first vertex
     return result;
 }
 

@@ -12,6 +12,12 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseLU>
 
+// EigenLU and PermutedLU use SparseLU's protected members and Eigen's internal AMD as Eigen 3.4
+// has them.
+#if !EIGEN_VERSION_AT_LEAST(3, 4, 0) || EIGEN_VERSION_AT_LEAST(3, 4, 90)
+#error "lapdeform's LU back end is written against Eigen 3.4's SparseLU"
+#endif
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -49,10 +55,9 @@ class EigenLU : public SparseLU
     static constexpr int kPassColumns = 4;
     using Pass = Eigen::Matrix<double, Eigen::Dynamic, kPassColumns, Eigen::RowMajor>;
 
-    // The factorisation updates panels of this many columns at once (Eigen's default, 16).
-    // Interleaved in one process, with full panels (below), 8 factored the tiger's LᵀL + S
-    // 2.5 % faster and the Stanford bunny's and a 14k armadillo's as fast (ratios 0.99); 2 was
-    // 5 % faster on the tiger but 5–10 % slower on the others.
+    // The factorisation updates panels of this many columns at once (Eigen's default is 16):
+    // with full panels (below), 8 factors the tiger's system faster and larger ones as fast
+    // (docs/performance.md).
     static constexpr int kPanelColumns = 8;
 
     EigenLU() { m_perfv.panel_size = kPanelColumns; }
@@ -60,12 +65,11 @@ class EigenLU : public SparseLU
     void set_fill_factor(Eigen::Index fill) { m_perfv.fillfactor = fill; }
 
     // SparseLU's analysis of an n × n matrix factored in its own column order, in O(n).
-    // `analyzePattern` copies the matrix and builds its column elimination tree (0.5 ms on the
-    // tiger's LᵀL + S), which `factorize` reads for one thing only: it ends each panel of
-    // columns before a leaf of the tree. Every column's structure
-    // it finds itself. Given a chain instead (column j's parent is j + 1, so the first column
-    // is the one leaf), every panel is full; the deformation systems factor as fast. Pc stays
-    // the identity (no postorder).
+    // `analyzePattern` copies the matrix and builds its column elimination tree, which
+    // `factorize` reads for one thing only: it ends each panel of columns before a leaf of the
+    // tree. Every column's structure it finds itself, whatever the pivots. Given a chain
+    // (column j's parent is j + 1, so the first column is the one leaf), every panel is full.
+    // Pc stays the identity: without a postorder, the symmetric mode has nothing to change.
     void analyze_in_order(Eigen::Index n)
     {
         m_perm_c.resize(0);
@@ -165,8 +169,7 @@ struct PermutedLU
         // the one the functor calls) wants both triangles and the diagonal, which A already
         // stores, where the functor would first form A + Aᵀ or expand a triangle. It works in
         // the copy with a fifth more entries and 2n of room, and never reads its values: held
-        // as bytes and reserved up front, the copy is not reallocated (0.15 ms less on the
-        // tiger, 3.4 against 3.5 ms).
+        // as bytes and reserved up front, the copy is made once.
         assert(A.isCompressed());
         const std::vector<int> transposed = detail::transpose_positions(A);  // checks symmetry
         const Eigen::Index n = A.cols(), stored = A.nonZeros();

@@ -39,7 +39,7 @@ void permute_symmetric_pattern(const SparseMatrix& A, const std::vector<int>& tr
     // PA is filled row by row, each row r in one sweep of column P(r) of A (the pattern is
     // symmetric), so every column's rows ascend without a sort; the entry held, A(P(r), i) for
     // the entry (i, P(r)) swept, is its transpose. The values are left to the gather, which
-    // the factorisation does anyway (writing them here too cost a third more time).
+    // the factorisation does anyway.
     const int n = static_cast<int>(A.cols());
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();

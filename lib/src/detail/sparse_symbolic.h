@@ -22,9 +22,10 @@ std::vector<int> transpose_positions(const Eigen::SparseMatrix<double>& A);
 /// One pass over A's entries, no sort.
 /// \pre A is compressed with ascending rows, `transposed` = transpose_positions(A) (so A's
 ///      pattern is symmetric), P_inverse = P⁻¹
-void permute_symmetric_pattern(const Eigen::SparseMatrix<double>& A, const std::vector<int>& transposed,
-                               const Permutation& P, const Permutation& P_inverse,
-                               Eigen::SparseMatrix<double>& PA, std::vector<int>& source);
+void permute_symmetric_pattern(const Eigen::SparseMatrix<double>& A,
+                               const std::vector<int>& transposed, const Permutation& P,
+                               const Permutation& P_inverse, Eigen::SparseMatrix<double>& PA,
+                               std::vector<int>& source);
 
 /// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
 /// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
