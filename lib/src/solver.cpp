@@ -69,7 +69,7 @@ class EigenLU : public SparseLU
     // `factorize` reads for one thing only: it ends each panel of columns before a leaf of the
     // tree. Every column's structure it finds itself, whatever the pivots. Given a chain
     // (column j's parent is j + 1, so the first column is the one leaf), every panel is full.
-    // Pc stays the identity: without a postorder, the symmetric mode has nothing to change.
+    // Pc stays the identity (only `analyzePattern` postorders the columns).
     void analyze_in_order(Eigen::Index n)
     {
         m_perm_c.resize(0);
