@@ -17,6 +17,7 @@ add_library(lapdeform
   src/volumetric_graph.cpp
   src/detail/cubic.cpp
   src/detail/signed_volume.cpp
+  src/detail/multifrontal_lu.cpp
   src/detail/sparse_symbolic.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)

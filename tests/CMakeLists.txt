@@ -27,6 +27,7 @@ add_executable(lapdeform_tests
   volume_constraint_test.cpp
   graph_driver_test.cpp
   sparse_symbolic_test.cpp
+  multifrontal_lu_test.cpp
   cubic_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)

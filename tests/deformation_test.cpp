@@ -761,11 +761,12 @@ TEST(Tiger, RaisingTheHeadWithTheReportPreset)
     EXPECT_LT(tail_largest, 0.5 * head_largest);
 }
 
-// The report's LU keeps its pivots on the diagonal of this positive definite system, so L and U
-// (each with its diagonal) have the pattern of the LDLᵀ's L (strict, D apart) under the same AMD
-// ordering (and SparseLU's default relaxation pads no supernode). Partial pivoting at Eigen's
-// default threshold takes off-diagonal pivots here (8 % more non-zeros); the procedural meshes
-// tried (icospheres, the creature, bars, flipped grids) factor without any at either threshold.
+// The report's LU keeps its pivots on the diagonal of this positive definite system, so it
+// factors within its supernodes, without SparseLU: L and U (each with its diagonal) have the
+// pattern of the LDLᵀ's L (strict, D apart) under the same AMD ordering. Partial pivoting at
+// Eigen's default threshold would take off-diagonal pivots here (8 % more non-zeros); the
+// procedural meshes tried (icospheres, the creature, bars, flipped grids) factor without any at
+// either threshold.
 TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
 {
     const auto path = shared_mesh("tiger.obj");

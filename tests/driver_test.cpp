@@ -557,8 +557,9 @@ TEST_F(Driver, LuOutOfMemoryIsOneLineNotACrash)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
     // The LU of the creature's volumetric graph outgrows SparseLU's default first storage (20
-    // times the matrix's non-zeros): under these limits it once grew that storage on an exhausted
-    // address space and crashed (a double free at 350 MB). Each limit now fits or fails cleanly.
+    // times the matrix's non-zeros): under these limits SparseLU, the LU before the multifrontal
+    // one, grew that storage on an exhausted address space and crashed (a double free at 350 MB).
+    // Each limit now fits or fails cleanly.
     for (const char* limit_kb : {"300000", "350000", "400000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);

@@ -25,8 +25,9 @@ namespace {
 namespace fs = std::filesystem;
 
 // Run time: the small meshes go through every scheme and both solvers (about 20 s in Release
-// on 2 cores). The large scans are factored by SimplicialLDLT only: SparseLU on their LᵀL (a
-// two-ring pattern) takes minutes and gigabytes, which is why Cholesky is the default. Even
+// on 2 cores). The large scans are factored by SimplicialLDLT only: the LU of their LᵀL (a
+// two-ring pattern) takes seconds and gigabytes (igea_134k: 6.8 s, 0.8 GB), which is why
+// Cholesky is the default. Even
 // Cholesky takes about 18 s per factorisation for igea_134k and armadillo_233k, and about 290 s
 // and 2 GB for bunny_477k, so by default the large meshes (above 4 MB) get the default scheme
 // only and the huge one (above 12 MB) is skipped; LAPDEFORM_LARGE_MESHES=all runs every large

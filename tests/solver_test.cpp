@@ -361,8 +361,9 @@ TEST(Solver, LUSolvesAnyNumberOfColumnsAsADenseLU)
     }
 }
 
-// A matrix with no diagonal makes SparseLU pivot on rows off the diagonal: the solve must undo
-// those row interchanges as well as the ordering. tridiag(a, 0, a) of even order is regular.
+// A matrix with no diagonal makes the LU pivot on rows off the diagonal (within the one supernode
+// AMD's order makes of it): the solve must undo those row interchanges as well as the ordering.
+// tridiag(a, 0, a) of even order is regular.
 TEST(Solver, LUSolvesThroughRowInterchanges)
 {
     constexpr int n = 12;
@@ -380,9 +381,10 @@ TEST(Solver, LUSolvesThroughRowInterchanges)
     EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
 }
 
-// Diagonals a millionth of the entries beside them, far below the LU's pivot threshold: pivoting
-// moves 181 of the 200 rows (SparseLU with the same ordering and threshold, outside the test),
-// and the LU still gives a dense LU's solution, to within the system's conditioning.
+// Diagonals a millionth of the entries beside them, far below the LU's pivot threshold: some
+// column finds no pivot among its supernode's rows, so SparseLU factors the matrix instead (seen
+// outside the test, where its pivoting moves 181 of the 200 rows), and the LU still gives a
+// dense LU's solution, to within the system's conditioning.
 TEST(Solver, LUSolvesAWeakDiagonalThroughOffDiagonalPivots)
 {
     constexpr int n = 200;

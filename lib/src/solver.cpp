@@ -3,6 +3,7 @@
 #include <lapdeform/solver.h>
 
 #include "detail/address_space.h"
+#include "detail/multifrontal_lu.h"
 #include "detail/sparse_symbolic.h"
 #if LAPDEFORM_HAS_CHOLMOD
 #include "detail/cholmod_factor.h"
@@ -21,6 +22,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -31,11 +33,15 @@ namespace {
 
 using SparseMatrix = Eigen::SparseMatrix<double>;
 using EigenCholesky = Eigen::SimplicialLDLT<SparseMatrix>;
-// LU of the AMD-permuted matrix P⁻¹AP with SparseLU's natural column order: on the
-// structurally symmetric deformation systems this fills in 40 % less than SparseLU's own COLAMD
-// and factors about 4× faster (tiger, LᵀL + SᵀS, measured with Eigen's default pivoting: 15 ms
-// against 58 ms). SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
+// The LU's fallback, SparseLU, factors the AMD-permuted matrix P⁻¹AP in its natural column
+// order: on the structurally symmetric deformation systems this fills in 40 % less than its own
+// COLAMD and factors about 4× faster (tiger, LᵀL + SᵀS, measured with Eigen's default pivoting:
+// 15 ms against 58 ms). SparseLU with Eigen::AMDOrdering instead is far worse (730 ms).
 using SparseLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
+
+// Solves of at most this many right-hand sides share one pass over an LU factor.
+constexpr int kLUPassColumns = detail::MultifrontalLU::kPassColumns;
+using Pass = detail::MultifrontalLU::Pass;
 
 // SparseLU with its storage sized for the factor it will make. SparseLU allocates
 // `fillfactor` × nnz(A) entries for L's and U's values before it factors (default 20) and grows
@@ -51,13 +57,9 @@ using SparseLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
 class EigenLU : public SparseLU
 {
   public:
-    /// Solves of at most this many right-hand sides share one pass over the factor.
-    static constexpr int kPassColumns = 4;
-    using Pass = Eigen::Matrix<double, Eigen::Dynamic, kPassColumns, Eigen::RowMajor>;
-
     // The factorisation updates panels of this many columns at once (Eigen's default is 16):
-    // with full panels (below), 8 factors the tiger's system faster and larger ones as fast
-    // (docs/performance.md).
+    // with full panels (below), 8 factored the tiger's system faster and larger ones as fast
+    // (docs/performance.md, measured while SparseLU was the LU's first choice).
     static constexpr int kPanelColumns = 8;
 
     EigenLU() { m_perfv.panel_size = kPanelColumns; }
@@ -97,7 +99,7 @@ class EigenLU : public SparseLU
             for (int c = 0; c < width; ++c)
             {
                 const double* l = values + column_start[f + c];  // column f + c, `height` rows
-                const Eigen::Matrix<double, 1, kPassColumns> x = X.row(f + c);
+                const Eigen::Matrix<double, 1, kLUPassColumns> x = X.row(f + c);
                 for (int r = c + 1; r < height; ++r)
                     X.row(row[r]) -= l[r] * x;
             }
@@ -112,7 +114,7 @@ class EigenLU : public SparseLU
             {
                 const double* u = values + column_start[f + c];  // its block's rows f, f + 1, …
                 X.row(f + c) /= u[c];
-                const Eigen::Matrix<double, 1, kPassColumns> x = X.row(f + c);
+                const Eigen::Matrix<double, 1, kLUPassColumns> x = X.row(f + c);
                 for (int r = 0; r < c; ++r)
                     X.row(f + r) -= u[r] * x;
                 for (int e = u_start[f + c]; e < u_start[f + c + 1]; ++e)
@@ -126,7 +128,7 @@ class EigenLU : public SparseLU
 // icosphere, U's outside the supernodes 0.85–0.94 and L's row indices 0.06–0.22 (for which
 // SparseLU allocates a quarter as much).
 constexpr double kLUStorageMargin = 1.25;
-// Threshold partial pivoting: SparseLU keeps a column's diagonal pivot unless it is below this
+// Threshold partial pivoting: both LUs keep a column's diagonal pivot unless it is below this
 // fraction of the column's largest entry (SuperLU's advice for symmetric patterns). A positive
 // definite matrix has |a_ij| ≤ √(a_ii·a_jj), so the pivots leave the diagonal only where
 // diagonal entries differ by more than 10⁴ (and diagonal pivots of such a matrix are stable
@@ -151,17 +153,21 @@ std::string describe(Eigen::ComputationInfo info)
     return "unknown failure";
 }
 
-// Eigen's SparseLU behind the permutation it factors with. The analysis keeps the permuted
-// pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation then gathers A's
-// values into place instead of permuting the matrix again.
+// The LU of the AMD-permuted matrix P⁻¹AP: lapdeform's multifrontal LU, which pivots within
+// supernodes, and where a column finds no pivot there, Eigen's SparseLU on the same matrix,
+// whose partial pivoting reaches every row. On the deformation systems the multifrontal LU
+// factors in less than half SparseLU's time (tiger, LᵀL + S: 5.5 against 12 ms). The analysis
+// keeps the permuted pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation
+// then gathers A's values into place instead of permuting the matrix again.
 struct PermutedLU
 {
-    EigenLU lu;
+    detail::MultifrontalLU multifrontal;
+    std::optional<EigenLU> sparse_lu;  // made when the multifrontal LU finds no pivot
+    bool factored_by_sparse_lu = false;
     Permutation P, P_inverse;
     SparseMatrix PA;
     std::vector<int> source;  // PA.valuePtr()[j] = A.valuePtr()[source[j]]
-    std::size_t storage_bytes = 0;   // SparseLU's first storage for the factor
-    bool storage_allocated = false;  // whether it holds that storage yet
+    bool storage_checked = false;  // whether the address space held the factor's storage
 
     void analyze(const SparseMatrix& A)
     {
@@ -181,49 +187,78 @@ struct PermutedLU
         Eigen::internal::minimum_degree_ordering(pattern, P);
         P_inverse = P.inverse();
         detail::permute_symmetric_pattern(A, transposed, P, P_inverse, PA, source);
-        lu.setPivotThreshold(kLUPivotThreshold);
-        // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and row
-        // indices of U, as many values of L, a quarter as many row indices of L.
-        const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
-        const double fill =
-            std::max(4.0, std::ceil(kLUStorageMargin * detail::cholesky_nonzeros(PA) / entries));
-        lu.set_fill_factor(static_cast<Eigen::Index>(fill));
-        storage_bytes =
-            static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int)));
-        storage_allocated = false;
-        lu.analyze_in_order(PA.cols());
+        multifrontal.analyze(PA);
+        sparse_lu.reset();
+        factored_by_sparse_lu = false;
+        storage_checked = false;
     }
 
-    // \throw std::bad_alloc when the address space cannot hold the factor's first storage
+    // \throw std::bad_alloc when the address space cannot hold the factor's storage
     void factorize(const SparseMatrix& A)
     {
         assert(A.isCompressed() && A.nonZeros() == static_cast<Eigen::Index>(source.size()));
-        if (!storage_allocated)  // later factorisations reuse it
-            detail::require_address_space(storage_bytes);
+        if (!storage_checked)  // later factorisations reuse it
+            detail::require_address_space(multifrontal.value_bytes());
+        storage_checked = true;
         gather(A);
-        lu.factorize(PA);
-        storage_allocated = true;
+        factored_by_sparse_lu = false;
+        if (multifrontal.factorize(PA, kLUPivotThreshold))
+            return;
+        if (!sparse_lu)
+        {
+            // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and
+            // row indices of U, as many values of L, a quarter as many row indices of L.
+            sparse_lu.emplace();
+            sparse_lu->setPivotThreshold(kLUPivotThreshold);
+            const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
+            const double fill = std::max(
+                4.0, std::ceil(kLUStorageMargin * multifrontal.cholesky_nonzeros() / entries));
+            sparse_lu->set_fill_factor(static_cast<Eigen::Index>(fill));
+            detail::require_address_space(
+                static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int))));
+            sparse_lu->analyze_in_order(PA.cols());
+        }
+        sparse_lu->factorize(PA);
+        factored_by_sparse_lu = true;
     }
 
-    // X with A·X = B: B's rows in the factor's row order (P, then SparseLU's pivots Pr), solved,
+    Eigen::ComputationInfo info() const
+    {
+        return factored_by_sparse_lu ? sparse_lu->info() : Eigen::Success;
+    }
+
+    double factor_nonzeros() const
+    {
+        // Either way L's and U's, each with its diagonal: without the explicit zeros of the
+        // multifrontal LU's relaxed supernodes.
+        return factored_by_sparse_lu ? static_cast<double>(sparse_lu->nnzL() + sparse_lu->nnzU())
+                                     : 2.0 * multifrontal.cholesky_nonzeros();
+    }
+
+    // X with A·X = B: B's rows in the factor's row order (P, then the LU's pivots), solved,
     // and returned from its column order (SparseLU's Pc, then P), four columns a pass.
     Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const
     {
         const Eigen::Index n = B.rows();
         const int* p = P.indices().data();
-        const int* pivot_row = lu.rowsPermutation().indices().data();
-        const int* column = lu.colsPermutation().indices().data();
+        const int* pivot_row =
+            factored_by_sparse_lu ? sparse_lu->rowsPermutation().indices().data() : nullptr;
+        const int* column =
+            factored_by_sparse_lu ? sparse_lu->colsPermutation().indices().data() : nullptr;
         Eigen::MatrixXd X(n, B.cols());
-        EigenLU::Pass pass(n, EigenLU::kPassColumns);
-        for (Eigen::Index j = 0; j < B.cols(); j += EigenLU::kPassColumns)
+        Pass pass(n, kLUPassColumns);
+        for (Eigen::Index j = 0; j < B.cols(); j += kLUPassColumns)
         {
-            const Eigen::Index width = std::min<Eigen::Index>(EigenLU::kPassColumns, B.cols() - j);
+            const Eigen::Index width = std::min<Eigen::Index>(kLUPassColumns, B.cols() - j);
             pass.setZero();
             for (Eigen::Index i = 0; i < n; ++i)
-                pass.row(pivot_row[i]).head(width) = B.row(p[i]).segment(j, width);
-            lu.solve_in_place(pass);
+                pass.row(pivot_row ? pivot_row[i] : i).head(width) = B.row(p[i]).segment(j, width);
+            if (factored_by_sparse_lu)
+                sparse_lu->solve_in_place(pass);
+            else
+                multifrontal.solve_in_place(pass);
             for (Eigen::Index i = 0; i < n; ++i)
-                X.row(p[i]).segment(j, width) = pass.row(column[i]).head(width);
+                X.row(p[i]).segment(j, width) = pass.row(column ? column[i] : i).head(width);
         }
         return X;
     }
@@ -342,8 +377,8 @@ void LinearSolver::factorize(const SparseMatrix& A)
     else if (auto* lu = std::get_if<PermutedLU>(&d.backend))
     {
         lu->factorize(A);
-        if (lu->lu.info() != Eigen::Success)
-            throw SolverError("LinearSolver::factorize: " + describe(lu->lu.info()));
+        if (lu->info() != Eigen::Success)
+            throw SolverError("LinearSolver::factorize: " + describe(lu->info()));
     }
 #if LAPDEFORM_HAS_CHOLMOD
     else if (auto* cholmod = std::get_if<Cholmod>(&d.backend))
@@ -393,7 +428,7 @@ double LinearSolver::factor_nonzeros() const
     if (const auto* ldlt = std::get_if<EigenCholesky>(&d.backend))
         return static_cast<double>(ldlt->matrixL().nestedExpression().nonZeros());
     if (const auto* lu = std::get_if<PermutedLU>(&d.backend))
-        return static_cast<double>(lu->lu.nnzL() + lu->lu.nnzU());
+        return lu->factor_nonzeros();
 #if LAPDEFORM_HAS_CHOLMOD
     if (const auto* cholmod = std::get_if<Cholmod>(&d.backend))
         return cholmod->factor_nonzeros();

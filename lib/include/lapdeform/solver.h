@@ -4,9 +4,10 @@
 /// pattern), numeric factorisation (depends on the values) and solves (depend on the right-hand
 /// side), so a deformation session pays each only when its input changes (METHOD.md §4).
 ///
-/// Back ends: Eigen's SimplicialLDLT and SparseLU (always built), and CHOLMOD's simplicial and
-/// supernodal Cholesky when lapdeform is built with SuiteSparse (CMake option
-/// LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found). CHOLMOD's supernodal module is
+/// Back ends: Eigen's SimplicialLDLT and lapdeform's multifrontal LU, with Eigen's SparseLU behind
+/// it (always built), and CHOLMOD's simplicial and supernodal Cholesky when lapdeform is built
+/// with SuiteSparse (CMake option LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found).
+/// CHOLMOD's supernodal module is
 /// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms. CHOLMOD's own
 /// OpenMP loops run on the calling thread (faster, measured on 2 cores: README, Benchmarks); the
 /// BLAS keeps its threads. While a supernodal factor of 8 MiB or more is computed for the first
@@ -29,10 +30,12 @@ enum class SolverKind
                ///< unknowns), CHOLMOD simplicial otherwise; Eigen's SimplicialLDLT without
                ///< CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
-    LU,        ///< Eigen SparseLU on the AMD-permuted matrix, with threshold partial pivoting
-               ///< (a diagonal pivot stays unless below 1 % of its column's largest entry), for
-               ///< positive definite systems like the others: the report's choice, and an
-               ///< independent cross-check of the Cholesky back ends
+    LU,        ///< LU of the AMD-permuted matrix with threshold partial pivoting (a diagonal
+               ///< pivot stays unless below 1 % of its column's largest entry): lapdeform's
+               ///< multifrontal LU, which pivots within supernodes, and Eigen SparseLU where a
+               ///< column finds no pivot there. For systems with a symmetric pattern, positive
+               ///< definite or not: the report's choice, and an independent cross-check of the
+               ///< Cholesky back ends
     Cholmod,   ///< CHOLMOD supernodal LLᵀ (dense BLAS kernels on supernodes): large systems
     CholmodSimplicial,  ///< CHOLMOD simplicial LDLᵀ
 };

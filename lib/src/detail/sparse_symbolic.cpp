@@ -64,15 +64,15 @@ void permute_symmetric_pattern(const SparseMatrix& A, const std::vector<int>& tr
         }
 }
 
-double cholesky_nonzeros(const SparseMatrix& A)
+std::vector<int> elimination_tree(const SparseMatrix& A)
 {
     const int n = static_cast<int>(A.cols());
     const int* outer = A.outerIndexPtr();
     const int* inner = A.innerIndexPtr();
-    const auto size = static_cast<std::size_t>(n);
-    // The elimination tree, climbed with path compression through `ancestor`.
-    std::vector<int> parent(size, -1);
-    std::vector<int> ancestor(size, -1);
+    // Liu's algorithm: each entry (i, k) above the diagonal climbs from i, with path compression
+    // through `ancestor`, to the root of its subtree so far, which becomes a child of k.
+    std::vector<int> parent(static_cast<std::size_t>(n), -1);
+    std::vector<int> ancestor(static_cast<std::size_t>(n), -1);
     for (int k = 0; k < n; ++k)
         for (int p = outer[k]; p < outer[k + 1] && inner[p] < k; ++p)
             for (int i = inner[p], up = 0; i != -1 && i < k; i = up)
@@ -82,7 +82,14 @@ double cholesky_nonzeros(const SparseMatrix& A)
                 if (up == -1)
                     parent[i] = k;
             }
-    // Its postorder: a depth-first search from each root through the lists of children.
+    return parent;
+}
+
+std::vector<int> postorder(const std::vector<int>& parent)
+{
+    const int n = static_cast<int>(parent.size());
+    const auto size = parent.size();
+    // A depth-first search from each root through the lists of children, smallest child first.
     std::vector<int> child(size, -1);
     std::vector<int> sibling(size, -1);
     for (int j = n - 1; j >= 0; --j)
@@ -110,6 +117,16 @@ double cholesky_nonzeros(const SparseMatrix& A)
                     child[p] = sibling[child[p]];
                 }
             }
+    return post;
+}
+
+std::vector<int> column_counts(const SparseMatrix& A, const std::vector<int>& parent,
+                               const std::vector<int>& post)
+{
+    const int n = static_cast<int>(A.cols());
+    const int* outer = A.outerIndexPtr();
+    const int* inner = A.innerIndexPtr();
+    const auto size = static_cast<std::size_t>(n);
     // Column j of the factor holds the rows i whose row subtrees reach j. An entry (i, j) of the
     // lower triangle adds one where j is a leaf of row i's subtree, and takes one back at the
     // least common ancestor of j and that subtree's previous leaf; a leaf column starts at 1
@@ -126,6 +143,7 @@ double cholesky_nonzeros(const SparseMatrix& A)
     }
     std::vector<int> max_first(size, -1);      // per row: the largest `first` of its leaves so far
     std::vector<int> previous_leaf(size, -1);  // per row: its subtree's last leaf so far
+    std::vector<int> ancestor(size);           // per node: towards its root so far, compressed
     for (int i = 0; i < n; ++i)
         ancestor[i] = i;
     for (int q = 0; q < n; ++q)
@@ -157,13 +175,19 @@ double cholesky_nonzeros(const SparseMatrix& A)
         if (parent[j] != -1)
             ancestor[j] = parent[j];
     }
-    double total = 0.0;
     for (int j = 0; j < n; ++j)  // a parent comes after its children
-    {
         if (parent[j] != -1)
             count[parent[j]] += count[j];
-        total += count[j];
-    }
+    return count;
+}
+
+double cholesky_nonzeros(const SparseMatrix& A)
+{
+    const std::vector<int> parent = elimination_tree(A);
+    const std::vector<int> count = column_counts(A, parent, postorder(parent));
+    double total = 0.0;
+    for (int c : count)
+        total += c;
     return total;
 }
 

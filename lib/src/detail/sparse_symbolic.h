@@ -27,10 +27,25 @@ void permute_symmetric_pattern(const Eigen::SparseMatrix<double>& A,
                                const Permutation& P_inverse, Eigen::SparseMatrix<double>& PA,
                                std::vector<int>& source);
 
+/// The elimination tree of a matrix with A's pattern: parent[j] is the first row below the
+/// diagonal of the Cholesky factor's column j (-1 for a root), found by Liu's algorithm.
+/// \pre A is compressed with ascending rows, its pattern symmetric
+std::vector<int> elimination_tree(const Eigen::SparseMatrix<double>& A);
+
+/// A postorder of the forest `parent` (every node after its children, each subtree contiguous).
+std::vector<int> postorder(const std::vector<int>& parent);
+
+/// Per column, the number of non-zeros, diagonal included, of the Cholesky factor of a matrix
+/// with A's pattern in A's order (no numerical cancellation assumed): the column counts of
+/// Gilbert, Ng and Peyton (1994) from the elimination tree and its postorder, as in Davis's
+/// CSparse (cs_counts), in O(nnz(A)·α) steps rather than one per entry of the factor.
+/// \pre A is compressed with ascending rows, its pattern symmetric; `parent` and `post` are
+///      its elimination tree and a postorder of it
+std::vector<int> column_counts(const Eigen::SparseMatrix<double>& A, const std::vector<int>& parent,
+                               const std::vector<int>& post);
+
 /// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
-/// pattern in A's order (no numerical cancellation assumed): the column counts of Gilbert, Ng
-/// and Peyton (1994) from the elimination tree and its postorder, as in Davis's CSparse
-/// (cs_counts), in O(nnz(A)·α) steps rather than one per entry of the factor.
+/// pattern in A's order: the sum of its column counts.
 /// \pre A is compressed with ascending rows, its pattern symmetric (both triangles stored)
 double cholesky_nonzeros(const Eigen::SparseMatrix<double>& A);
 

@@ -1,0 +1,83 @@
+#pragma once
+// A multifrontal LU for the solver module: square matrices with a symmetric pattern (the
+// deformation systems), whatever their values.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <cstddef>
+#include <vector>
+
+namespace lapdeform::detail {
+
+/// LU factorisation P·A = L·U of a square matrix A with a symmetric pattern, in A's column order,
+/// by the multifrontal method (Duff and Reid 1983; Liu 1992): the columns are grouped into the
+/// fundamental supernodes of the elimination tree, and each supernode's front, a dense matrix
+/// over the rows of its Cholesky structure, is assembled from A and its children's update
+/// matrices, partially factored with dense kernels, and hands its own update matrix to its parent.
+///
+/// Pivoting is threshold partial pivoting restricted to a supernode's own rows: column k keeps
+/// its diagonal pivot when |a_kk| ≥ threshold · max_i |a_ik| over the column of the active
+/// matrix (as SparseLU and SuperLU prefer the diagonal), and otherwise takes the largest entry
+/// among the supernode's rows not yet pivoted, if that one passes the test. The factor's
+/// structure is then the symmetric one the analysis planned. When no row of the supernode
+/// passes, `factorize` reports it, and the caller turns to a solver that pivots across
+/// supernodes.
+class MultifrontalLU
+{
+  public:
+    /// Solves of at most this many right-hand sides share one pass over the factor.
+    static constexpr int kPassColumns = 4;
+    using Pass = Eigen::Matrix<double, Eigen::Dynamic, kPassColumns, Eigen::RowMajor>;
+
+    /// The symbolic analysis of A's pattern: the elimination tree, the supernodes, their
+    /// fronts' rows, and where each of A's entries and each update lands.
+    /// \pre A is compressed with ascending rows and a symmetric pattern, its elimination tree
+    ///      postordered (children before parents, every subtree contiguous), as an AMD
+    ///      ordering leaves it
+    void analyze(const Eigen::SparseMatrix<double>& A);
+
+    /// The numeric factorisation of a matrix with the analysed pattern.
+    /// \return false when a column has no pivot within `threshold` among its supernode's rows
+    ///         (or is zero, or not finite); the factor is then unusable
+    bool factorize(const Eigen::SparseMatrix<double>& A, double threshold);
+
+    /// X ← U⁻¹ L⁻¹ P X: each row of X holds one unknown's right-hand sides, in A's order.
+    /// \pre `factorize` returned true
+    void solve_in_place(Pass& X) const;
+
+    /// The number of values the factor stores: L's and U's, the diagonal once, and the
+    /// explicit zeros of the relaxed supernodes.
+    double stored_values() const { return static_cast<double>(value_count_); }
+
+    /// The number of non-zeros, diagonal included, of the Cholesky factor of A's pattern (as
+    /// many as L has, and as U has): counted by the analysis.
+    double cholesky_nonzeros() const { return cholesky_nonzeros_; }
+
+    /// The bytes the factor's values take.
+    std::size_t value_bytes() const { return static_cast<std::size_t>(value_count_) * sizeof(double); }
+
+    /// The number of supernodes.
+    int supernodes() const { return static_cast<int>(first_.size()) - 1; }
+
+  private:
+    int n_ = 0;
+    std::vector<int> first_;         // per supernode: its first column; one more: n
+    std::vector<int> parent_;        // per supernode: its parent, -1 for a root
+    std::vector<int> child_begin_;   // per supernode: where its children start in `child_`
+    std::vector<int> child_;         // per supernode: its children, ascending
+    std::vector<int> row_begin_;     // per supernode: where its rows start in `rows_`
+    std::vector<int> rows_;          // per supernode: its columns, then the rows below, ascending
+    std::vector<int> relative_;      // per row of `rows_` below a supernode: its place in the parent's front
+    std::vector<Eigen::Index> value_begin_;  // per supernode: its L block, then its U block
+    std::vector<int> assembly_begin_;        // per supernode: its entries of A in the two lists below
+    std::vector<int> assembly_source_;       // A.valuePtr() index of the entry
+    std::vector<Eigen::Index> assembly_target_;  // where it goes in `values_`
+    Eigen::Index value_count_ = 0;
+    double cholesky_nonzeros_ = 0.0;
+    std::vector<double> values_;  // per supernode: L (m × w, column-major), then U (w × (m − w))
+    std::vector<int> pivot_row_;  // per row j of P·A: the row of A it is
+    bool factored_ = false;
+};
+
+}  // namespace lapdeform::detail

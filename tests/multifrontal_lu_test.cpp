@@ -1,0 +1,223 @@
+// The solver module's multifrontal LU (lib/src/detail/multifrontal_lu.h), against dense LU and
+// sparse Cholesky solutions.
+#include "detail/multifrontal_lu.h"
+#include "detail/sparse_symbolic.h"
+
+#include <lapdeform/laplacian.h>
+#include <lapdeform/shapes.h>
+
+#include <Eigen/Dense>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCholesky>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace lapdeform::detail {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// A solution's error relative to the largest entry of the reference, on well-conditioned systems.
+constexpr double kTolerance = 1e-11;
+constexpr double kThreshold = 0.01;  // the solver module's pivot threshold
+
+// A matrix with a random symmetric pattern (each lower entry with probability `density`) and
+// unrelated values in the two triangles, uniform in [-1, 1]; its diagonal is `diagonal` plus
+// such a value.
+SparseMatrix random_matrix(int n, double density, double diagonal, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::bernoulli_distribution present(density);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int j = 0; j < n; ++j)
+    {
+        t.emplace_back(j, j, diagonal + value(rng));
+        for (int i = j + 1; i < n; ++i)
+            if (present(rng))
+            {
+                t.emplace_back(i, j, value(rng));
+                t.emplace_back(j, i, value(rng));
+            }
+    }
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    return A;
+}
+
+// P⁻¹AP for Eigen's AMD ordering P of A's pattern, as the solver module factors it.
+SparseMatrix amd_ordered(const SparseMatrix& A)
+{
+    Permutation P;
+    Eigen::AMDOrdering<int>()(A, P);
+    SparseMatrix PA;
+    PA = A.twistedBy(P.inverse());
+    PA.makeCompressed();
+    return PA;
+}
+
+// X with A·X = B from a factored LU, four columns a pass.
+Eigen::MatrixXd solve(const MultifrontalLU& lu, const Eigen::MatrixXd& B)
+{
+    constexpr int k = MultifrontalLU::kPassColumns;
+    Eigen::MatrixXd X(B.rows(), B.cols());
+    MultifrontalLU::Pass pass(B.rows(), k);
+    for (Eigen::Index j = 0; j < B.cols(); j += k)
+    {
+        const Eigen::Index width = std::min<Eigen::Index>(k, B.cols() - j);
+        pass.setZero();
+        pass.leftCols(width) = B.middleCols(j, width);
+        lu.solve_in_place(pass);
+        X.middleCols(j, width) = pass.leftCols(width);
+    }
+    return X;
+}
+
+Eigen::MatrixXd random_columns(Eigen::Index rows, Eigen::Index columns, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    return Eigen::MatrixXd::NullaryExpr(rows, columns, [&] { return value(rng); });
+}
+
+double relative_error(const Eigen::MatrixXd& X, const Eigen::MatrixXd& reference)
+{
+    return (X - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
+}
+
+TEST(MultifrontalLU, SolvesNonsymmetricSystemsAsADenseLU)
+{
+    for (unsigned seed : {1u, 2u, 3u})
+    {
+        SCOPED_TRACE("seed " + std::to_string(seed));
+        const SparseMatrix A = amd_ordered(random_matrix(150, 0.03, 4.0, seed));
+        MultifrontalLU lu;
+        lu.analyze(A);
+        ASSERT_TRUE(lu.factorize(A, kThreshold));
+        EXPECT_LT(lu.supernodes(), A.cols());  // columns grouped
+        EXPECT_EQ(lu.cholesky_nonzeros(), cholesky_nonzeros(A));
+        // L and U each hold at least the Cholesky factor's pattern, the diagonal stored once.
+        EXPECT_GE(lu.stored_values(), 2.0 * lu.cholesky_nonzeros() - static_cast<double>(A.cols()));
+        const Eigen::MatrixXd B = random_columns(A.rows(), 7, seed);
+        const Eigen::MatrixXd expected = Eigen::PartialPivLU<Eigen::MatrixXd>(Eigen::MatrixXd(A)).solve(B);
+        EXPECT_LT(relative_error(solve(lu, B), expected), kTolerance);
+    }
+}
+
+TEST(MultifrontalLU, RefactorsNewValuesWithTheSameAnalysis)
+{
+    const SparseMatrix A = amd_ordered(random_matrix(80, 0.05, 3.0, 7));
+    SparseMatrix twice = A;
+    for (int k = 0; k < twice.nonZeros(); ++k)
+        twice.valuePtr()[k] *= 1.0 + 0.01 * (k % 5);  // the same pattern, other values
+    MultifrontalLU lu;
+    lu.analyze(A);
+    const Eigen::MatrixXd B = random_columns(A.rows(), 3, 8);
+    for (const SparseMatrix* M : {&A, static_cast<const SparseMatrix*>(&twice), &A})
+    {
+        ASSERT_TRUE(lu.factorize(*M, kThreshold));
+        EXPECT_LT(relative_error(solve(lu, B), Eigen::MatrixXd(*M).partialPivLu().solve(B)), kTolerance);
+    }
+}
+
+// A dense pattern is one supernode: with no diagonal at all, every pivot comes from another of
+// its rows, and the solution is still a dense LU's.
+TEST(MultifrontalLU, PivotsOnOtherRowsOfTheSupernode)
+{
+    constexpr int n = 9;
+    Eigen::MatrixXd dense = random_columns(n, n, 11);
+    dense.diagonal().setZero();
+    SparseMatrix A = dense.sparseView(0.0, 0.0);
+    for (int j = 0; j < n; ++j)
+        A.coeffRef(j, j) = 0.0;  // stored, so the pattern is full
+    A.makeCompressed();
+    MultifrontalLU lu;
+    lu.analyze(A);
+    EXPECT_EQ(lu.supernodes(), 1);
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    const Eigen::MatrixXd B = random_columns(n, 4, 12);
+    EXPECT_LT(relative_error(solve(lu, B), dense.partialPivLu().solve(B)), kTolerance);
+}
+
+// An arrow pointing at its last column: each other column is a supernode of its own, so a
+// diagonal below the threshold has no row of its supernode to take over. Without a threshold
+// the same diagonal pivots are taken, and solve the system.
+TEST(MultifrontalLU, ReportsAColumnWithNoPivotInItsSupernode)
+{
+    constexpr int n = 8;
+    std::vector<Eigen::Triplet<double>> t;
+    for (int i = 0; i + 1 < n; ++i)
+    {
+        t.emplace_back(i, i, 1e-3);
+        t.emplace_back(n - 1, i, 1.0);
+        t.emplace_back(i, n - 1, 2.0);
+    }
+    t.emplace_back(n - 1, n - 1, 1.0);
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    A.makeCompressed();
+    MultifrontalLU lu;
+    lu.analyze(A);
+    EXPECT_FALSE(lu.factorize(A, kThreshold));
+    ASSERT_TRUE(lu.factorize(A, 0.0));
+    const Eigen::MatrixXd B = random_columns(n, 2, 13);
+    EXPECT_LT((Eigen::MatrixXd(A) * solve(lu, B) - B).cwiseAbs().maxCoeff(), kTolerance);
+}
+
+TEST(MultifrontalLU, ReportsASingularOrNonFiniteMatrix)
+{
+    SparseMatrix A = amd_ordered(random_matrix(40, 0.1, 3.0, 17));
+    MultifrontalLU lu;
+    lu.analyze(A);
+    SparseMatrix zero_column = A;
+    for (Eigen::Index k = zero_column.outerIndexPtr()[5]; k < zero_column.outerIndexPtr()[6]; ++k)
+        zero_column.valuePtr()[k] = 0.0;
+    EXPECT_FALSE(lu.factorize(zero_column, kThreshold));
+    SparseMatrix infinite = A;
+    infinite.valuePtr()[0] = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE(lu.factorize(infinite, kThreshold));
+    EXPECT_TRUE(lu.factorize(A, kThreshold));
+}
+
+// The deformation system of the report, LᵀL plus a soft constraint on a tenth of the vertices,
+// is symmetric positive definite: its LU solves it as a Cholesky factorisation does.
+TEST(MultifrontalLU, SolvesTheDeformationSystemAsCholesky)
+{
+    const Mesh mesh = make_icosphere(3);
+    const SparseMatrix L = laplacian_matrix(mesh, {Weighting::Uniform}).L;
+    SparseMatrix A = L.transpose() * L;
+    for (int i = 0; i < A.rows(); i += 10)
+        A.coeffRef(i, i) += 1.0;
+    A = amd_ordered(A);
+    MultifrontalLU lu;
+    lu.analyze(A);
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    const Eigen::MatrixXd B = random_columns(A.rows(), 3, 19);
+    const Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt(A);
+    ASSERT_EQ(ldlt.info(), Eigen::Success);
+    EXPECT_LT(relative_error(solve(lu, B), ldlt.solve(B)), 1e-9);
+}
+
+TEST(MultifrontalLU, EmptyAndOneByOne)
+{
+    MultifrontalLU lu;
+    lu.analyze(SparseMatrix(0, 0));
+    EXPECT_TRUE(lu.factorize(SparseMatrix(0, 0), kThreshold));
+    EXPECT_EQ(lu.supernodes(), 0);
+    SparseMatrix one(1, 1);
+    one.insert(0, 0) = -2.0;
+    one.makeCompressed();
+    lu.analyze(one);
+    ASSERT_TRUE(lu.factorize(one, kThreshold));
+    const Eigen::MatrixXd B = (Eigen::MatrixXd(1, 2) << 3.0, -4.0).finished();
+    EXPECT_LT((solve(lu, B) - B / -2.0).cwiseAbs().maxCoeff(), kTolerance);
+}
+
+}  // namespace
+}  // namespace lapdeform::detail
