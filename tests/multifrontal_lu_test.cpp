@@ -15,6 +15,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace lapdeform::detail {
@@ -183,6 +184,25 @@ TEST(MultifrontalLU, ReportsASingularOrNonFiniteMatrix)
     infinite.valuePtr()[0] = std::numeric_limits<double>::infinity();
     EXPECT_FALSE(lu.factorize(infinite, kThreshold));
     EXPECT_TRUE(lu.factorize(A, kThreshold));
+    // A NaN below the diagonal, where the pivot itself is fine.
+    SparseMatrix nan(2, 2);
+    nan.insert(0, 0) = 1.0;
+    nan.insert(1, 0) = std::numeric_limits<double>::quiet_NaN();
+    nan.insert(0, 1) = 0.0;
+    nan.insert(1, 1) = 1.0;
+    nan.makeCompressed();
+    lu.analyze(nan);
+    EXPECT_FALSE(lu.factorize(nan, kThreshold));
+    // Without a threshold a zero pivot is still refused. Column 0 of this regular arrow is a
+    // supernode of its own, with a zero diagonal.
+    SparseMatrix arrow(3, 3);
+    for (const auto& [i, j, v] : std::vector<std::tuple<int, int, double>>{
+             {0, 0, 0.0}, {2, 0, 1.0}, {1, 1, 1.0}, {2, 1, 1.0}, {0, 2, 1.0}, {1, 2, 1.0}, {2, 2, 1.0}})
+        arrow.insert(i, j) = v;
+    arrow.makeCompressed();
+    lu.analyze(arrow);
+    EXPECT_EQ(lu.supernodes(), 2);
+    EXPECT_FALSE(lu.factorize(arrow, 0.0));
 }
 
 // The deformation system of the report, LᵀL plus a soft constraint on a tenth of the vertices,

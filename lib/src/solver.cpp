@@ -43,13 +43,11 @@ using SparseLU = Eigen::SparseLU<SparseMatrix, Eigen::NaturalOrdering<int>>;
 constexpr int kLUPassColumns = detail::MultifrontalLU::kPassColumns;
 using Pass = detail::MultifrontalLU::Pass;
 
-// SparseLU with its storage sized for the factor it will make. SparseLU allocates
-// `fillfactor` × nnz(A) entries for L's and U's values before it factors (default 20) and grows
-// them when the factor outgrows that; Eigen 3.4's growth frees memory it still uses when an
-// allocation fails, so a factor that outgrows its first storage on an exhausted address space
-// crashes (VGL of the creature under `ulimit -v 350000`: a double free). Here the fill factor
-// comes from the factor's size, counted in `analyze`, so the first storage holds it, and the
-// address space is checked for that storage before the first factorisation.
+// SparseLU with its storage sized by the caller. SparseLU allocates `fillfactor` × nnz(A)
+// entries for L's and U's values before it factors (default 20) and grows them when the factor
+// outgrows that; Eigen 3.4's growth frees memory it still uses when an allocation fails, so a
+// factor that outgrows its first storage on an exhausted address space can crash (VGL of the
+// creature under `ulimit -v 350000`, when SparseLU was the LU's first choice: a double free).
 //
 // Its solve reads the factor once for up to four right-hand sides. SparseLU's own solve runs its
 // dense kernels on every supernode (a few columns each here) and reads U's entries outside the
@@ -128,6 +126,7 @@ class EigenLU : public SparseLU
 // icosphere, U's outside the supernodes 0.85–0.94 and L's row indices 0.06–0.22 (for which
 // SparseLU allocates a quarter as much).
 constexpr double kLUStorageMargin = 1.25;
+constexpr double kSparseLUDefaultFill = 20.0;  // SparseLU's own fill factor
 // Threshold partial pivoting: both LUs keep a column's diagonal pivot unless it is below this
 // fraction of the column's largest entry (SuperLU's advice for symmetric patterns). A positive
 // definite matrix has |a_ij| ≤ √(a_ii·a_jj), so the pivots leave the diagonal only where
@@ -156,7 +155,8 @@ std::string describe(Eigen::ComputationInfo info)
 // The LU of the AMD-permuted matrix P⁻¹AP: lapdeform's multifrontal LU, which pivots within
 // supernodes, and where a column finds no pivot there, Eigen's SparseLU on the same matrix,
 // whose partial pivoting reaches every row. On the deformation systems the multifrontal LU
-// factors in less than half SparseLU's time (tiger, LᵀL + S: 5.5 against 12 ms). The analysis
+// factors in less than half SparseLU's time (tiger, LᵀL + S: 4.9–5.6 against 12.0–12.1 ms,
+// docs/performance.md). The analysis
 // keeps the permuted pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation
 // then gathers A's values into place instead of permuting the matrix again.
 struct PermutedLU
@@ -204,21 +204,34 @@ struct PermutedLU
         factored_by_sparse_lu = false;
         if (multifrontal.factorize(PA, kLUPivotThreshold))
             return;
+        // The fallback pivots off the symmetric structure, so the factor's size is not known
+        // in advance: SparseLU's first storage (SparseLU_Memory.h, memInit: fill × nnz(A)
+        // values and row indices of U, as many values of L, a quarter as many row indices of
+        // L) is its default or the symmetric structure's with a margin, whichever is larger,
+        // checked against the address space before SparseLU is made (the multifrontal LU has
+        // released its storage).
         if (!sparse_lu)
         {
-            // SparseLU's first storage (SparseLU_Memory.h, memInit): fill × nnz(A) values and
-            // row indices of U, as many values of L, a quarter as many row indices of L.
-            sparse_lu.emplace();
-            sparse_lu->setPivotThreshold(kLUPivotThreshold);
             const double entries = static_cast<double>(std::max<Eigen::Index>(PA.nonZeros(), 1));
             const double fill = std::max(
-                4.0, std::ceil(kLUStorageMargin * multifrontal.cholesky_nonzeros() / entries));
-            sparse_lu->set_fill_factor(static_cast<Eigen::Index>(fill));
+                kSparseLUDefaultFill,
+                std::ceil(kLUStorageMargin * multifrontal.cholesky_nonzeros() / entries));
             detail::require_address_space(
                 static_cast<std::size_t>(fill * entries * (2 * sizeof(double) + 1.25 * sizeof(int))));
+            sparse_lu.emplace();
+            sparse_lu->setPivotThreshold(kLUPivotThreshold);
+            sparse_lu->set_fill_factor(static_cast<Eigen::Index>(fill));
             sparse_lu->analyze_in_order(PA.cols());
         }
-        sparse_lu->factorize(PA);
+        try
+        {
+            sparse_lu->factorize(PA);
+        }
+        catch (...)  // out of memory: Eigen's storage is then not fit to be used again
+        {
+            sparse_lu.reset();
+            throw;
+        }
         factored_by_sparse_lu = true;
     }
 

@@ -26,8 +26,8 @@ void MultifrontalLU::analyze(const SparseMatrix& A)
     n_ = n;
     factored_ = false;
 
-    // Fundamental supernodes: column j joins column j - 1's when it is that column's parent,
-    // its only child, and its structure is the child's less the child itself.
+    // Fundamental supernodes: column j joins column j - 1's when it is j - 1's parent, j - 1 is
+    // its only child, and its structure is j - 1's less j - 1 itself.
     const std::vector<int> parent = elimination_tree(A);
     const std::vector<int> count = column_counts(A, parent, postorder(parent));
     cholesky_nonzeros_ = 0.0;
@@ -53,7 +53,7 @@ void MultifrontalLU::analyze(const SparseMatrix& A)
         const int f = fundamental[t];
         const Index w = fundamental[t + 1] - f, m = count[f];
         const Index own = w * m - w * (w - 1) / 2;
-        if (!first_.empty() && parent[f - 1] >= f && parent[f - 1] < f + w)
+        if (!first_.empty() && parent[f - 1] == f)
         {
             const Index joined_width = width + w, joined_height = width + m;
             const Index joined = joined_width * joined_height - joined_width * (joined_width - 1) / 2;
@@ -216,6 +216,10 @@ bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
     values_.resize(static_cast<std::size_t>(value_count_));
     for (int j = 0; j < n_; ++j)
         pivot_row_[j] = j;
+    const auto fail = [this] {
+        release();
+        return false;
+    };
     std::vector<std::vector<double>> update(static_cast<std::size_t>(supernodes));
     for (int s = 0; s < supernodes; ++s)
     {
@@ -269,17 +273,18 @@ bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
             double* column = L + m * k;
             double largest = 0.0;
             for (Index r = k; r < m; ++r)
-                largest = std::max(largest, std::abs(column[r]));
+                if (const double a = std::abs(column[r]); !(a <= largest))  // NaN too
+                    largest = a;
             if (!(largest > 0.0) || !std::isfinite(largest))
-                return false;
+                return fail();
             Index pivot = k;
-            if (!(std::abs(column[k]) >= threshold * largest))
+            if (!(std::abs(column[k]) >= threshold * largest) || column[k] == 0.0)
             {
                 for (Index r = k + 1; r < w; ++r)
                     if (std::abs(column[r]) > std::abs(column[pivot]))
                         pivot = r;
-                if (!(std::abs(column[pivot]) >= threshold * largest))
-                    return false;
+                if (!(std::abs(column[pivot]) >= threshold * largest) || column[pivot] == 0.0)
+                    return fail();
                 for (Index c = 0; c < w; ++c)
                     std::swap(L[k + m * c], L[pivot + m * c]);
                 for (Index c = 0; c < below; ++c)
@@ -321,6 +326,12 @@ bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
     }
     factored_ = true;
     return true;
+}
+
+void MultifrontalLU::release()
+{
+    std::vector<double>().swap(values_);
+    factored_ = false;
 }
 
 void MultifrontalLU::solve_in_place(Pass& X) const

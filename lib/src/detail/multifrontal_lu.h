@@ -32,15 +32,19 @@ class MultifrontalLU
 
     /// The symbolic analysis of A's pattern: the elimination tree, the supernodes, their
     /// fronts' rows, and where each of A's entries and each update lands.
-    /// \pre A is compressed with ascending rows and a symmetric pattern, its elimination tree
-    ///      postordered (children before parents, every subtree contiguous), as an AMD
-    ///      ordering leaves it
+    /// \pre A is compressed with ascending rows and a symmetric pattern. Any order will do;
+    ///      a fill-reducing one such as AMD's, whose elimination tree is mostly postordered,
+    ///      makes wide supernodes and few update matrices pending at once.
     void analyze(const Eigen::SparseMatrix<double>& A);
 
     /// The numeric factorisation of a matrix with the analysed pattern.
-    /// \return false when a column has no pivot within `threshold` among its supernode's rows
-    ///         (or is zero, or not finite); the factor is then unusable
+    /// \return false when a column has no non-zero pivot within `threshold` among its
+    ///         supernode's rows, or is not finite; the factor's storage is then released
+    /// \pre `analyze` was given A's pattern
     bool factorize(const Eigen::SparseMatrix<double>& A, double threshold);
+
+    /// Frees the factor's values (the analysis stays).
+    void release();
 
     /// X ← U⁻¹ L⁻¹ P X: each row of X holds one unknown's right-hand sides, in A's order.
     /// \pre `factorize` returned true
@@ -62,7 +66,7 @@ class MultifrontalLU
 
   private:
     int n_ = 0;
-    std::vector<int> first_;         // per supernode: its first column; one more: n
+    std::vector<int> first_{0};      // per supernode: its first column; one more: n
     std::vector<int> parent_;        // per supernode: its parent, -1 for a root
     std::vector<int> child_begin_;   // per supernode: where its children start in `child_`
     std::vector<int> child_;         // per supernode: its children, ascending
