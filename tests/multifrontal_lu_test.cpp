@@ -100,6 +100,7 @@ TEST(MultifrontalLU, SolvesNonsymmetricSystemsAsADenseLU)
         const SparseMatrix A = amd_ordered(random_matrix(150, 0.03, 4.0, seed));
         MultifrontalLU lu;
         lu.analyze(A);
+        EXPECT_FALSE(lu.two_threads());  // too little work
         ASSERT_TRUE(lu.factorize(A, kThreshold));
         EXPECT_LT(lu.supernodes(), A.cols());  // columns grouped
         EXPECT_EQ(lu.cholesky_nonzeros(), cholesky_nonzeros(A));
@@ -222,6 +223,53 @@ TEST(MultifrontalLU, SolvesTheDeformationSystemAsCholesky)
     const Eigen::SimplicialLDLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt(A);
     ASSERT_EQ(ldlt.info(), Eigen::Success);
     EXPECT_LT(relative_error(solve(lu, B), ldlt.solve(B)), 1e-9);
+}
+
+// A five-point grid with unrelated values in its two triangles: enough work for two threads.
+SparseMatrix grid_matrix(int side, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    std::vector<Eigen::Triplet<double>> t;
+    const auto at = [side](int x, int y) { return x + side * y; };
+    for (int y = 0; y < side; ++y)
+        for (int x = 0; x < side; ++x)
+        {
+            t.emplace_back(at(x, y), at(x, y), 5.0 + value(rng));
+            if (x + 1 < side)
+            {
+                t.emplace_back(at(x + 1, y), at(x, y), value(rng));
+                t.emplace_back(at(x, y), at(x + 1, y), value(rng));
+            }
+            if (y + 1 < side)
+            {
+                t.emplace_back(at(x, y + 1), at(x, y), value(rng));
+                t.emplace_back(at(x, y), at(x, y + 1), value(rng));
+            }
+        }
+    SparseMatrix A(side * side, side * side);
+    A.setFromTriplets(t.begin(), t.end());
+    return amd_ordered(A);
+}
+
+TEST(MultifrontalLU, FactorsOnTwoThreads)
+{
+    const SparseMatrix A = grid_matrix(50, 23);
+    MultifrontalLU lu;
+    lu.analyze(A);
+    ASSERT_TRUE(lu.two_threads());
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    // Diagonally dominant, so well conditioned: the residual shows the solution's error.
+    const Eigen::MatrixXd B = random_columns(A.rows(), 5, 24);
+    EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
+    // A column of zeros stops both threads; the same analysis then factors good values again.
+    SparseMatrix zero_column = A;
+    const int column = static_cast<int>(A.cols()) / 3;
+    for (Eigen::Index k = A.outerIndexPtr()[column]; k < A.outerIndexPtr()[column + 1]; ++k)
+        zero_column.valuePtr()[k] = 0.0;
+    EXPECT_FALSE(lu.factorize(zero_column, kThreshold));
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
 }
 
 TEST(MultifrontalLU, EmptyAndOneByOne)

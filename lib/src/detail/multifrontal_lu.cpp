@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <atomic>
+#include <future>
+#include <system_error>
 #include <utility>
 
 namespace lapdeform::detail {
@@ -15,6 +18,12 @@ using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
 
 // Fronts with at least this many columns update their parents through Eigen's matrix product.
 constexpr Index kBlasWidth = 8;
+// Two threads factor a matrix whose fronts' work (about their flops) is at least this much
+// (about 1 ms of it), when a split into two halves and the fronts above them (less than
+// `kSerialShare` of the work) is expected done in `kParallelTime` of one thread's time.
+constexpr double kParallelWork = 3e6;
+constexpr double kSerialShare = 0.5;
+constexpr double kParallelTime = 0.8;
 
 void MultifrontalLU::analyze(const SparseMatrix& A)
 {
@@ -203,8 +212,197 @@ void MultifrontalLU::analyze(const SparseMatrix& A)
             }
     }
 
+    split_for_two_threads();
     pivot_row_.resize(size);
     values_.clear();
+}
+
+void MultifrontalLU::split_for_two_threads()
+{
+    // A front's work, about its flops: the panel, U's triangular solve and the update matrix,
+    // plus the update's extend-add.
+    const int supernodes = this->supernodes();
+    std::vector<double> subtree(static_cast<std::size_t>(supernodes));
+    double total = 0.0;
+    for (int s = 0; s < supernodes; ++s)  // children first
+    {
+        const auto w = static_cast<double>(first_[s + 1] - first_[s]);
+        const auto m = static_cast<double>(row_begin_[s + 1] - row_begin_[s]);
+        const double own = 2.0 * w * (m - w) * (m - w) + 2.0 * w * w * m + (m - w) * (m - w);
+        subtree[s] += own;
+        total += own;
+        if (parent_[s] != -1)
+            subtree[parent_[s]] += subtree[s];
+    }
+    // Proportional mapping for two threads (after Pothen and Sun 1993): from the roots down,
+    // the largest subtree gives way to its children, its front joining those factored after
+    // both threads, and the subtrees are dealt to two halves (largest first, each to the
+    // lighter half). Of the splits met until the fronts above reach `kSerialShare` of the
+    // work, the one expected soonest done is kept, if it beats one thread by `kParallelTime`.
+    part_.assign(static_cast<std::size_t>(supernodes), 0);
+    parallel_ = false;
+    if (total < kParallelWork)
+        return;
+    std::vector<int> candidates;
+    for (int s = 0; s < supernodes; ++s)
+        if (parent_[s] == -1)
+            candidates.push_back(s);
+    std::vector<int> above_halves;  // the fronts above the halves, in the order they got there
+    double above = 0.0;             // their work
+    double best = kParallelTime * total;
+    std::size_t best_above = 0;
+    std::vector<std::pair<int, char>> best_halves;
+    const auto by_work = [&](int x, int y) { return subtree[x] > subtree[y]; };
+    while (!candidates.empty() && above < kSerialShare * total)
+    {
+        std::sort(candidates.begin(), candidates.end(), by_work);
+        double halves[2] = {0.0, 0.0};
+        std::vector<std::pair<int, char>> dealt;
+        for (int c : candidates)
+        {
+            const int h = halves[1] < halves[0] ? 1 : 0;
+            halves[h] += subtree[c];
+            dealt.emplace_back(c, static_cast<char>(h));
+        }
+        if (const double time = above + std::max(halves[0], halves[1]); time < best)
+        {
+            best = time;
+            best_above = above_halves.size();
+            best_halves = std::move(dealt);
+        }
+        const int largest = candidates.front();
+        candidates.erase(candidates.begin());
+        above_halves.push_back(largest);
+        above += subtree[largest];
+        for (int c = child_begin_[largest]; c < child_begin_[largest + 1]; ++c)
+        {
+            candidates.push_back(child_[c]);
+            above -= subtree[child_[c]];
+        }
+    }
+    if (best_halves.empty())
+        return;
+    std::vector<char> placed(static_cast<std::size_t>(supernodes), 0);
+    for (std::size_t k = 0; k < best_above; ++k)
+    {
+        part_[above_halves[k]] = kTop;
+        placed[above_halves[k]] = 1;
+    }
+    for (const auto& [c, h] : best_halves)
+    {
+        part_[c] = h;
+        placed[c] = 1;
+    }
+    for (int s = supernodes - 1; s >= 0; --s)  // parents first: the rest go with their parents
+        if (!placed[s])
+            part_[s] = part_[parent_[s]];
+    parallel_ = true;
+}
+
+bool MultifrontalLU::factor_front(int s, const double* a, double threshold,
+                                  std::vector<std::vector<double>>& update)
+{
+    const int f = first_[s];
+    const Index w = first_[s + 1] - f, m = row_begin_[s + 1] - row_begin_[s], below = m - w;
+    double* L = values_.data() + value_begin_[s];  // m × w
+    double* U = L + m * w;                          // w × (m − w)
+    std::fill(L, L + w * (2 * m - w), 0.0);
+    for (int e = assembly_begin_[s]; e < assembly_begin_[s + 1]; ++e)
+        values_[static_cast<std::size_t>(assembly_target_[e])] = a[assembly_source_[e]];
+    std::vector<double>& C = update[s];  // (m − w) × (m − w)
+    C.assign(static_cast<std::size_t>(below * below), 0.0);
+
+    // Extend-add: each child's update matrix into this front, by the child's relative
+    // indices (ascending, so the rows of this front's columns come first).
+    for (int c = child_begin_[s]; c < child_begin_[s + 1]; ++c)
+    {
+        const int ch = child_[c];
+        const Index wc = first_[ch + 1] - first_[ch];
+        const Index mc = row_begin_[ch + 1] - row_begin_[ch] - wc;
+        const int* rel = relative_.data() + row_begin_[ch] + wc;
+        const Index split = std::lower_bound(rel, rel + mc, static_cast<int>(w)) - rel;
+        const double* child_update = update[ch].data();
+        for (Index q = 0; q < mc; ++q)
+        {
+            const double* from = child_update + mc * q;
+            const Index column = rel[q];
+            if (column < w)
+            {
+                double* to = L + m * column;
+                for (Index r = 0; r < mc; ++r)
+                    to[rel[r]] += from[r];
+            }
+            else
+            {
+                double* to_upper = U + w * (column - w);
+                for (Index r = 0; r < split; ++r)
+                    to_upper[rel[r]] += from[r];
+                double* to_update = C.data() + below * (column - w) - w;
+                for (Index r = split; r < mc; ++r)
+                    to_update[rel[r]] += from[r];
+            }
+        }
+        std::vector<double>().swap(update[ch]);
+    }
+
+    // The front's partial factorisation: its w columns, right-looking, pivots among its
+    // first w rows.
+    for (Index k = 0; k < w; ++k)
+    {
+        double* column = L + m * k;
+        double largest = 0.0;
+        for (Index r = k; r < m; ++r)
+            if (const double a = std::abs(column[r]); !(a <= largest))  // NaN too
+                largest = a;
+        if (!(largest > 0.0) || !std::isfinite(largest))
+            return false;
+        Index pivot = k;
+        if (!(std::abs(column[k]) >= threshold * largest) || column[k] == 0.0)
+        {
+            for (Index r = k + 1; r < w; ++r)
+                if (std::abs(column[r]) > std::abs(column[pivot]))
+                    pivot = r;
+            if (!(std::abs(column[pivot]) >= threshold * largest) || column[pivot] == 0.0)
+                return false;
+            for (Index c = 0; c < w; ++c)
+                std::swap(L[k + m * c], L[pivot + m * c]);
+            for (Index c = 0; c < below; ++c)
+                std::swap(U[k + w * c], U[pivot + w * c]);
+            std::swap(pivot_row_[f + k], pivot_row_[f + pivot]);
+        }
+        const double inverse = 1.0 / column[k];
+        for (Index r = k + 1; r < m; ++r)
+            column[r] *= inverse;
+        for (Index c = k + 1; c < w; ++c)
+            if (const double u = L[k + m * c]; u != 0.0)
+            {
+                double* target = L + m * c;
+                for (Index r = k + 1; r < m; ++r)
+                    target[r] -= column[r] * u;
+            }
+    }
+    if (below > 0)
+    {
+        const Block L11(L, w, w, Eigen::OuterStride<>(m));
+        Block U12(U, w, below, Eigen::OuterStride<>(w));
+        L11.triangularView<Eigen::UnitLower>().solveInPlace(U12);
+        if (w >= kBlasWidth)
+            Block(C.data(), below, below, Eigen::OuterStride<>(below)).noalias() -=
+                Block(L + w, below, w, Eigen::OuterStride<>(m)) * U12;
+        else  // a rank-w update column by column: Eigen's product packs its operands first
+            for (Index q = 0; q < below; ++q)
+            {
+                double* target = C.data() + below * q;
+                for (Index k = 0; k < w; ++k)
+                    if (const double u = U[k + w * q]; u != 0.0)
+                    {
+                        const double* l = L + m * k + w;
+                        for (Index r = 0; r < below; ++r)
+                            target[r] -= l[r] * u;
+                    }
+            }
+    }
+    return true;
 }
 
 bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
@@ -216,113 +414,46 @@ bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
     values_.resize(static_cast<std::size_t>(value_count_));
     for (int j = 0; j < n_; ++j)
         pivot_row_[j] = j;
-    const auto fail = [this] {
+    // Each front's update matrix, from its factorisation to its parent's.
+    std::vector<std::vector<double>> update(static_cast<std::size_t>(supernodes));
+    std::atomic<bool> failed{false};  // a column without a pivot, or memory: both threads stop
+    const auto factor_part = [&](char part) {
+        try
+        {
+            for (int s = 0; s < supernodes && !failed.load(std::memory_order_relaxed); ++s)
+                if (part_[s] == part && !factor_front(s, a, threshold, update))
+                    failed = true;
+        }
+        catch (...)
+        {
+            failed = true;
+            throw;
+        }
+    };
+    {
+        // The second half on a thread of its own, if one is to be had, beside the first; then
+        // the fronts above both. The future joins before `update` goes.
+        std::future<void> second;
+        if (parallel_)
+            try
+            {
+                second = std::async(std::launch::async, factor_part, char{1});
+            }
+            catch (const std::system_error&)
+            {
+            }
+        factor_part(0);
+        if (second.valid())
+            second.get();
+        else if (parallel_)
+            factor_part(1);
+    }
+    if (!failed)
+        factor_part(kTop);
+    if (failed)
+    {
         release();
         return false;
-    };
-    std::vector<std::vector<double>> update(static_cast<std::size_t>(supernodes));
-    for (int s = 0; s < supernodes; ++s)
-    {
-        const int f = first_[s];
-        const Index w = first_[s + 1] - f, m = row_begin_[s + 1] - row_begin_[s], below = m - w;
-        double* L = values_.data() + value_begin_[s];  // m × w
-        double* U = L + m * w;                          // w × (m − w)
-        std::fill(L, L + w * (2 * m - w), 0.0);
-        for (int e = assembly_begin_[s]; e < assembly_begin_[s + 1]; ++e)
-            values_[static_cast<std::size_t>(assembly_target_[e])] = a[assembly_source_[e]];
-        std::vector<double>& C = update[s];  // (m − w) × (m − w)
-        C.assign(static_cast<std::size_t>(below * below), 0.0);
-
-        // Extend-add: each child's update matrix into this front, by the child's relative
-        // indices (ascending, so the rows of this front's columns come first).
-        for (int c = child_begin_[s]; c < child_begin_[s + 1]; ++c)
-        {
-            const int ch = child_[c];
-            const Index wc = first_[ch + 1] - first_[ch];
-            const Index mc = row_begin_[ch + 1] - row_begin_[ch] - wc;
-            const int* rel = relative_.data() + row_begin_[ch] + wc;
-            const Index split = std::lower_bound(rel, rel + mc, static_cast<int>(w)) - rel;
-            const double* child_update = update[ch].data();
-            for (Index q = 0; q < mc; ++q)
-            {
-                const double* from = child_update + mc * q;
-                const Index column = rel[q];
-                if (column < w)
-                {
-                    double* to = L + m * column;
-                    for (Index r = 0; r < mc; ++r)
-                        to[rel[r]] += from[r];
-                }
-                else
-                {
-                    double* to_upper = U + w * (column - w);
-                    for (Index r = 0; r < split; ++r)
-                        to_upper[rel[r]] += from[r];
-                    double* to_update = C.data() + below * (column - w) - w;
-                    for (Index r = split; r < mc; ++r)
-                        to_update[rel[r]] += from[r];
-                }
-            }
-            std::vector<double>().swap(update[ch]);
-        }
-
-        // The front's partial factorisation: its w columns, right-looking, pivots among its
-        // first w rows.
-        for (Index k = 0; k < w; ++k)
-        {
-            double* column = L + m * k;
-            double largest = 0.0;
-            for (Index r = k; r < m; ++r)
-                if (const double a = std::abs(column[r]); !(a <= largest))  // NaN too
-                    largest = a;
-            if (!(largest > 0.0) || !std::isfinite(largest))
-                return fail();
-            Index pivot = k;
-            if (!(std::abs(column[k]) >= threshold * largest) || column[k] == 0.0)
-            {
-                for (Index r = k + 1; r < w; ++r)
-                    if (std::abs(column[r]) > std::abs(column[pivot]))
-                        pivot = r;
-                if (!(std::abs(column[pivot]) >= threshold * largest) || column[pivot] == 0.0)
-                    return fail();
-                for (Index c = 0; c < w; ++c)
-                    std::swap(L[k + m * c], L[pivot + m * c]);
-                for (Index c = 0; c < below; ++c)
-                    std::swap(U[k + w * c], U[pivot + w * c]);
-                std::swap(pivot_row_[f + k], pivot_row_[f + pivot]);
-            }
-            const double inverse = 1.0 / column[k];
-            for (Index r = k + 1; r < m; ++r)
-                column[r] *= inverse;
-            for (Index c = k + 1; c < w; ++c)
-                if (const double u = L[k + m * c]; u != 0.0)
-                {
-                    double* target = L + m * c;
-                    for (Index r = k + 1; r < m; ++r)
-                        target[r] -= column[r] * u;
-                }
-        }
-        if (below > 0)
-        {
-            const Block L11(L, w, w, Eigen::OuterStride<>(m));
-            Block U12(U, w, below, Eigen::OuterStride<>(w));
-            L11.triangularView<Eigen::UnitLower>().solveInPlace(U12);
-            if (w >= kBlasWidth)
-                Block(C.data(), below, below, Eigen::OuterStride<>(below)).noalias() -=
-                    Block(L + w, below, w, Eigen::OuterStride<>(m)) * U12;
-            else  // a rank-w update column by column: Eigen's product packs its operands first
-                for (Index q = 0; q < below; ++q)
-                {
-                    double* target = C.data() + below * q;
-                    for (Index k = 0; k < w; ++k)
-                        if (const double u = U[k + w * q]; u != 0.0)
-                        {
-                            const double* l = L + m * k + w;
-                            for (Index r = 0; r < below; ++r)
-                                target[r] -= l[r] * u;
-                        }
-                }
-        }
     }
     factored_ = true;
     return true;

@@ -23,6 +23,9 @@ namespace lapdeform::detail {
 /// structure is then the symmetric one the analysis planned. When no row of the supernode
 /// passes, `factorize` reports it, and the caller turns to a solver that pivots across
 /// supernodes.
+///
+/// Where the fronts' work is large enough, two threads factor two disjoint subtrees of the
+/// elimination tree at once, and then the fronts above both.
 class MultifrontalLU
 {
   public:
@@ -64,7 +67,22 @@ class MultifrontalLU
     /// The number of supernodes.
     int supernodes() const { return static_cast<int>(first_.size()) - 1; }
 
+    /// Whether `factorize` splits the work between two threads: two subtrees of the elimination
+    /// tree side by side, then the fronts above them. The analysis decides, from the fronts'
+    /// work; the factor is the same either way.
+    bool two_threads() const { return parallel_; }
+
   private:
+    static constexpr char kTop = 2;  // `part_` of the fronts factored after both threads'
+
+    // The numeric factorisation of one front, its children's done. \return false when a
+    // column finds no pivot.
+    bool factor_front(int s, const double* a, double threshold,
+                      std::vector<std::vector<double>>& update);
+
+    // Sets `part_` and `parallel_`: which fronts each of two threads factors, if two pay.
+    void split_for_two_threads();
+
     int n_ = 0;
     std::vector<int> first_{0};      // per supernode: its first column; one more: n
     std::vector<int> parent_;        // per supernode: its parent, -1 for a root
@@ -81,6 +99,8 @@ class MultifrontalLU
     double cholesky_nonzeros_ = 0.0;
     std::vector<double> values_;  // per supernode: L (m × w, column-major), then U (w × (m − w))
     std::vector<int> pivot_row_;  // per row j of P·A: the row of A it is
+    std::vector<char> part_;      // per supernode: 0 or 1, the thread's half, or kTop
+    bool parallel_ = false;       // whether a second thread factors the fronts of half 1
     bool factored_ = false;
 };
 
