@@ -1,7 +1,7 @@
 // The solver module's multifrontal LU (lib/src/detail/multifrontal_lu.h), against dense LU and
 // sparse Cholesky solutions.
 #include "detail/multifrontal_lu.h"
-#include "detail/sparse_symbolic.h"
+#include "detail/sparse_symbolic.h"  // Permutation
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/shapes.h>
@@ -87,6 +87,19 @@ Eigen::MatrixXd random_columns(Eigen::Index rows, Eigen::Index columns, unsigned
     return Eigen::MatrixXd::NullaryExpr(rows, columns, [&] { return value(rng); });
 }
 
+// The non-zeros of the Cholesky factor of a matrix with A's pattern, by elimination: a
+// diagonally dominant matrix with that pattern, factored in A's order (no value cancels).
+double cholesky_factor_nonzeros(const SparseMatrix& A)
+{
+    SparseMatrix M = A;
+    for (int j = 0; j < M.outerSize(); ++j)
+        for (SparseMatrix::InnerIterator it(M, j); it; ++it)
+            it.valueRef() = it.row() == it.col() ? 10.0 * static_cast<double>(M.rows()) : 1.0;
+    const Eigen::SimplicialLLT<SparseMatrix, Eigen::Lower, Eigen::NaturalOrdering<int>> llt(M);
+    EXPECT_EQ(llt.info(), Eigen::Success);
+    return static_cast<double>(SparseMatrix(llt.matrixL()).nonZeros());
+}
+
 double relative_error(const Eigen::MatrixXd& X, const Eigen::MatrixXd& reference)
 {
     return (X - reference).cwiseAbs().maxCoeff() / reference.cwiseAbs().maxCoeff();
@@ -103,7 +116,7 @@ TEST(MultifrontalLU, SolvesNonsymmetricSystemsAsADenseLU)
         EXPECT_FALSE(lu.two_threads());  // too little work
         ASSERT_TRUE(lu.factorize(A, kThreshold));
         EXPECT_LT(lu.supernodes(), A.cols());  // columns grouped
-        EXPECT_EQ(lu.cholesky_nonzeros(), cholesky_nonzeros(A));
+        EXPECT_EQ(lu.cholesky_nonzeros(), cholesky_factor_nonzeros(A));
         // L and U each hold at least the Cholesky factor's pattern, the diagonal stored once.
         EXPECT_GE(lu.stored_values(), 2.0 * lu.cholesky_nonzeros() - static_cast<double>(A.cols()));
         const Eigen::MatrixXd B = random_columns(A.rows(), 7, seed);

@@ -1,5 +1,6 @@
 // The solver module's symbolic kernels (lib/src/detail/sparse_symbolic.h): the symmetric
-// permutation the LU factors and the Cholesky fill count that sizes its storage.
+// permutation the LU factors, and the elimination tree and column counts its analysis starts
+// from.
 #include "detail/sparse_symbolic.h"
 
 #include <lapdeform/errors.h>
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -66,6 +68,14 @@ double factor_nonzeros(const SparseMatrix& A)
     EXPECT_EQ(llt.info(), Eigen::Success);
     const SparseMatrix L = llt.matrixL();
     return static_cast<double>(L.nonZeros());
+}
+
+// The Cholesky factor's non-zeros from the kernels: the sum of the column counts.
+double cholesky_nonzeros(const SparseMatrix& A)
+{
+    const std::vector<int> parent = elimination_tree(A);
+    const std::vector<int> count = column_counts(A, parent, postorder(parent));
+    return std::accumulate(count.begin(), count.end(), 0.0);
 }
 
 Permutation random_permutation(int n, unsigned seed)

@@ -155,10 +155,10 @@ std::string describe(Eigen::ComputationInfo info)
 // The LU of the AMD-permuted matrix P⁻¹AP: lapdeform's multifrontal LU, which pivots within
 // supernodes, and where a column finds no pivot there, Eigen's SparseLU on the same matrix,
 // whose partial pivoting reaches every row. On the deformation systems the multifrontal LU
-// factors in less than half SparseLU's time (tiger, LᵀL + S: 4.9–5.6 against 12.0–12.1 ms,
-// docs/performance.md). The analysis
-// keeps the permuted pattern and, per entry of P⁻¹AP, the entry of A it holds: a factorisation
-// then gathers A's values into place instead of permuting the matrix again.
+// factors in less than half SparseLU's time (tiger, LᵀL + S: 4.9–5.6 against 12.0–12.1 ms on
+// one thread, docs/performance.md). The analysis keeps the permuted pattern and, per entry of
+// P⁻¹AP, the entry of A it holds: a factorisation then gathers A's values into place instead
+// of permuting the matrix again.
 struct PermutedLU
 {
     detail::MultifrontalLU multifrontal;

@@ -10,7 +10,8 @@
 /// CHOLMOD's supernodal module is
 /// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms. CHOLMOD's own
 /// OpenMP loops run on the calling thread (faster, measured on 2 cores: README, Benchmarks); the
-/// BLAS keeps its threads. While a supernodal factor of 8 MiB or more is computed for the first
+/// BLAS keeps its threads. The LU factors two subtrees of its elimination tree on two threads
+/// where its work is large enough (about a millisecond or more). While a supernodal factor of 8 MiB or more is computed for the first
 /// time after an analysis, a thread of the library's maps its pages, so that the factorisation
 /// finds them mapped (faster where page faults are dear, as on virtual machines).
 

@@ -24,6 +24,7 @@ constexpr Index kBlasWidth = 8;
 constexpr double kParallelWork = 3e6;
 constexpr double kSerialShare = 0.5;
 constexpr double kParallelTime = 0.8;
+constexpr int kSplitSteps = 256;  // at most this many splits are tried (each O(candidates))
 
 void MultifrontalLU::analyze(const SparseMatrix& A)
 {
@@ -253,7 +254,8 @@ void MultifrontalLU::split_for_two_threads()
     std::size_t best_above = 0;
     std::vector<std::pair<int, char>> best_halves;
     const auto by_work = [&](int x, int y) { return subtree[x] > subtree[y]; };
-    while (!candidates.empty() && above < kSerialShare * total)
+    for (int step = 0; step < kSplitSteps && !candidates.empty() && above < kSerialShare * total;
+         ++step)
     {
         std::sort(candidates.begin(), candidates.end(), by_work);
         double halves[2] = {0.0, 0.0};

@@ -12,9 +12,10 @@ namespace lapdeform::detail {
 
 /// LU factorisation P·A = L·U of a square matrix A with a symmetric pattern, in A's column order,
 /// by the multifrontal method (Duff and Reid 1983; Liu 1992): the columns are grouped into the
-/// fundamental supernodes of the elimination tree, and each supernode's front, a dense matrix
-/// over the rows of its Cholesky structure, is assembled from A and its children's update
-/// matrices, partially factored with dense kernels, and hands its own update matrix to its parent.
+/// supernodes of the elimination tree (fundamental ones, then relaxed), and each supernode's
+/// front, a dense matrix over the rows of its Cholesky structure, is assembled from A and its
+/// children's update matrices, partially factored with dense kernels, and hands its own update
+/// matrix to its parent.
 ///
 /// Pivoting is threshold partial pivoting restricted to a supernode's own rows: column k keeps
 /// its diagonal pivot when |a_kk| ≥ threshold · max_i |a_ik| over the column of the active

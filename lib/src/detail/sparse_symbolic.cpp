@@ -181,14 +181,4 @@ std::vector<int> column_counts(const SparseMatrix& A, const std::vector<int>& pa
     return count;
 }
 
-double cholesky_nonzeros(const SparseMatrix& A)
-{
-    const std::vector<int> parent = elimination_tree(A);
-    const std::vector<int> count = column_counts(A, parent, postorder(parent));
-    double total = 0.0;
-    for (int c : count)
-        total += c;
-    return total;
-}
-
 }  // namespace lapdeform::detail

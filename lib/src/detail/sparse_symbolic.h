@@ -44,9 +44,4 @@ std::vector<int> postorder(const std::vector<int>& parent);
 std::vector<int> column_counts(const Eigen::SparseMatrix<double>& A, const std::vector<int>& parent,
                                const std::vector<int>& post);
 
-/// The number of non-zeros, diagonal included, of the Cholesky factor of a matrix with A's
-/// pattern in A's order: the sum of its column counts.
-/// \pre A is compressed with ascending rows, its pattern symmetric (both triangles stored)
-double cholesky_nonzeros(const Eigen::SparseMatrix<double>& A);
-
 }  // namespace lapdeform::detail
