@@ -15,6 +15,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <vector>
 
@@ -238,51 +239,143 @@ TEST(MultifrontalLU, SolvesTheDeformationSystemAsCholesky)
     EXPECT_LT(relative_error(solve(lu, B), ldlt.solve(B)), 1e-9);
 }
 
-// A five-point grid with unrelated values in its two triangles: enough work for two threads.
-SparseMatrix grid_matrix(int side, unsigned seed)
+// A five-point grid of `side` × `side` nodes, `unknowns` per node (1 or 2), with unrelated values
+// in the two triangles, in AMD's order: enough work for two threads. With one unknown a node's
+// diagonal is 5 ± 1 against neighbours of at most 1. With two, a node's block is [[ε, 1], [1, ε]]
+// against neighbours of at most 0.1, so its first column pivots on the second row.
+SparseMatrix grid_matrix(int side, int unknowns, unsigned seed)
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> value(-1.0, 1.0);
     std::vector<Eigen::Triplet<double>> t;
-    const auto at = [side](int x, int y) { return x + side * y; };
+    const double coupling = unknowns == 1 ? 1.0 : 0.1;
+    const auto node = [side](int x, int y) { return x + side * y; };
+    const auto couple = [&](int a, int b) {  // every unknown of node a with every one of node b
+        for (int i = 0; i < unknowns; ++i)
+            for (int j = 0; j < unknowns; ++j)
+            {
+                t.emplace_back(unknowns * a + i, unknowns * b + j, coupling * value(rng));
+                t.emplace_back(unknowns * b + j, unknowns * a + i, coupling * value(rng));
+            }
+    };
     for (int y = 0; y < side; ++y)
         for (int x = 0; x < side; ++x)
         {
-            t.emplace_back(at(x, y), at(x, y), 5.0 + value(rng));
+            const int a = node(x, y);
+            if (unknowns == 1)
+                t.emplace_back(a, a, 5.0 + value(rng));
+            else
+            {
+                t.emplace_back(2 * a, 2 * a, 1e-4 * value(rng));
+                t.emplace_back(2 * a + 1, 2 * a + 1, 1e-4 * value(rng));
+                t.emplace_back(2 * a + 1, 2 * a, 1.0 + 0.1 * value(rng));
+                t.emplace_back(2 * a, 2 * a + 1, 1.0 + 0.1 * value(rng));
+            }
             if (x + 1 < side)
-            {
-                t.emplace_back(at(x + 1, y), at(x, y), value(rng));
-                t.emplace_back(at(x, y), at(x + 1, y), value(rng));
-            }
+                couple(a, node(x + 1, y));
             if (y + 1 < side)
-            {
-                t.emplace_back(at(x, y + 1), at(x, y), value(rng));
-                t.emplace_back(at(x, y), at(x, y + 1), value(rng));
-            }
+                couple(a, node(x, y + 1));
         }
-    SparseMatrix A(side * side, side * side);
+    const int n = unknowns * side * side;
+    SparseMatrix A(n, n);
     A.setFromTriplets(t.begin(), t.end());
     return amd_ordered(A);
 }
 
+// The factor on one thread and on two, solved: bit for bit the same.
+void expect_same_on_one_and_two_threads(const SparseMatrix& A, const Eigen::MatrixXd& B)
+{
+    MultifrontalLU one, two;
+    one.analyze(A, 1);
+    two.analyze(A, 2);
+    EXPECT_FALSE(one.two_threads());
+    ASSERT_TRUE(one.factorize(A, kThreshold));
+    ASSERT_TRUE(two.factorize(A, kThreshold));
+    EXPECT_EQ(one.off_diagonal_pivots(), two.off_diagonal_pivots());
+    EXPECT_TRUE(solve(one, B) == solve(two, B));
+}
+
 TEST(MultifrontalLU, FactorsOnTwoThreads)
 {
-    const SparseMatrix A = grid_matrix(50, 23);
+    if (std::thread::hardware_concurrency() < 2)
+        GTEST_SKIP() << "one core: the LU keeps to one thread";
+    const SparseMatrix A = grid_matrix(50, 1, 23);
     MultifrontalLU lu;
     lu.analyze(A);
     ASSERT_TRUE(lu.two_threads());
     ASSERT_TRUE(lu.factorize(A, kThreshold));
+    EXPECT_EQ(lu.off_diagonal_pivots(), 0);
     // Diagonally dominant, so well conditioned: the residual shows the solution's error.
     const Eigen::MatrixXd B = random_columns(A.rows(), 5, 24);
     EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
-    // A column of zeros stops both threads; the same analysis then factors good values again.
-    SparseMatrix zero_column = A;
-    const int column = static_cast<int>(A.cols()) / 3;
-    for (Eigen::Index k = A.outerIndexPtr()[column]; k < A.outerIndexPtr()[column + 1]; ++k)
-        zero_column.valuePtr()[k] = 0.0;
-    EXPECT_FALSE(lu.factorize(zero_column, kThreshold));
+    expect_same_on_one_and_two_threads(A, B);
+    // A column of zeros, wherever it falls, stops the factorisation; the same analysis then
+    // factors good values again.
+    for (int column = 0; column < A.cols(); column += static_cast<int>(A.cols()) / 7)
+    {
+        SparseMatrix zero_column = A;
+        for (Eigen::Index k = A.outerIndexPtr()[column]; k < A.outerIndexPtr()[column + 1]; ++k)
+            zero_column.valuePtr()[k] = 0.0;
+        EXPECT_FALSE(lu.factorize(zero_column, kThreshold)) << "column " << column;
+    }
     ASSERT_TRUE(lu.factorize(A, kThreshold));
     EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
+}
+
+// Two unknowns per node, each node's first with a diagonal far below the threshold: pivots from
+// the node's other row, on both threads.
+TEST(MultifrontalLU, PivotsOffTheDiagonalOnTwoThreads)
+{
+    if (std::thread::hardware_concurrency() < 2)
+        GTEST_SKIP() << "one core: the LU keeps to one thread";
+    const SparseMatrix A = grid_matrix(36, 2, 29);
+    MultifrontalLU lu;
+    lu.analyze(A);
+    ASSERT_TRUE(lu.two_threads());
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    EXPECT_GE(lu.off_diagonal_pivots(), A.cols() / 2);
+    const Eigen::MatrixXd B = random_columns(A.rows(), 3, 30);
+    EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
+    expect_same_on_one_and_two_threads(A, B);
+}
+
+// Separate components: two grids (each thread one of them), and many small blocks, a forest
+// of thousands of trees, which the split must not spend long on.
+TEST(MultifrontalLU, FactorsAForest)
+{
+    const SparseMatrix grid = grid_matrix(40, 1, 31);
+    const auto n = static_cast<int>(grid.cols());
+    std::vector<Eigen::Triplet<double>> t;
+    for (int j = 0; j < n; ++j)
+        for (SparseMatrix::InnerIterator it(grid, j); it; ++it)
+        {
+            t.emplace_back(static_cast<int>(it.row()), j, it.value());
+            t.emplace_back(n + static_cast<int>(it.row()), n + j, it.value());
+        }
+    SparseMatrix two(2 * n, 2 * n);
+    two.setFromTriplets(t.begin(), t.end());
+    two.makeCompressed();
+    const Eigen::MatrixXd B = random_columns(two.rows(), 2, 32);
+    MultifrontalLU lu;
+    lu.analyze(two);
+    ASSERT_TRUE(lu.factorize(two, kThreshold));
+    EXPECT_LT(relative_error(two * solve(lu, B), B), kTolerance);
+
+    constexpr int blocks = 25000, size = 4;
+    std::mt19937 rng(33);
+    std::uniform_real_distribution<double> value(-1.0, 1.0);
+    t.clear();
+    for (int b = 0; b < blocks; ++b)
+        for (int i = 0; i < size; ++i)
+            for (int j = 0; j < size; ++j)
+                t.emplace_back(size * b + i, size * b + j, (i == j ? 5.0 : 0.0) + value(rng));
+    SparseMatrix many(size * blocks, size * blocks);
+    many.setFromTriplets(t.begin(), t.end());
+    many.makeCompressed();
+    lu.analyze(many);
+    ASSERT_TRUE(lu.factorize(many, kThreshold));
+    const Eigen::MatrixXd C = random_columns(many.rows(), 1, 34);
+    EXPECT_LT(relative_error(many * solve(lu, C), C), kTolerance);
 }
 
 TEST(MultifrontalLU, EmptyAndOneByOne)

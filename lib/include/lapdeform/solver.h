@@ -7,13 +7,13 @@
 /// Back ends: Eigen's SimplicialLDLT and lapdeform's multifrontal LU, with Eigen's SparseLU behind
 /// it (always built), and CHOLMOD's simplicial and supernodal Cholesky when lapdeform is built
 /// with SuiteSparse (CMake option LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found).
-/// CHOLMOD's supernodal module is
-/// GPL-licensed: a lapdeform built with it is distributed under the GPL's terms. CHOLMOD's own
-/// OpenMP loops run on the calling thread (faster, measured on 2 cores: README, Benchmarks); the
-/// BLAS keeps its threads. The LU factors two subtrees of its elimination tree on two threads
-/// where its work is large enough (about a millisecond or more). While a supernodal factor of 8 MiB or more is computed for the first
-/// time after an analysis, a thread of the library's maps its pages, so that the factorisation
-/// finds them mapped (faster where page faults are dear, as on virtual machines).
+/// CHOLMOD's supernodal module is GPL-licensed: a lapdeform built with it is distributed under
+/// the GPL's terms. CHOLMOD's own OpenMP loops run on the calling thread (faster, measured on 2
+/// cores: README, Benchmarks); the BLAS keeps its threads. The LU factors two subtrees of its
+/// elimination tree on two threads where its work is large enough (about a millisecond or more)
+/// and the machine has two cores. While a supernodal factor of 8 MiB or more is computed for the
+/// first time after an analysis, a thread of the library's maps its pages, so that the
+/// factorisation finds them mapped (faster where page faults are dear, as on virtual machines).
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>

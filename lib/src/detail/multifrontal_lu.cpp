@@ -3,11 +3,12 @@
 #include "sparse_symbolic.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cassert>
 #include <cmath>
-#include <atomic>
 #include <future>
 #include <system_error>
+#include <thread>
 #include <utility>
 
 namespace lapdeform::detail {
@@ -24,9 +25,9 @@ constexpr Index kBlasWidth = 8;
 constexpr double kParallelWork = 3e6;
 constexpr double kSerialShare = 0.5;
 constexpr double kParallelTime = 0.8;
-constexpr int kSplitSteps = 256;  // at most this many splits are tried (each O(candidates))
+constexpr int kSplitSteps = 256;  // at most this many splits are tried (each sorts the candidates)
 
-void MultifrontalLU::analyze(const SparseMatrix& A)
+void MultifrontalLU::analyze(const SparseMatrix& A, int threads)
 {
     assert(A.isCompressed() && A.rows() == A.cols());
     const int n = static_cast<int>(A.cols());
@@ -213,12 +214,12 @@ void MultifrontalLU::analyze(const SparseMatrix& A)
             }
     }
 
-    split_for_two_threads();
+    split_for_two_threads(threads);
     pivot_row_.resize(size);
     values_.clear();
 }
 
-void MultifrontalLU::split_for_two_threads()
+void MultifrontalLU::split_for_two_threads(int threads)
 {
     // A front's work, about its flops: the panel, U's triangular solve and the update matrix,
     // plus the update's extend-add.
@@ -242,7 +243,7 @@ void MultifrontalLU::split_for_two_threads()
     // work, the one expected soonest done is kept, if it beats one thread by `kParallelTime`.
     part_.assign(static_cast<std::size_t>(supernodes), 0);
     parallel_ = false;
-    if (total < kParallelWork)
+    if (threads < 2 || std::thread::hardware_concurrency() < 2 || total < kParallelWork)
         return;
     std::vector<int> candidates;
     for (int s = 0; s < supernodes; ++s)
@@ -257,6 +258,10 @@ void MultifrontalLU::split_for_two_threads()
     for (int step = 0; step < kSplitSteps && !candidates.empty() && above < kSerialShare * total;
          ++step)
     {
+        // The fronts above only gain work and the larger half takes at least half the rest:
+        // no later split can beat (total + above) / 2.
+        if ((total + above) / 2.0 >= best)
+            break;
         std::sort(candidates.begin(), candidates.end(), by_work);
         double halves[2] = {0.0, 0.0};
         std::vector<std::pair<int, char>> dealt;
@@ -409,6 +414,28 @@ bool MultifrontalLU::factor_front(int s, const double* a, double threshold,
 
 bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
 {
+    try
+    {
+        if (factor_all(A, threshold))
+        {
+            off_diagonal_pivots_ = 0;
+            for (int j = 0; j < n_; ++j)
+                off_diagonal_pivots_ += pivot_row_[j] != j;
+            factored_ = true;
+            return true;
+        }
+    }
+    catch (...)  // out of memory: the storage goes too
+    {
+        release();
+        throw;
+    }
+    release();
+    return false;
+}
+
+bool MultifrontalLU::factor_all(const SparseMatrix& A, double threshold)
+{
     assert(A.cols() == n_ && A.nonZeros() == static_cast<Index>(assembly_source_.size()));
     factored_ = false;
     const int supernodes = this->supernodes();
@@ -452,18 +479,13 @@ bool MultifrontalLU::factorize(const SparseMatrix& A, double threshold)
     }
     if (!failed)
         factor_part(kTop);
-    if (failed)
-    {
-        release();
-        return false;
-    }
-    factored_ = true;
-    return true;
+    return !failed;
 }
 
 void MultifrontalLU::release()
 {
     std::vector<double>().swap(values_);
+    off_diagonal_pivots_ = 0;
     factored_ = false;
 }
 

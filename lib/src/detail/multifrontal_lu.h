@@ -36,15 +36,18 @@ class MultifrontalLU
 
     /// The symbolic analysis of A's pattern: the elimination tree, the supernodes, their
     /// fronts' rows, and where each of A's entries and each update lands.
+    /// \param threads 2 lets the factorisation use a second thread where that pays (see
+    ///        `two_threads`), 1 keeps it on the calling thread
     /// \pre A is compressed with ascending rows and a symmetric pattern. Any order will do;
     ///      a fill-reducing one such as AMD's, whose elimination tree is mostly postordered,
     ///      makes wide supernodes and few update matrices pending at once.
-    void analyze(const Eigen::SparseMatrix<double>& A);
+    void analyze(const Eigen::SparseMatrix<double>& A, int threads = 2);
 
     /// The numeric factorisation of a matrix with the analysed pattern.
     /// \return false when a column has no non-zero pivot within `threshold` among its
     ///         supernode's rows, or is not finite; the factor's storage is then released
     /// \pre `analyze` was given A's pattern
+    /// \throw std::bad_alloc when memory runs out (the storage is released too)
     bool factorize(const Eigen::SparseMatrix<double>& A, double threshold);
 
     /// Frees the factor's values (the analysis stays).
@@ -70,11 +73,18 @@ class MultifrontalLU
 
     /// Whether `factorize` splits the work between two threads: two subtrees of the elimination
     /// tree side by side, then the fronts above them. The analysis decides, from the fronts'
-    /// work; the factor is the same either way.
+    /// work and the machine's cores; the factor is the same either way.
     bool two_threads() const { return parallel_; }
+
+    /// The number of rows whose pivot is not their diagonal entry, in the last factorisation.
+    int off_diagonal_pivots() const { return off_diagonal_pivots_; }
 
   private:
     static constexpr char kTop = 2;  // `part_` of the fronts factored after both threads'
+
+    // The numeric factorisation of every front, on one or two threads. \return false when a
+    // column finds no pivot.
+    bool factor_all(const Eigen::SparseMatrix<double>& A, double threshold);
 
     // The numeric factorisation of one front, its children's done. \return false when a
     // column finds no pivot.
@@ -82,7 +92,7 @@ class MultifrontalLU
                       std::vector<std::vector<double>>& update);
 
     // Sets `part_` and `parallel_`: which fronts each of two threads factors, if two pay.
-    void split_for_two_threads();
+    void split_for_two_threads(int threads);
 
     int n_ = 0;
     std::vector<int> first_{0};      // per supernode: its first column; one more: n
@@ -102,6 +112,7 @@ class MultifrontalLU
     std::vector<int> pivot_row_;  // per row j of P·A: the row of A it is
     std::vector<char> part_;      // per supernode: 0 or 1, the thread's half, or kTop
     bool parallel_ = false;       // whether a second thread factors the fronts of half 1
+    int off_diagonal_pivots_ = 0;
     bool factored_ = false;
 };
 
