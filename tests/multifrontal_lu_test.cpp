@@ -282,33 +282,33 @@ SparseMatrix grid_matrix(int side, int unknowns, unsigned seed)
     return amd_ordered(A);
 }
 
-// The factor on one thread and on two, solved: bit for bit the same.
-void expect_same_on_one_and_two_threads(const SparseMatrix& A, const Eigen::MatrixXd& B)
+// Factors A (well conditioned, so the residual shows the solution's error) into `lu` on two
+// threads and solves A·X = B; a factor on one thread must solve it bit for bit the same.
+void expect_solves_on_two_threads(const SparseMatrix& A, const Eigen::MatrixXd& B,
+                                  MultifrontalLU& lu)
 {
-    MultifrontalLU one, two;
+    lu.analyze(A, 2);
+    ASSERT_TRUE(lu.two_threads());
+    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    const Eigen::MatrixXd X = solve(lu, B);
+    EXPECT_LT(relative_error(A * X, B), kTolerance);
+    MultifrontalLU one;
     one.analyze(A, 1);
-    two.analyze(A, 2);
     EXPECT_FALSE(one.two_threads());
     ASSERT_TRUE(one.factorize(A, kThreshold));
-    ASSERT_TRUE(two.factorize(A, kThreshold));
-    EXPECT_EQ(one.off_diagonal_pivots(), two.off_diagonal_pivots());
-    EXPECT_TRUE(solve(one, B) == solve(two, B));
+    EXPECT_EQ(one.off_diagonal_pivots(), lu.off_diagonal_pivots());
+    EXPECT_TRUE(solve(one, B) == X);
 }
 
 TEST(MultifrontalLU, FactorsOnTwoThreads)
 {
     if (std::thread::hardware_concurrency() < 2)
         GTEST_SKIP() << "one core: the LU keeps to one thread";
-    const SparseMatrix A = grid_matrix(50, 1, 23);
-    MultifrontalLU lu;
-    lu.analyze(A);
-    ASSERT_TRUE(lu.two_threads());
-    ASSERT_TRUE(lu.factorize(A, kThreshold));
-    EXPECT_EQ(lu.off_diagonal_pivots(), 0);
-    // Diagonally dominant, so well conditioned: the residual shows the solution's error.
+    const SparseMatrix A = grid_matrix(50, 1, 23);  // diagonally dominant
     const Eigen::MatrixXd B = random_columns(A.rows(), 5, 24);
-    EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
-    expect_same_on_one_and_two_threads(A, B);
+    MultifrontalLU lu;
+    ASSERT_NO_FATAL_FAILURE(expect_solves_on_two_threads(A, B, lu));
+    EXPECT_EQ(lu.off_diagonal_pivots(), 0);
     // A column of zeros, wherever it falls, stops the factorisation; the same analysis then
     // factors good values again.
     for (int column = 0; column < A.cols(); column += static_cast<int>(A.cols()) / 7)
@@ -330,13 +330,8 @@ TEST(MultifrontalLU, PivotsOffTheDiagonalOnTwoThreads)
         GTEST_SKIP() << "one core: the LU keeps to one thread";
     const SparseMatrix A = grid_matrix(36, 2, 29);
     MultifrontalLU lu;
-    lu.analyze(A);
-    ASSERT_TRUE(lu.two_threads());
-    ASSERT_TRUE(lu.factorize(A, kThreshold));
+    ASSERT_NO_FATAL_FAILURE(expect_solves_on_two_threads(A, random_columns(A.rows(), 3, 30), lu));
     EXPECT_GE(lu.off_diagonal_pivots(), A.cols() / 2);
-    const Eigen::MatrixXd B = random_columns(A.rows(), 3, 30);
-    EXPECT_LT(relative_error(A * solve(lu, B), B), kTolerance);
-    expect_same_on_one_and_two_threads(A, B);
 }
 
 // Separate components: two grids (each thread one of them), and many small blocks, a forest
