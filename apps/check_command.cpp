@@ -42,6 +42,7 @@ std::vector<const char*> example_fields(FindingKind kind)
     {
         case FindingKind::EmptyMesh: return {};
         case FindingKind::NonFiniteCoordinates: return {"vertex"};
+        case FindingKind::CoordinateRange: return {"vertex"};
         case FindingKind::DegenerateTriangles: return {"face"};
         case FindingKind::DuplicateVertices: return {"vertex", "earlier_vertex"};
         case FindingKind::DuplicateFaces: return {"face", "earlier_face"};
@@ -97,6 +98,24 @@ std::string example_text(const Finding& f)
     return text;
 }
 
+nlohmann::json groups_json(const MeshReport& report)
+{
+    nlohmann::json groups = nlohmann::json::array();
+    for (const GroupSummary& g : report.groups)
+        groups.push_back({{"name", g.name}, {"vertices", g.vertices}, {"faces", g.faces}});
+    return groups;
+}
+
+// "bounds   [-1, -0.5, 0] to [1, 0.5, 2], diagonal 2.45".
+std::string bounds_text(const MeshReport& report)
+{
+    const auto vector = [](const Vec3& v) {
+        return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+    };
+    return vector(report.box_min) + " to " + vector(report.box_max) + ", diagonal " +
+           format_number(2.0 * (0.5 * report.box_max - 0.5 * report.box_min).stableNorm());
+}
+
 bool fails(const MeshReport& report, bool strict)
 {
     for (const Finding& f : report.findings)
@@ -140,6 +159,9 @@ void run(const CheckArguments& a)
             {"components", report.components},
             {"file_components", report.file_components},
             {"boundary_loops", report.boundary_loops},
+            {"bounding_box", {{"min", {report.box_min.x(), report.box_min.y(), report.box_min.z()}},
+                              {"max", {report.box_max.x(), report.box_max.y(), report.box_max.z()}}}},
+            {"groups", groups_json(report)},
             {"deformable", report.deformable()},
             {"passed", !failed},
             {"notices", file.notices},
@@ -158,6 +180,10 @@ void run(const CheckArguments& a)
             std::cout << " (" << report.file_components << " in the file)";
         std::cout << ", " << report.boundary_loops
                   << " boundary loop(s)\n";
+        std::cout << "bounds   " << bounds_text(report) << '\n';
+        for (const GroupSummary& g : report.groups)
+            std::cout << "group    " << g.name << ": " << g.vertices << " vertices, " << g.faces
+                      << " faces\n";
         for (const auto& notice : file.notices)
             std::cout << "read     " << notice << '\n';
         for (const Finding& f : report.findings)

@@ -67,6 +67,39 @@ TEST_F(Check, CleanMeshIsDeformableWithNoFinding)
     EXPECT_TRUE(j["findings"].empty()) << j["findings"].dump();
 }
 
+TEST_F(Check, ListsGroupsAndBoundingBox)
+{
+    const Outcome r = run("check creature.obj");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("\nbounds   ["), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("\ngroup    head: "), std::string::npos) << r.out;
+    const auto j = json("check creature.obj");
+    ASSERT_EQ(j["groups"].size(), 8u) << j["groups"].dump();
+    std::size_t faces = 0;
+    for (const auto& g : j["groups"])
+    {
+        EXPECT_GT(g["vertices"].get<int>(), 2) << g.dump();
+        faces += g["faces"].get<std::size_t>();
+    }
+    EXPECT_EQ(faces, j["faces"].get<std::size_t>()) << "every face of the creature is in a group";
+    const auto& box = j["bounding_box"];
+    for (int axis = 0; axis < 3; ++axis)
+        EXPECT_LT(box["min"][axis].get<double>(), box["max"][axis].get<double>());
+}
+
+TEST_F(Check, CoordinatesBeyondTheSolvesRangeAreRefused)
+{
+    write_text(dir_ / "huge.obj", "v 0 0 0\nv 1e155 0 0\nv 0 1e155 0\nf 1 2 3\n");
+    const Outcome r = run("check huge.obj");
+    EXPECT_EQ(r.exit_code, kNotDeformable) << r.err;
+    EXPECT_NE(r.out.find("coordinate_range: a coordinate reaches 1e+155"), std::string::npos) << r.out;
+    const Outcome d = run("deform huge.obj -o out.obj --handle all --translate 1,0,0");
+    EXPECT_EQ(d.exit_code, 1);
+    EXPECT_EQ(d.stderr_lines(), 1) << d.err;
+    EXPECT_NE(d.err.find("huge.obj"), std::string::npos) << d.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
+}
+
 TEST_F(Check, FindingsHaveCountsSeveritiesAndNamedExamples)
 {
     // A bowtie (two triangles sharing vertex 1 only) and an isolated vertex 6.

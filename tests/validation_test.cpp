@@ -3,8 +3,10 @@
 #include "test_meshes.h"
 #include "test_paths.h"
 
+#include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
 #include <lapdeform/validation.h>
 
 #include <gtest/gtest.h>
@@ -201,6 +203,85 @@ TEST(Validation, NonFiniteCoordinatesAreErrors)
     EXPECT_EQ(r.find(FindingKind::NonFiniteCoordinates)->examples, (Examples{{1}, {2}}));
     EXPECT_EQ(r.find(FindingKind::NonFiniteCoordinates)->severity, Severity::Error);
     EXPECT_FALSE(r.deformable());
+}
+
+TEST(Validation, CoordinateRangeBoundsTheScale)
+{
+    const Mesh unit = make_icosphere(1);
+    for (const double s : {1e45, 1e-45})
+    {
+        SCOPED_TRACE(s);
+        const MeshReport r = validate_mesh(test::scaled(unit, s));
+        EXPECT_EQ(r.count(FindingKind::CoordinateRange), 0u);
+        EXPECT_TRUE(r.deformable());
+        // The unit icosphere's box is [-1, 1]³ (it has the vertices ±e_x, ±e_y, ±e_z).
+        EXPECT_DOUBLE_EQ(r.box_max.x(), s);
+        EXPECT_DOUBLE_EQ(r.box_min.z(), -s);
+    }
+
+    Mesh huge = test::scaled(unit, 1e150);
+    huge.point(Mesh::VertexHandle(7))[1] = 3e155;
+    const MeshReport big = validate_mesh(huge);
+    ASSERT_EQ(big.count(FindingKind::CoordinateRange), 1u);
+    EXPECT_EQ(big.find(FindingKind::CoordinateRange)->severity, Severity::Error);
+    EXPECT_EQ(big.find(FindingKind::CoordinateRange)->examples, (Examples{{7}}));
+    EXPECT_NE(big.find(FindingKind::CoordinateRange)->message.find("3e+155"), std::string::npos)
+        << big.find(FindingKind::CoordinateRange)->message;
+    EXPECT_FALSE(big.deformable());
+
+    const MeshReport tiny = validate_mesh(test::scaled(unit, 1e-310));
+    ASSERT_EQ(tiny.count(FindingKind::CoordinateRange), 1u);
+    EXPECT_TRUE(tiny.find(FindingKind::CoordinateRange)->examples.empty());
+    EXPECT_FALSE(tiny.deformable());
+}
+
+// Every scheme is scale-equivariant, so at the ends of the accepted range a deformation is the
+// unit mesh's scaled, and beyond them the session refuses the mesh rather than return NaN.
+TEST(Validation, AcceptedScalesDeformAsTheUnitMesh)
+{
+    constexpr double kTolerance = 1e-9;  // of the bounding-box diagonal
+    const Mesh unit = make_icosphere(2);
+    const auto top = test::vertices_where(unit, [](const Vec3& p) { return p.z() > 0.7; });
+    const auto bottom = test::vertices_where(unit, [](const Vec3& p) { return p.z() < -0.7; });
+    DeformationOptions volumetric;
+    volumetric.method = Method::Volumetric;
+    volumetric.preserve_volume = true;
+    for (const DeformationOptions& options :
+         {DeformationOptions{}, DeformationOptions::report(), volumetric})
+    {
+        Deformer at_unit(unit, options);
+        at_unit.set_constraints(top, bottom);
+        const Positions expected =
+            at_unit.deform(HandleTransform::rotation_about({1, 0, 0}, 40, {0, 0, 0.5}));
+        for (const double s : {1e45, 1e-45})
+        {
+            SCOPED_TRACE(s);
+            Deformer session(test::scaled(unit, s), options);
+            session.set_constraints(top, bottom);
+            const Positions x =
+                session.deform(HandleTransform::rotation_about({1, 0, 0}, 40, {0, 0, 0.5 * s}));
+            ASSERT_TRUE(x.allFinite());
+            EXPECT_LT(test::max_distance(x / s, expected), kTolerance * test::diagonal(expected));
+        }
+    }
+    EXPECT_THROW(Deformer(test::scaled(unit, 1e60)), InvalidInput);
+    EXPECT_THROW(Deformer(test::scaled(unit, 1e-60)), InvalidInput);
+}
+
+TEST(Validation, GroupsAreSummarisedInOrderOfAppearance)
+{
+    // `sides` is resumed after `lid`: one group of three faces, one of one.
+    const MeshReport r = validate_mesh(read_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n"
+                                                "g sides\nf 1 2 4\ng lid\nf 1 3 2\n"
+                                                "g sides\nf 2 3 4\nf 3 1 4\n"));
+    ASSERT_EQ(r.groups.size(), 2u);
+    EXPECT_EQ(r.groups[0].name, "sides");
+    EXPECT_EQ(r.groups[0].faces, 3u);
+    EXPECT_EQ(r.groups[0].vertices, 4u);
+    EXPECT_EQ(r.groups[1].name, "lid");
+    EXPECT_EQ(r.groups[1].faces, 1u);
+    EXPECT_EQ(r.groups[1].vertices, 3u);
+    EXPECT_TRUE(validate_mesh(make_icosphere(0)).groups.empty());
 }
 
 TEST(Validation, EmptyMeshesAreErrors)

@@ -4,6 +4,7 @@
 #include <lapdeform/bvh.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
+#include <lapdeform/validation.h>
 
 #include <algorithm>
 #include <array>
@@ -112,6 +113,33 @@ void check_weight(double w, const char* which)
     if (!(w >= 1e-8 && w <= 1e8))
         throw InvalidInput(std::string("Deformer: the ") + which + " weight " + shown(w) +
                            " is outside [1e-8, 1e8]");
+}
+
+// The scale validate_mesh accepts (validation.h): beyond it the solve's squared areas and
+// volumes overflow or underflow, and the pose would be NaN.
+void check_coordinates(const Mesh& mesh)
+{
+    Vec3 low = Vec3::Constant(std::numeric_limits<double>::infinity());
+    Vec3 high = -low;
+    for (const auto v : mesh.vertices())
+    {
+        const Vec3 p = point(mesh, v);
+        if (!p.allFinite())
+            throw InvalidInput("Deformer: vertex " + std::to_string(v.idx()) +
+                               " has a NaN or infinite coordinate");
+        if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+            throw InvalidInput("Deformer: vertex " + std::to_string(v.idx()) + " has a coordinate " +
+                               shown(p.cwiseAbs().maxCoeff()) +
+                               " beyond ±1e50, where the solve's volumes and their "
+                               "gradients overflow: scale the mesh down");
+        low = low.cwiseMin(p);
+        high = high.cwiseMax(p);
+    }
+    const double diagonal = (high - low).stableNorm();
+    if (diagonal > 0.0 && diagonal < kMinDiagonal)
+        throw InvalidInput("Deformer: the bounding-box diagonal " + shown(diagonal) +
+                           " is below 1e-50, where the solve's volumes and their "
+                           "gradients underflow: scale the mesh up");
 }
 
 void check_refinement(int iterations, double tolerance)
@@ -768,6 +796,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
 {
     if (mesh.n_vertices() == 0)
         throw InvalidInput("Deformer: the mesh has no vertex");
+    check_coordinates(mesh);
     check_weight(options.handle_weight, "handle");
     check_weight(options.fixed_weight, "fixed");
     check_weight(options.graph_weight, "graph");

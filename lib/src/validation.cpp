@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <numeric>
 #include <string>
@@ -20,6 +21,14 @@ using detail::DisjointSets;
 std::string counted(std::size_t n, const char* one, const char* many)
 {
     return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+// "1.2e+155": magnitudes far from 1 in three significant digits.
+std::string scientific(double value)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", value);
+    return text;
 }
 
 // Collects one kind's count and first examples; added to the report only when non-zero.
@@ -136,6 +145,48 @@ MeshReport validate(const Mesh& mesh, std::size_t n_file, const std::vector<int>
     }
     non_finite.finish(report, counted(non_finite.count(), "vertex has", "vertices have") +
                                   " a NaN or infinite coordinate: deform refuses them");
+
+    // The scale: finite coordinates so large or a mesh so small that the solve's lengths to the
+    // sixth power leave the doubles' normal range.
+    {
+        bool any = false;
+        int largest = -1;
+        double largest_magnitude = 0.0;
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            const Vec3 p = point(mesh, Mesh::VertexHandle(static_cast<int>(i)));
+            if (!p.allFinite())
+                continue;
+            report.box_min = any ? report.box_min.cwiseMin(p) : p;
+            report.box_max = any ? report.box_max.cwiseMax(p) : p;
+            any = true;
+            const double magnitude = p.cwiseAbs().maxCoeff();
+            if (magnitude > largest_magnitude)
+            {
+                largest_magnitude = magnitude;
+                largest = static_cast<int>(i);
+            }
+        }
+        // Halved before the norm, so the diagonal of a box up to the largest double is finite.
+        const double diagonal = 2.0 * (0.5 * report.box_max - 0.5 * report.box_min).stableNorm();
+        Collector range(FindingKind::CoordinateRange, Severity::Error, k);
+        std::string message;
+        if (largest_magnitude > kMaxCoordinate)
+        {
+            range.add({largest});
+            message = "a coordinate reaches " + scientific(largest_magnitude) + " (vertex " +
+                      std::to_string(largest) + "), beyond ±1e50: the volumes and "
+                      "their gradients in the solve would overflow; deform refuses the mesh (scale it down)";
+        }
+        else if (diagonal > 0.0 && diagonal < kMinDiagonal)
+        {
+            range.add_count(1);
+            message = "the bounding-box diagonal is " + scientific(diagonal) +
+                      ", below 1e-50: the volumes and their gradients in the solve would underflow; "
+                      "deform refuses the mesh (scale it up)";
+        }
+        range.finish(report, message);
+    }
 
     std::vector<Triangle> triangles;
     triangles.reserve(mesh.n_faces());
@@ -379,6 +430,7 @@ std::string_view to_string(FindingKind kind)
     {
         case FindingKind::EmptyMesh: return "empty_mesh";
         case FindingKind::NonFiniteCoordinates: return "non_finite_coordinates";
+        case FindingKind::CoordinateRange: return "coordinate_range";
         case FindingKind::DegenerateTriangles: return "degenerate_triangles";
         case FindingKind::DuplicateVertices: return "duplicate_vertices";
         case FindingKind::DuplicateFaces: return "duplicate_faces";
@@ -437,7 +489,30 @@ MeshReport validate_mesh(const MeshFile& file, const ValidationOptions& options)
         if (from < 0 || static_cast<std::size_t>(from) >= n_file)
             throw InvalidInput("validate_mesh: split vertex copies vertex " + std::to_string(from) +
                                ", which is not one of the file's " + std::to_string(n_file));
-    return validate(file.mesh, n_file, file.split_from, options);
+    MeshReport report = validate(file.mesh, n_file, file.split_from, options);
+    if (file.groups.of_face.size() == file.mesh.n_faces())
+    {
+        report.groups.resize(file.groups.names.size());
+        std::vector<std::vector<int>> vertices(file.groups.names.size());
+        for (const auto f : file.mesh.faces())
+        {
+            const int g = file.groups.of_face[static_cast<std::size_t>(f.idx())];
+            if (g < 0 || static_cast<std::size_t>(g) >= report.groups.size())
+                continue;
+            ++report.groups[static_cast<std::size_t>(g)].faces;
+            for (const auto v : file.mesh.fv_range(f))
+                vertices[static_cast<std::size_t>(g)].push_back(v.idx());
+        }
+        for (std::size_t g = 0; g < report.groups.size(); ++g)
+        {
+            auto& v = vertices[g];
+            std::sort(v.begin(), v.end());
+            report.groups[g].name = file.groups.names[g];
+            report.groups[g].vertices =
+                static_cast<std::size_t>(std::unique(v.begin(), v.end()) - v.begin());
+        }
+    }
+    return report;
 }
 
 MeshReport validate_mesh(const Mesh& mesh, const ValidationOptions& options)

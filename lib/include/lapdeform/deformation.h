@@ -141,7 +141,9 @@ class Deformer
   public:
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
-    /// \throw InvalidInput when the mesh has no vertex, a weight is out of range,
+    /// \throw InvalidInput when the mesh has no vertex, a coordinate is not finite or outside
+    ///        the scale `validate_mesh` accepts (`kMaxCoordinate`, `kMinDiagonal`), a weight is
+    ///        out of range,
     ///        `preserve_volume` is asked of a mesh with a boundary,
     ///        `rotation_iterations` is negative, `rotation_tolerance` negative or not
     ///        finite, or as

@@ -32,6 +32,12 @@ enum class FindingKind
 {
     EmptyMesh,                ///< no vertex or no face; examples: none
     NonFiniteCoordinates,     ///< vertices with a NaN or infinite coordinate; {vertex}
+    CoordinateRange,          ///< finite coordinates whose scale the solve cannot take: a
+                              ///< coordinate beyond ±`kMaxCoordinate` (lengths to the sixth
+                              ///< power, which the volume constraint forms, would overflow), or
+                              ///< a bounding-box diagonal in (0, `kMinDiagonal`) (they would be
+                              ///< subnormal or zero); {vertex of the largest coordinate}, or
+                              ///< none for a small diagonal
     DegenerateTriangles,      ///< faces with `is_degenerate_triangle`; {face}
     DuplicateVertices,        ///< file vertices at exactly the position of an earlier one;
                               ///< {vertex, earlier vertex}
@@ -52,6 +58,15 @@ enum class FindingKind
     BoundaryLoops,            ///< closed chains of boundary edges of the mesh as read; {edges in
                               ///< the loop, its smallest vertex}
 };
+
+/// The largest coordinate magnitude a deformable mesh may have: sixth powers of the mesh's
+/// lengths (the volume constraint's cubic in a step along squared-length gradients) stay below
+/// the largest double, about 1.8·10³⁰⁸.
+inline constexpr double kMaxCoordinate = 1e50;
+
+/// The smallest bounding-box diagonal of a deformable mesh with more than one point: sixth
+/// powers of its lengths stay normal doubles (above about 2.2·10⁻³⁰⁸).
+inline constexpr double kMinDiagonal = 1e-50;
 
 /// How much a finding matters to a deformation (see the file comment).
 enum class Severity
@@ -88,6 +103,14 @@ struct ValidationOptions
     std::size_t max_examples = 5;         ///< examples kept per finding; default 5
 };
 
+/// A named face group of the file and what it covers.
+struct GroupSummary
+{
+    std::string name;
+    std::size_t vertices = 0;  ///< distinct vertices of its faces
+    std::size_t faces = 0;
+};
+
 /// The counts of a mesh and every defect found in it.
 struct MeshReport
 {
@@ -100,6 +123,10 @@ struct MeshReport
     std::size_t file_components = 0; ///< the same for the file's connectivity (split copies
                                      ///< merged back); equal to `components` without splits
     std::size_t boundary_loops = 0;  ///< 0 for a closed mesh
+    Vec3 box_min = Vec3::Zero();     ///< the bounding box of the finite vertices (zero when
+    Vec3 box_max = Vec3::Zero();     ///< there is none), in mesh units
+    std::vector<GroupSummary> groups;  ///< the file's face groups in order of first appearance
+                                       ///< (`MeshFile::groups`; empty for a mesh in memory)
     std::vector<Finding> findings;   ///< only kinds found at least once, in `FindingKind` order
 
     /// \return the finding of `kind`, or nullptr when there is none.
