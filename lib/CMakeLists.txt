@@ -13,6 +13,7 @@ add_library(lapdeform
   src/names.cpp
   src/colormap.cpp
   src/validation.cpp
+  src/predicates.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
   src/detail/cubic.cpp
@@ -26,6 +27,13 @@ target_include_directories(lapdeform PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # Threads: a session's setup runs its independent steps on a second thread (deformation.cpp).
 find_package(Threads REQUIRED)
+# nanoflann (libnanoflann-dev): the k-d tree behind PointTree (bvh.cpp). Header-only and kept
+# out of the public headers, so neither the installed package nor its users need it.
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp)
+if(NOT NANOFLANN_INCLUDE_DIR)
+  message(FATAL_ERROR "nanoflann.hpp not found: install libnanoflann-dev (scripts/install-deps)")
+endif()
+target_include_directories(lapdeform SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)

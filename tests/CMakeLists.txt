@@ -22,6 +22,7 @@ add_executable(lapdeform_tests
   check_test.cpp
   shared_meshes_test.cpp
   bvh_test.cpp
+  predicates_test.cpp
   volumetric_graph_test.cpp
   volumetric_deformation_test.cpp
   volume_constraint_test.cpp

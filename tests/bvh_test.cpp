@@ -60,93 +60,6 @@ TriangleSoup random_soup(int count, double size, unsigned seed)
     return soup;
 }
 
-TEST(SegmentTriangle, CrossingTouchingAndMissing)
-{
-    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-    EXPECT_TRUE(segment_intersects_triangle({0.2, 0.2, -1}, {0.2, 0.2, 1}, a, b, c));   // through
-    EXPECT_TRUE(segment_intersects_triangle({0.2, 0.2, 0}, {0.2, 0.2, 1}, a, b, c));    // ends on it
-    EXPECT_TRUE(segment_intersects_triangle({0, 0, -1}, {0, 0, 1}, a, b, c));           // through a corner
-    EXPECT_TRUE(segment_intersects_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c));   // through a side
-    EXPECT_FALSE(segment_intersects_triangle({0.6, 0.6, -1}, {0.6, 0.6, 1}, a, b, c));  // beside it
-    EXPECT_FALSE(segment_intersects_triangle({0.2, 0.2, 0.1}, {0.2, 0.2, 1}, a, b, c)); // above it
-    // In the triangle's plane: crossing a side, inside, and apart.
-    EXPECT_TRUE(segment_intersects_triangle({-1, 0.2, 0}, {2, 0.2, 0}, a, b, c));
-    EXPECT_TRUE(segment_intersects_triangle({0.1, 0.1, 0}, {0.2, 0.1, 0}, a, b, c));
-    EXPECT_FALSE(segment_intersects_triangle({2, 2, 0}, {3, 2, 0}, a, b, c));
-}
-
-TEST(TrianglesIntersect, KnownConfigurations)
-{
-    const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-    // Piercing, apart, parallel, touching at a corner, coplanar overlap and coplanar apart.
-    EXPECT_TRUE(triangles_intersect(a, b, c, {0.2, 0.2, -1}, {0.2, 0.2, 1}, {0.3, -1, 0}));
-    EXPECT_FALSE(triangles_intersect(a, b, c, {0, 0, 1}, {1, 0, 1}, {0, 1, 2}));
-    EXPECT_FALSE(triangles_intersect(a, b, c, {0, 0, 1e-9}, {1, 0, 1e-9}, {0, 1, 1e-9}));
-    EXPECT_TRUE(triangles_intersect(a, b, c, {1, 0, 0}, {2, 0, 1}, {2, 1, -1}));
-    EXPECT_TRUE(triangles_intersect(a, b, c, {0.1, 0.1, 0}, {2, 0.1, 0}, {0.1, 2, 0}));
-    EXPECT_FALSE(triangles_intersect(a, b, c, {2, 2, 0}, {3, 2, 0}, {2, 3, 0}));
-    // A triangle whose plane holds the x axis and its copy far along x: coplanar up to the
-    // rounding of the translation, apart.
-    const Vec3 p(-0.144727, 0.622416, 0.628192), q(-5.4871e-19, 0.471096, 0.762249), r(0.144727, 0.622416, 0.628192);
-    const Vec3 x(3, 0, 0);
-    EXPECT_FALSE(triangles_intersect(p, q, r, p + x, q + x, r + x));
-    EXPECT_FALSE(triangles_intersect(p + x, q + x, r + x, p, q, r));
-}
-
-TEST(TrianglesIntersect, ExactlyCoplanarInATiltedPlane)
-{
-    // Points with only two (y, z) pairs lie in one plane exactly, though double rounds every
-    // determinant of them to a value its error bound cannot sign (the offset sides of a bar).
-    auto p = [](double x) { return Vec3(x, 0.4375, 0.375); };
-    auto q = [](double x) { return Vec3(x, 0.44643928678592865, 0.44643928678592865); };
-    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(0.25), q(0), q(1)));      // overlapping
-    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(1), p(2), q(1.5)));       // one corner shared
-    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.5), p(2), p(3), q(2.5)));      // apart
-    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.875), p(1.5), q(1), q(2)));    // apart, side by side
-    EXPECT_TRUE(segment_intersects_triangle(p(-1), q(2), p(0), p(1), q(0.5)));     // across it
-    EXPECT_FALSE(segment_intersects_triangle(p(-1), q(0), p(0), p(1), q(0.5)));    // beside it
-    // One unit in the last place off that plane, on either side: a determinant double cannot
-    // sign, signed exactly (the differences of nearby coordinates are exact).
-    auto off = [](double x, double towards) { return Vec3(x, 0.4375, std::nextafter(0.375, towards)); };
-    for (const double towards : {0.0, 1.0})
-        EXPECT_FALSE(segment_intersects_triangle(off(0.25, towards), off(0.75, towards), p(0), p(1), q(0.5)))
-            << towards;
-    EXPECT_TRUE(segment_intersects_triangle(off(0.5, 0.0), off(0.5, 1.0), p(0), p(1), q(0.5)));  // through a side
-}
-
-TEST(TrianglesIntersect, SymmetricAndIndependentOfCornerOrder)
-{
-    const TriangleSoup soup = random_soup(60, 0.4, 7);
-    auto corner = [&](int t, int k) { return Vec3(soup.vertices.row(soup.triangles[t][k]).transpose()); };
-    int hits = 0;
-    for (int s = 0; s < 60; ++s)
-        for (int t = s + 1; t < 60; ++t)
-        {
-            const bool st = triangles_intersect(corner(s, 0), corner(s, 1), corner(s, 2), corner(t, 0), corner(t, 1),
-                                                corner(t, 2));
-            hits += st;
-            EXPECT_EQ(st, triangles_intersect(corner(t, 0), corner(t, 1), corner(t, 2), corner(s, 0), corner(s, 1),
-                                              corner(s, 2)));
-            EXPECT_EQ(st, triangles_intersect(corner(s, 2), corner(s, 0), corner(s, 1), corner(t, 1), corner(t, 0),
-                                              corner(t, 2)));
-        }
-    EXPECT_GT(hits, 0) << "the soup is dense enough to have intersections";
-}
-
-TEST(TrianglesIntersectApartFromShared, AdjacentTrianglesOnlyTouch)
-{
-    const std::array<Vec3, 3> t{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
-    // A shared edge (0, 1): folded at 90°, flat, folded back onto t (a fold).
-    EXPECT_FALSE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {1, 0, 3}, {Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(0.5, 0, 1)}));
-    EXPECT_FALSE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {1, 0, 3}, {Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(0.5, -1, 0)}));
-    EXPECT_TRUE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {1, 0, 3}, {Vec3(1, 0, 0), Vec3(0, 0, 0), Vec3(0.5, 0.2, 0)}));
-    // A shared vertex 0: a fan neighbour, and a triangle through t beyond the shared vertex.
-    EXPECT_FALSE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {0, 2, 3}, {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0)}));
-    EXPECT_TRUE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {0, 4, 5}, {Vec3(0, 0, 0), Vec3(0.5, 0.2, -1), Vec3(0.2, 0.5, 1)}));
-    // The same geometry without shared indices touches at the shared corner.
-    EXPECT_TRUE(triangles_intersect_apart_from_shared({0, 1, 2}, t, {6, 7, 8}, {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0)}));
-}
-
 TEST(TriangleBvh, OverlappingPairsMatchBruteForce)
 {
     const TriangleSoup a = random_soup(300, 0.15, 11), b = random_soup(200, 0.15, 12);
@@ -423,7 +336,6 @@ TEST(PointTree, NearestAndWithinMatchBruteForce)
                 best = i;
         EXPECT_EQ(tree.nearest(q), best);
         tree.within(q, 0.3, found);
-        std::sort(found.begin(), found.end());
         std::vector<int> expected;
         for (int i = 0; i < 500; ++i)
             if ((points[i] - q).norm() <= 0.3)
@@ -431,6 +343,57 @@ TEST(PointTree, NearestAndWithinMatchBruteForce)
         EXPECT_EQ(found, expected);
     }
     EXPECT_EQ(PointTree().nearest(Vec3::Zero()), -1);
+    PointTree().within(Vec3::Zero(), 1.0, found);
+    EXPECT_TRUE(found.empty());
+}
+
+// The integer points of [0, 4]³, then copies of every seventh: squared distances between them
+// and the half-integer points are exact in double, so ties are exact.
+Positions grid_with_copies()
+{
+    std::vector<Vec3> points;
+    for (int x = 0; x <= 4; ++x)
+        for (int y = 0; y <= 4; ++y)
+            for (int z = 0; z <= 4; ++z)
+                points.emplace_back(x, y, z);
+    const std::size_t n = points.size();
+    for (std::size_t i = 0; i < n; i += 7)
+        points.push_back(points[i]);
+    return as_positions(points);
+}
+
+TEST(PointTree, TiesGoToTheLowestIndexWhateverTheHint)
+{
+    const Positions points = grid_with_copies();
+    const PointTree tree(points);
+    const int last = static_cast<int>(points.rows()) - 1;
+    for (const Vec3& q : {Vec3(0.5, 0.5, 0.5), Vec3(2.5, 1.5, 3.5), Vec3(2, 2, 0.5), Vec3(4, 4, 4), Vec3(7, 0, 0),
+                          Vec3(3, 3, 3), Vec3(0, 0, 0), Vec3(1.5, 1.5, 1.5)})
+    {
+        int expected = 0;
+        for (int i = 1; i <= last; ++i)
+            if ((points.row(i).transpose() - q).squaredNorm() < (points.row(expected).transpose() - q).squaredNorm())
+                expected = i;
+        for (const int hint : {-1, 0, 62, last})
+            EXPECT_EQ(tree.nearest(q, hint), expected) << q.transpose() << " hint " << hint;
+    }
+}
+
+TEST(PointTree, WithinIsTheClosedBallInIncreasingOrder)
+{
+    const Positions points = grid_with_copies();
+    const PointTree tree(points);
+    std::vector<int> found;
+    for (const Vec3& q : {Vec3(2, 2, 2), Vec3(0, 0, 0), Vec3(0.5, 0.5, 0.5), Vec3(4, 2, 1)})
+        for (const double radius : {0.0, 1.0, std::sqrt(0.75), 1.5})
+        {
+            tree.within(q, radius, found);
+            std::vector<int> expected;
+            for (int i = 0; i < points.rows(); ++i)
+                if ((points.row(i).transpose() - q).squaredNorm() <= radius * radius)
+                    expected.push_back(i);
+            EXPECT_EQ(found, expected) << q.transpose() << " radius " << radius;
+        }
 }
 
 }  // namespace

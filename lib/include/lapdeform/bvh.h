@@ -1,62 +1,32 @@
 #pragma once
 /// \file bvh.h
-/// Spatial queries on triangle and point sets: exact-predicate triangle–triangle and
-/// segment–triangle tests, a bounding-volume hierarchy over triangles (box overlap, ray casts,
-/// nearest points, segment tests, signed crossings of axis-parallel lines), a k-d tree over
-/// points, and generalised winding numbers.
+/// Spatial queries on triangle and point sets: a bounding-volume hierarchy over triangles (box
+/// overlap, ray casts, nearest points, segment tests, signed crossings of axis-parallel lines),
+/// a k-d tree over points, and generalised winding numbers. The hierarchy's segment tests and
+/// line crossings are decided by the exact predicates of predicates.h.
 ///
-/// Why lapdeform has its own: of the spatial indices Debian 12 packages, nanoflann indexes points
-/// only, Embree casts single-precision rays and has no triangle–triangle test, and FCL brings
-/// libccd and octomap for a collision test this module does in a hundred lines. The volumetric
-/// graph needs exact shared-vertex rules for the triangles of one mesh (adjacent triangles touch
-/// but must not count as intersecting), double precision and refitting after every offset step.
-///
-/// Predicates are orientation determinants with Shewchuk's static error bound, re-evaluated in
-/// quadruple precision where double precision cannot sign them; only a configuration degenerate
-/// to within that precision (in practice: exactly coplanar, collinear or touching) counts as
-/// degenerate. Touching counts as intersecting.
+/// Why the hierarchy is lapdeform's own: of the spatial indices Debian 12 packages, nanoflann
+/// indexes points only (it is the k-d tree behind `PointTree`), Embree casts single-precision
+/// rays and has no triangle–triangle test, and FCL brings libccd and octomap for a collision
+/// test predicates.h does in a hundred lines. The volumetric graph needs exact shared-vertex
+/// rules for the triangles of one mesh (adjacent triangles touch but must not count as
+/// intersecting), double precision and refitting after every offset step.
 
+#include <lapdeform/predicates.h>
 #include <lapdeform/types.h>
 
 #include <Eigen/Geometry>
 
 #include <array>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <vector>
 
 namespace lapdeform {
 
-/// Three vertex indices of a triangle.
-using Triangle = std::array<int, 3>;
-
 /// An axis-aligned box.
 using Box3 = Eigen::AlignedBox3d;
-
-/// \return true when the closed segment [p, q] and the closed triangle (a, b, c) have a point in
-///         common (coplanar configurations included). A degenerate triangle is tested as the
-///         segments of its sides.
-bool segment_intersects_triangle(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b,
-                                 const Vec3& c);
-
-/// \return true when the closed triangles (a0, a1, a2) and (b0, b1, b2) have a point in common
-///         (touching counts; coplanar overlaps included). Each triangle is tested as its three
-///         sides against the other, which decides both the general and the coplanar case.
-bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const Vec3& b0,
-                         const Vec3& b1, const Vec3& b2);
-
-/// Whether two triangles of one vertex set intersect in more than the vertices and edges they
-/// share by index:
-/// - no shared index: `triangles_intersect`;
-/// - one shared vertex v: whether the side opposite v of either triangle meets the other (two
-///   convex sets that share v meet elsewhere only then);
-/// - a shared edge: only when both triangles lie in one plane on the same side of the edge (a
-///   fold); otherwise two triangles meet only along the line of their planes, which is the edge;
-/// - the same three indices: false (a duplicate face is not an intersection).
-/// \param t, u vertex indices of the two triangles (any ids: indices are only compared)
-/// \param tp, up their corner positions, in the order of `t` and `u`
-bool triangles_intersect_apart_from_shared(const Triangle& t, const std::array<Vec3, 3>& tp,
-                                           const Triangle& u, const std::array<Vec3, 3>& up);
 
 /// Solid angle of triangle (a, b, c) seen from p, signed (positive when the triangle winds
 /// counter-clockwise seen from p), by van Oosterom & Strackee's formula
@@ -179,33 +149,38 @@ class TriangleBvh
 };
 
 /// A k-d tree over points: nearest-neighbour and fixed-radius queries. Building is O(N log N).
+/// Distances are squared Euclidean ones evaluated in double as Δx² + Δy² + Δz², so that equal
+/// distances (ties) are decided the same way on every platform.
 class PointTree
 {
   public:
-    PointTree() = default;
+    /// An empty tree.
+    PointTree();
 
     /// \param points N × 3
     explicit PointTree(Positions points);
 
-    /// \return the index of the point nearest to p (the lowest index on ties), −1 when empty.
+    ~PointTree();
+    PointTree(PointTree&&) noexcept;
+    PointTree& operator=(PointTree&&) noexcept;
+
+    /// \return the index of the point nearest to p (the lowest index among the points at the
+    ///         least distance), −1 when empty. The answer does not depend on `hint`.
     /// \param hint a point index (or −1) whose distance bounds the search from the start: a
     ///        good guess, such as the answer for a nearby query, makes the search faster
+    /// \pre −1 ≤ hint < N
     int nearest(const Vec3& p, int hint = -1) const;
 
-    /// Fills `out` with the indices of the points within `radius` of p (closed ball), in no
-    /// particular order (cleared first).
+    /// Fills `out` with the indices of the points within `radius` of p (closed ball: distance
+    /// ≤ radius), in increasing order (cleared first).
     void within(const Vec3& p, double radius, std::vector<int>& out) const;
 
-    const Positions& points() const { return points_; }
+    /// \return the points, N × 3.
+    const Positions& points() const;
 
   private:
-    void build(int first, int count);
-    void nearest(int first, int count, const Vec3& p, int& best, double& best_d2) const;
-    void within(int first, int count, const Vec3& p, double r2, std::vector<int>& out) const;
-
-    Positions points_;
-    std::vector<int> order_;  ///< the points, in k-d order: a range's median splits it
-    std::vector<int> axis_;   ///< the split axis of the range whose median is at this position
+    struct Index;
+    std::unique_ptr<Index> index_;
 };
 
 }  // namespace lapdeform
