@@ -39,7 +39,7 @@ TEST(Orient2d, ExactSignsNearALine)
             const int expected = (j > i) - (j < i);
             ASSERT_EQ(orient2d(p, q, r), expected) << i << ' ' << j;
             ASSERT_EQ(orient2d(q, r, p), expected) << i << ' ' << j;  // cyclic: the same sign
-            ASSERT_EQ(orient2d(q, p, r), -expected) << i << ' ' << j; // a swap: the other
+            ASSERT_EQ(orient2d(q, p, r), -expected) << i << ' ' << j;  // a swap: the other
         }
 }
 
@@ -130,13 +130,13 @@ std::vector<std::array<Vec3, 3>> random_triangles(int count, double size, unsign
 TEST(SegmentTriangle, CrossingTouchingAndMissing)
 {
     const Vec3 a(0, 0, 0), b(1, 0, 0), c(0, 1, 0);
-    EXPECT_TRUE(segment_intersects_triangle({0.2, 0.2, -1}, {0.2, 0.2, 1}, a, b, c)); // through
+    EXPECT_TRUE(segment_intersects_triangle({0.2, 0.2, -1}, {0.2, 0.2, 1}, a, b, c));  // through
     EXPECT_TRUE(segment_intersects_triangle({0.2, 0.2, 0}, {0.2, 0.2, 1}, a, b, c));  // ends on it
-    EXPECT_TRUE(segment_intersects_triangle({0, 0, -1}, {0, 0, 1}, a, b, c)); // through a corner
+    EXPECT_TRUE(segment_intersects_triangle({0, 0, -1}, {0, 0, 1}, a, b, c));  // through a corner
     EXPECT_TRUE(
-        segment_intersects_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c)); // through a side
+        segment_intersects_triangle({0.5, 0.5, -1}, {0.5, 0.5, 1}, a, b, c));  // through a side
     EXPECT_FALSE(segment_intersects_triangle({0.6, 0.6, -1}, {0.6, 0.6, 1}, a, b, c));  // beside it
-    EXPECT_FALSE(segment_intersects_triangle({0.2, 0.2, 0.1}, {0.2, 0.2, 1}, a, b, c)); // above it
+    EXPECT_FALSE(segment_intersects_triangle({0.2, 0.2, 0.1}, {0.2, 0.2, 1}, a, b, c));  // above it
     // In the triangle's plane: crossing a side, inside, and apart.
     EXPECT_TRUE(segment_intersects_triangle({-1, 0.2, 0}, {2, 0.2, 0}, a, b, c));
     EXPECT_TRUE(segment_intersects_triangle({0.1, 0.1, 0}, {0.2, 0.1, 0}, a, b, c));
@@ -168,13 +168,13 @@ TEST(TrianglesIntersect, ExactlyCoplanarInATiltedPlane)
     // determinant of them to a value its error bound cannot sign (the offset sides of a bar).
     auto p = [](double x) { return Vec3(x, 0.4375, 0.375); };
     auto q = [](double x) { return Vec3(x, 0.44643928678592865, 0.44643928678592865); };
-    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(0.25), q(0), q(1))); // overlapping
+    EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(0.25), q(0), q(1)));  // overlapping
     EXPECT_TRUE(triangles_intersect(p(0), p(1), q(0.5), p(1), p(2), q(1.5)));  // one corner shared
-    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.5), p(2), p(3), q(2.5))); // apart
+    EXPECT_FALSE(triangles_intersect(p(0), p(1), q(0.5), p(2), p(3), q(2.5)));  // apart
     EXPECT_FALSE(
-        triangles_intersect(p(0), p(1), q(0.875), p(1.5), q(1), q(2))); // apart, side by side
+        triangles_intersect(p(0), p(1), q(0.875), p(1.5), q(1), q(2)));  // apart, side by side
     EXPECT_TRUE(segment_intersects_triangle(p(-1), q(2), p(0), p(1), q(0.5)));  // across it
-    EXPECT_FALSE(segment_intersects_triangle(p(-1), q(0), p(0), p(1), q(0.5))); // beside it
+    EXPECT_FALSE(segment_intersects_triangle(p(-1), q(0), p(0), p(1), q(0.5)));  // beside it
     // One unit in the last place off that plane, on either side: a determinant double cannot
     // sign, signed exactly (the differences of nearby coordinates are exact).
     auto off = [](double x, double towards)
@@ -184,7 +184,7 @@ TEST(TrianglesIntersect, ExactlyCoplanarInATiltedPlane)
             segment_intersects_triangle(off(0.25, towards), off(0.75, towards), p(0), p(1), q(0.5)))
             << towards;
     EXPECT_TRUE(segment_intersects_triangle(off(0.5, 0.0), off(0.5, 1.0), p(0), p(1),
-                                            q(0.5))); // through a side
+                                            q(0.5)));  // through a side
 }
 
 TEST(TrianglesIntersect, SymmetricAndIndependentOfCornerOrder)
@@ -224,5 +224,5 @@ TEST(TrianglesIntersectApartFromShared, AdjacentTrianglesOnlyTouch)
         {0, 1, 2}, t, {6, 7, 8}, {Vec3(0, 0, 0), Vec3(0, 1, 0), Vec3(-1, 0, 0)}));
 }
 
-} // namespace
-} // namespace lapdeform
+}  // namespace
+}  // namespace lapdeform

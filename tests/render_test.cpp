@@ -11,9 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
+#include <string>
 #include <thread>
+#include <vector>
 
 namespace lapdeform {
 namespace {
@@ -266,6 +270,108 @@ TEST(Render, PngRoundTripIsExact)
     EXPECT_EQ(back.height, image.height);
     EXPECT_TRUE(back.rgba == image.rgba);
     EXPECT_THROW(read_png(fs::temp_directory_path() / "lapdeform_no_such.png"), IoError);
+}
+
+// Pixels of `image` in [x0, x1) × [y0, y1) that are not the background.
+int ink(const Image& image, int x0, int y0, int x1, int y1, const Rgb& background = kWhite)
+{
+    int count = 0;
+    for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x)
+            count += image.at(x, y) != background;
+    return count;
+}
+
+// A small sphere in the middle of the panel, so that the top strip [0, 40) holds only the
+// title; the same for the legend strip's rows above the bar (which starts at a fifth of the
+// height).
+struct Labelled
+{
+    static constexpr int width = 400, height = 200, strip = 40;
+    RenderOptions options;
+    Labelled()
+    {
+        options.width = width;
+        options.height = height;
+        options.margin = 0.4;
+    }
+    Image titled(const std::string& title)
+    {
+        Scene scene;
+        scene.panels.push_back(panel_of(make_icosphere(1)));
+        scene.panels[0].title = title;
+        return renderer().render(scene, options);
+    }
+    Image legend(const std::string& label)
+    {
+        Scene scene;
+        scene.panels = {square(0.0, 1.0)};
+        scene.legend.label = label;
+        return renderer().render(scene, options);
+    }
+    static int title_ink(const Image& image) { return ink(image, 0, 0, width, strip); }
+    // The legend strip's rows above the bar (which starts at height / 5 = 40).
+    static int label_ink(const Image& image) { return ink(image, width - 110, 0, width, strip - 2); }
+};
+
+// Enough covered pixels for a glyph at the title's size (a period covers about 4).
+constexpr int kGlyphInk = 3;
+
+TEST(RenderText, TitlesAndLabelsDrawInkInTheirBoxes)
+{
+    Labelled l;
+    EXPECT_EQ(Labelled::title_ink(l.titled("")), 0);
+    const Image a = l.titled("α = 15°, [0, 1]");
+    const Image b = l.titled("α = 16°, [0, 1]");
+    EXPECT_GT(Labelled::title_ink(a), 15 * kGlyphInk);
+    EXPECT_NE(a.rgba, b.rgba);
+    // Below the strip the pictures agree: the title draws only in its box.
+    const auto below = static_cast<std::ptrdiff_t>(Labelled::strip) * Labelled::width * 4;
+    EXPECT_TRUE(std::equal(a.rgba.begin() + below, a.rgba.end(), b.rgba.begin() + below));
+
+    EXPECT_EQ(Labelled::label_ink(l.legend("")), 0);
+    const Image c = l.legend("α = 15°");
+    EXPECT_GT(Labelled::label_ink(c), 5 * kGlyphInk);
+    EXPECT_NE(c.rgba, l.legend("β = 15°").rgba);
+}
+
+TEST(RenderText, GreekDegreesBracketsAndLowerCaseHaveGlyphsOfTheirOwn)
+{
+    Labelled l;
+    const std::vector<std::string> texts{"α", "°", "[", "]", "x", "X", "a", "ä"};
+    std::vector<Image> images;
+    for (const std::string& text : texts)
+    {
+        images.push_back(l.titled(text));
+        EXPECT_GE(Labelled::title_ink(images.back()), kGlyphInk) << text;
+    }
+    for (std::size_t i = 0; i < texts.size(); ++i)
+        for (std::size_t j = i + 1; j < texts.size(); ++j)
+            EXPECT_NE(images[i].rgba, images[j].rgba) << texts[i] << " and " << texts[j];
+}
+
+TEST(RenderText, MissingFontIsAnErrorNamingIt)
+{
+    Labelled l;
+    l.options.font = fs::temp_directory_path() / "lapdeform_no_such_font.ttf";
+    try
+    {
+        l.titled("α");
+        FAIL() << "a title drawn without its font";
+    }
+    catch (const IoError& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("lapdeform_no_such_font.ttf"), std::string::npos) << e.what();
+    }
+    // A picture without text needs no font.
+    EXPECT_EQ(Labelled::title_ink(l.titled("")), 0);
+    // A file that is not a font.
+    l.options.font = fs::temp_directory_path() / "lapdeform_not_a_font.ttf";
+    {
+        std::ofstream(l.options.font) << "not a font\n";
+    }
+    EXPECT_THROW(l.titled("α"), IoError);
+    fs::remove(l.options.font);
 }
 
 using RenderDriver = test::DriverTest;

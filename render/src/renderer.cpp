@@ -14,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace lapdeform {
@@ -293,6 +294,17 @@ struct Renderer::Impl
     GLuint vao = 0;
     GLuint colormap = 0;
     bool external = false;  // the caller's context: neither made nor destroyed here
+    std::unique_ptr<detail::Font> font;  // loaded by the first picture with text, kept for the next
+
+    detail::Font& font_for(const std::filesystem::path& file)
+    {
+        if (!font || font->file() != file)
+        {
+            font.reset();
+            font = std::make_unique<detail::Font>(file);
+        }
+        return *font;
+    }
 
     explicit Impl(const ContextOptions& options) : external(options.use_current)
     {
@@ -594,11 +606,18 @@ std::string Renderer::description() const
 Image Renderer::render(const Scene& scene, const RenderOptions& options)
 {
     validate(scene, options);
-    impl_->make_current();
-
-    bool has_legend = false;
+    bool has_legend = false, has_title = false;
     for (const Panel& p : scene.panels)
+    {
         has_legend = has_legend || !p.scalar.empty();
+        has_title = has_title || !p.title.empty();
+    }
+    // The font first: a missing one fails before any drawing, and a picture without text
+    // needs none.
+    detail::Font* font = nullptr;
+    if (has_legend || has_title)
+        font = &impl_->font_for(options.font.empty() ? default_font() : options.font);
+    impl_->make_current();
     const int columns = static_cast<int>(scene.panels.size());
     const int plot_width = options.width - (has_legend ? kLegendWidth : 0);
     if (plot_width < columns * kMinSize)
@@ -683,12 +702,18 @@ Image Renderer::render(const Scene& scene, const RenderOptions& options)
                     image.rgba.begin() + static_cast<std::ptrdiff_t>(y * row));
 
     for (int k = 0; k < columns; ++k)
-        detail::draw_text(image, static_cast<int>(std::lround(k * column_width)) + 8, 8, 2,
-                          scene.panels[static_cast<std::size_t>(k)].title, Rgb{40, 40, 48});
+    {
+        const std::string& title = scene.panels[static_cast<std::size_t>(k)].title;
+        if (!title.empty())
+            detail::draw_title(image, *font, static_cast<int>(std::lround(k * column_width)) + 8, 6,
+                               static_cast<int>(column_width) - 16, title);
+    }
     if (has_legend)
-        detail::draw_legend(image, plot_width, kLegendWidth, scene.legend);
+        detail::draw_legend(image, *font, plot_width, kLegendWidth, scene.legend);
     return image;
 }
+
+std::filesystem::path default_font() { return LAPDEFORM_DEFAULT_FONT; }
 
 Image render_scene(const Scene& scene, const RenderOptions& options, const ContextOptions& context)
 {

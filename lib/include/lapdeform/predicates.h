@@ -56,4 +56,4 @@ bool triangles_intersect(const Vec3& a0, const Vec3& a1, const Vec3& a2, const V
 bool triangles_intersect_apart_from_shared(const Triangle& t, const std::array<Vec3, 3>& tp,
                                            const Triangle& u, const std::array<Vec3, 3>& up);
 
-} // namespace lapdeform
+}  // namespace lapdeform

@@ -67,7 +67,7 @@ struct Panel
     std::vector<double> scalar;   ///< #V values shown through viridis over the scene's range,
                                   ///< or empty for the plain surface colour
     VertexIndices highlight;      ///< vertices drawn in the highlight colour (e.g. the handle)
-    std::string title;            ///< drawn at the panel's top left (digits, letters, `.,:+-_/()`)
+    std::string title;            ///< UTF-8, drawn at the panel's top left (shrunk to fit)
 };
 
 /// A colour bar for the scalars of every panel.
@@ -75,7 +75,7 @@ struct Legend
 {
     double lo = 0.0;    ///< value at the bottom of the bar (viridis 0)
     double hi = 1.0;    ///< value at the top (viridis 1)
-    std::string label;  ///< drawn above the bar, e.g. "strength"
+    std::string label;  ///< UTF-8, drawn above the bar (shrunk to fit), e.g. "strength"
 };
 
 /// What `render` draws.
@@ -99,7 +99,15 @@ struct RenderOptions
     double margin = 0.05;                ///< free border around the framed meshes, as a share of a
                                          ///< panel's size; default 0.05
     int samples = 4;                     ///< multisampling (antialiasing) samples; 1 turns it off
+    /// TrueType or OpenType font of the titles and the legend (any font FreeType reads);
+    /// default empty: `default_font()`. Only a picture with text needs it.
+    std::filesystem::path font;
 };
+
+/// \return the font pictures are labelled with unless `RenderOptions::font` names another: the
+///         file the build was configured with (CMake's `LAPDEFORM_FONT`; by default DejaVu Sans
+///         where Debian's fonts-dejavu-core installs it).
+std::filesystem::path default_font();
 
 /// Where the OpenGL context comes from.
 struct ContextOptions
@@ -140,6 +148,8 @@ class Renderer
     /// \throw InvalidInput when the scene has no panel, a panel has no vertex or triangle, an
     ///        index is out of range, a coordinate is not finite, a scalar array is not #V long, the
     ///        legend range is not finite and increasing, or the size is not within [16, 8192].
+    /// \throw IoError naming the font when the scene has a title or a legend and the font
+    ///        (`RenderOptions::font`, or `default_font()`) does not exist or is not a font.
     /// \throw RenderError when OpenGL fails.
     Image render(const Scene& scene, const RenderOptions& options = {});
 
