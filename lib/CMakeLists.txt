@@ -9,6 +9,7 @@ add_library(lapdeform
   src/solver.cpp
   src/deformation.cpp
   src/metrics.cpp
+  src/compare.cpp
   src/selection.cpp
   src/names.cpp
   src/colormap.cpp

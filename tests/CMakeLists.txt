@@ -9,6 +9,7 @@ add_executable(lapdeform_tests
   solver_test.cpp
   deformation_test.cpp
   metrics_test.cpp
+  compare_test.cpp
   selection_test.cpp
   mesh_io_test.cpp
   shapes_test.cpp
