@@ -32,9 +32,18 @@ if(LAPDEFORM_BUILD_VIEWER AND TARGET lapdeform_render)
     pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
   endif()
 endif()
+# The viewer's model and script language need no window: the unit tests link them too (with the
+# driver's parsing and formatting, arguments.cpp and output.cpp, which they call).
+if(TARGET lapdeform_render)
+  add_library(lapdeform_view_model STATIC view/view_model.cpp view/view_script.cpp)
+  target_include_directories(lapdeform_view_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(lapdeform_view_model
+    PUBLIC lapdeform::lapdeform lapdeform::render CLI11::CLI11 nlohmann_json::nlohmann_json
+    PRIVATE lapdeform_warnings)
+endif()
 if(TARGET lapdeform_render AND glfw3_FOUND AND IMGUI_FOUND)
-  target_sources(lapdeform_driver PRIVATE view_command.cpp)
-  target_link_libraries(lapdeform_driver PRIVATE glfw PkgConfig::IMGUI OpenGL::OpenGL)
+  target_sources(lapdeform_driver PRIVATE view_command.cpp view/view_window.cpp)
+  target_link_libraries(lapdeform_driver PRIVATE lapdeform_view_model glfw PkgConfig::IMGUI OpenGL::OpenGL)
   set_property(TARGET lapdeform_driver PROPERTY LAPDEFORM_VIEWER ON)
 else()
   target_sources(lapdeform_driver PRIVATE view_unavailable.cpp)

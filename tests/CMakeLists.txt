@@ -46,6 +46,12 @@ endif()
 if(TARGET lapdeform_render)
   target_sources(lapdeform_tests PRIVATE render_test.cpp)
   target_link_libraries(lapdeform_tests PRIVATE lapdeform::render)
+  if(TARGET lapdeform_view_model)
+    target_sources(lapdeform_tests PRIVATE view_model_test.cpp view_script_test.cpp
+      ${PROJECT_SOURCE_DIR}/apps/arguments.cpp ${PROJECT_SOURCE_DIR}/apps/output.cpp
+      ${PROJECT_SOURCE_DIR}/apps/graph_options.cpp)
+    target_link_libraries(lapdeform_tests PRIVATE lapdeform_view_model)
+  endif()
   if(TARGET lapdeform_driver)
     get_target_property(viewer lapdeform_driver LAPDEFORM_VIEWER)
     if(viewer)

@@ -1,0 +1,108 @@
+#pragma once
+// The viewer's model: the session the user edits and what each of its actions does, apart
+// from any window, so that the script language, the controls and the tests share one meaning.
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/render.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace lapdeform::cli {
+
+/// The refinements a session takes at most: beyond, a typing slip.
+constexpr int kMaxRefinements = 1000;
+
+/// Everything the user can change, in the words of the `deform` command line.
+struct Session
+{
+    std::string input;                ///< the mesh file
+    std::vector<std::string> handle;  ///< selection words (see selection.h): their union
+    std::vector<std::string> fixed;   ///< the same for the fixed set
+    Vec3 axis = Vec3::UnitX();        ///< the rotation's axis (not normalised; zero: x)
+    double degrees = 0.0;             ///< the rotation's angle
+    Vec3 translation = Vec3::Zero();  ///< after the rotation
+    std::string pivot = "origin";     ///< origin, centroid (of the handle's rest points) or X,Y,Z
+    DeformationOptions options;
+    bool show_field = true;           ///< colour the mesh by the strength field
+    View view{30.0, 20.0};            ///< the camera
+
+    /// The `lapdeform deform` command line of the current edit, writing `output`: run, it writes
+    /// the mesh the session shows.
+    std::string command_line(const std::string& output) const;
+};
+
+/// The loaded mesh, its factorised session and the current pose. An action either succeeds, or
+/// leaves the model as it was with `ok()` false and `status()` saying why.
+class Model
+{
+  public:
+    /// Loads `session` on `file`: see `ok()` for whether its selections and options held.
+    Model(MeshFile file, Session session);
+
+    const Session& session() const { return session_; }
+    const MeshFile& file() const { return file_; }
+    const Positions& current() const { return current_; }  ///< #V × 3, the pose shown
+    const VertexIndices& handle() const { return handle_; }
+    double setup_ms() const { return setup_ms_; }  ///< the last factorisation's time
+    double solve_ms() const { return solve_ms_; }  ///< the last pose's time
+    const PoseStatistics& statistics() const { return statistics_; }
+    /// Counts the changes of what `panel()` and the view show (a window redraws when it moves).
+    unsigned long revision() const { return revision_; }
+    bool ok() const { return ok_; }  ///< whether the last action succeeded
+    /// The last factorisation's time while the last action succeeded, else why it failed.
+    const std::string& status() const { return ok_ ? factorised_ : error_; }
+
+    /// Pose actions: a back-substitution on the existing factorisation.
+    void set_rotation(const Vec3& axis, double degrees);
+    void turn(double degrees);  ///< adds to the rotation's angle
+    void set_translation(const Vec3& translation);
+    /// \throw InvalidInput naming `pivot` unless it is origin, centroid or X,Y,Z.
+    void set_pivot(const std::string& pivot);
+
+    /// Actions that factorise again: the handle, the fixed set (selection words; empty: none)
+    /// and the options. On a bad selection or option the previous session stays.
+    void set_handle(const std::vector<std::string>& handle);
+    void set_fixed(const std::vector<std::string>& fixed);
+    void set_options(const DeformationOptions& options);
+
+    /// The local/global refinement on the existing factorisation, then a pose.
+    /// \throw InvalidInput when `iterations` is outside [0, kMaxRefinements] or `tolerance` is
+    ///        negative or not finite.
+    void set_refinement(int iterations, double tolerance);
+
+    /// What is drawn, not solved.
+    void set_show_field(bool show);
+    void set_view(const View& view);
+    /// Turns the camera; the elevation stays within [−89°, 89°].
+    void orbit(double azimuth_degrees, double elevation_degrees);
+
+    /// The current pose as a panel: coloured by the strength field when shown, the handle
+    /// highlighted.
+    Panel panel() const;
+
+    /// Writes the current pose to `path` (any mesh format), all or nothing.
+    /// \throw InvalidInput or IoError naming `path`, as `Outputs` does (never the input).
+    void save(const std::string& path) const;
+
+  private:
+    void rebuild(const Session& candidate);
+    void pose();
+    HandleTransform transform() const;
+
+    MeshFile file_;
+    Session session_;
+    Triangles faces_;
+    Positions rest_, current_;
+    VertexIndices handle_;
+    std::unique_ptr<Deformer> deformer_;
+    double setup_ms_ = 0.0, solve_ms_ = 0.0;
+    PoseStatistics statistics_;
+    unsigned long revision_ = 0;
+    bool ok_ = true;
+    std::string factorised_, error_;
+};
+
+}  // namespace lapdeform::cli

@@ -1,0 +1,193 @@
+#include "view_script.h"
+
+#include "../arguments.h"
+
+#include <lapdeform/errors.h>
+
+#include <cmath>
+#include <filesystem>
+#include <istream>
+#include <ostream>
+#include <sstream>
+
+namespace lapdeform::cli {
+
+namespace {
+
+// A whole number in [lo, hi], or the reason it is not.
+int whole_number(const std::string& command, const std::string& text, int lo, int hi)
+{
+    const double n = parse_number(command, text);
+    if (n != std::floor(n) || n < lo || n > hi)
+        throw InvalidInput(command + " '" + text + "': expected a whole number in [" +
+                           std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return static_cast<int>(n);
+}
+
+ScriptCommand parse_command(const std::string& word, const std::string& value)
+{
+    using namespace script;
+    const auto no_value = [&](ScriptCommand command) {
+        if (!value.empty())
+            throw InvalidInput(word + " takes no value, not '" + value + "'");
+        return command;
+    };
+    if (word == "rotate")
+    {
+        const Rotation r = parse_rotation("rotate", value);
+        return SetRotation{r.axis, r.degrees};
+    }
+    if (word == "translate")
+        return SetTranslation{parse_vec3("translate", value)};
+    if (word == "pivot")
+    {
+        if (value != "origin" && value != "centroid")
+            parse_vec3("pivot", value);
+        return SetPivot{value};
+    }
+    if (word == "handle" || word == "fixed")
+    {
+        if (value.empty())
+            throw InvalidInput(word + ": expected a selection or none");
+        std::vector<std::string> selection;
+        if (value != "none")
+            selection.push_back(value);
+        return word == "handle" ? ScriptCommand(SetHandle{selection}) : ScriptCommand(SetFixed{selection});
+    }
+    if (word == "weights")
+        return SetWeights{parse_enum<Weighting>("weights", value)};
+    if (word == "distance")
+        return SetDistance{parse_enum<DistanceKind>("distance", value)};
+    if (word == "falloff")
+        return SetFalloff{parse_falloff("falloff", value)};
+    if (word == "interp")
+        return SetInterp{parse_enum<Interpolation>("interp", value)};
+    if (word == "refine")
+    {
+        // "refine N [TOLERANCE]": the tolerance is 0 (every iteration) unless given.
+        std::istringstream words(value);
+        std::string iterations, tolerance, extra;
+        words >> iterations >> tolerance >> extra;
+        if (!extra.empty())
+            throw InvalidInput("refine '" + value + "': expected N [TOLERANCE]");
+        const double t = tolerance.empty() ? 0.0 : parse_number("refine", tolerance);
+        if (t < 0.0)
+            throw InvalidInput("refine '" + value + "': the tolerance must be ≥ 0");
+        return SetRefinement{whole_number("refine", iterations, 0, kMaxRefinements), t};
+    }
+    if (word == "field")
+    {
+        if (value != "on" && value != "off")
+            throw InvalidInput("field '" + value + "': expected on or off");
+        return SetField{value == "on"};
+    }
+    if (word == "view")
+        return SetView{parse_view(value)};
+    if (word == "print")
+        return no_value(Print{});
+    if (word == "screenshot")
+    {
+        if (std::filesystem::path(value).extension() != ".png")
+            throw InvalidInput("screenshot '" + value + "': the screenshot is written as PNG (.png)");
+        return Screenshot{value};
+    }
+    if (word == "fps")
+        return MeasureFps{whole_number("fps", value, 1, kMaxFpsFrames)};
+    if (word == "quit")
+        return no_value(Quit{});
+    throw InvalidInput("unknown command '" + word + "'");
+}
+
+std::string where(const std::string& file, int line)
+{
+    return file + " line " + std::to_string(line) + ": ";
+}
+
+}  // namespace
+
+Script parse_script(std::istream& text, const std::string& file)
+{
+    Script script;
+    script.file = file;
+    int number = 0;
+    for (std::string line; std::getline(text, line);)
+    {
+        ++number;
+        std::istringstream in(line);
+        std::string word, value;
+        in >> word;
+        std::getline(in >> std::ws, value);
+        value.erase(value.find_last_not_of(" \t\r") + 1);  // a script saved with CRLF endings
+        if (word.empty() || word[0] == '#')
+            continue;
+        try
+        {
+            script.lines.push_back({number, parse_command(word, value)});
+        }
+        catch (const Error& e)
+        {
+            throw InvalidInput(where(file, number) + e.what());
+        }
+    }
+    return script;
+}
+
+WindowRequest run_line(Model& model, const Script& script, const ScriptLine& line, std::ostream& out)
+{
+    using namespace script;
+    WindowRequest request;
+    DeformationOptions options = model.session().options;
+    struct Apply
+    {
+        Model& model;
+        DeformationOptions& options;
+        WindowRequest& request;
+        std::ostream& out;
+
+        void operator()(const SetRotation& c) { model.set_rotation(c.axis, c.degrees); }
+        void operator()(const SetTranslation& c) { model.set_translation(c.translation); }
+        void operator()(const SetPivot& c) { model.set_pivot(c.pivot); }
+        void operator()(const SetHandle& c) { model.set_handle(c.handle); }
+        void operator()(const SetFixed& c) { model.set_fixed(c.fixed); }
+        void operator()(const SetWeights& c)
+        {
+            options.laplacian.weighting = c.weighting;
+            model.set_options(options);
+        }
+        void operator()(const SetDistance& c)
+        {
+            options.strength.distance = c.distance;
+            model.set_options(options);
+        }
+        void operator()(const SetFalloff& c)
+        {
+            options.strength.falloff = c.falloff;
+            model.set_options(options);
+        }
+        void operator()(const SetInterp& c)
+        {
+            options.interpolation = c.interpolation;
+            model.set_options(options);
+        }
+        void operator()(const SetRefinement& c) { model.set_refinement(c.iterations, c.tolerance); }
+        void operator()(const SetField& c) { model.set_show_field(c.show); }
+        void operator()(const SetView& c) { model.set_view(c.view); }
+        void operator()(const Print&) { out << model.session().command_line("OUTPUT.obj") << '\n'; }
+        void operator()(const Screenshot& c) { request.screenshot = c.path; }
+        void operator()(const MeasureFps& c) { request.fps_frames = c.frames; }
+        void operator()(const Quit&) { request.quit = true; }
+    };
+    try
+    {
+        std::visit(Apply{model, options, request, out}, line.command);
+    }
+    catch (const Error& e)
+    {
+        throw InvalidInput(where(script.file, line.number) + e.what());
+    }
+    if (!model.ok())
+        throw InvalidInput(where(script.file, line.number) + model.status());
+    return request;
+}
+
+}  // namespace lapdeform::cli

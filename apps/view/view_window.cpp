@@ -1,0 +1,379 @@
+// The viewer's window (GLFW + Dear ImGui). Every pose change is a back-substitution on the
+// existing factorisation; a change of handle, fixed set or options factorises again (see the
+// model). The mesh is drawn by lapdeform::render in the window's own OpenGL context, so the
+// window shows exactly what `lapdeform render` writes.
+
+#include "view_window.h"
+
+#include "../output.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/names.h>
+#include <lapdeform/render.h>
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GLFW/glfw3.h>
+#include <GL/glext.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+namespace lapdeform::cli {
+
+namespace {
+
+constexpr int kWindowWidth = 1280;
+constexpr int kWindowHeight = 720;
+constexpr float kPanelWidth = 380.0f;  // the controls, at the left; the mesh fills the rest
+
+/// The picture of the model, uploaded to a texture the window draws behind the controls.
+class MeshView
+{
+  public:
+    MeshView() : renderer_(ContextOptions{-1, true}) { glGenTextures(1, &texture_); }
+    ~MeshView() { glDeleteTextures(1, &texture_); }
+    MeshView(const MeshView&) = delete;
+    MeshView& operator=(const MeshView&) = delete;
+
+    void draw(const Model& model, int width, int height)
+    {
+        Scene scene;
+        scene.panels = {model.panel()};
+        scene.legend.label = "strength";
+        RenderOptions o;
+        o.width = std::max(width, 16);
+        o.height = std::max(height, 16);
+        o.view = model.session().view;
+        const Image image = renderer_.render(scene, o);
+        glBindTexture(GL_TEXTURE_2D, texture_);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+        glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+        glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, image.width, image.height, 0, GL_RGBA,
+                     GL_UNSIGNED_BYTE, image.rgba.data());
+        size_ = {static_cast<float>(image.width), static_cast<float>(image.height)};
+    }
+
+    void show(float x) const
+    {
+        ImGui::GetBackgroundDrawList()->AddImage(
+            reinterpret_cast<ImTextureID>(static_cast<std::uintptr_t>(texture_)), ImVec2(x, 0.0f),
+            ImVec2(x + size_.x, size_.y));
+    }
+
+  private:
+    Renderer renderer_;
+    GLuint texture_ = 0;
+    ImVec2 size_{0.0f, 0.0f};
+};
+
+template <class Enum>
+bool combo(const char* label, Enum& value, std::initializer_list<Enum> values)
+{
+    bool changed = false;
+    if (ImGui::BeginCombo(label, std::string(to_string(value)).c_str()))
+    {
+        for (Enum v : values)
+            if (ImGui::Selectable(std::string(to_string(v)).c_str(), v == value))
+            {
+                changed = v != value;
+                value = v;
+            }
+        ImGui::EndCombo();
+    }
+    return changed;
+}
+
+/// What the controls keep between frames besides the session.
+struct Controls
+{
+    std::string save_path;
+    std::string message;                         // the last save's outcome
+    std::array<float, 4> sphere{0, 0, 0, 0.1f};  // the sphere brush: centre and radius
+};
+
+void handle_controls(Model& model, Controls& ui)
+{
+    const Session& s = model.session();
+    const std::string current = s.handle.empty() ? "(none)" : s.handle.front();
+    if (ImGui::BeginCombo("group", current.c_str()))
+    {
+        for (const auto& g : model.file().groups.names)
+            if (ImGui::Selectable(g.c_str(), current == "group:" + g))
+                model.set_handle({"group:" + g});
+        ImGui::EndCombo();
+    }
+    auto& sphere = ui.sphere;
+    ImGui::InputFloat4("sphere x,y,z,r", sphere.data());
+    if (ImGui::Button("use sphere"))
+    {
+        std::ostringstream spec;
+        spec << "sphere:" << sphere[0] << ',' << sphere[1] << ',' << sphere[2] << ',' << sphere[3];
+        model.set_handle({spec.str()});
+    }
+    ImGui::Text("%zu handle vertices", model.handle().size());
+}
+
+void pose_controls(Model& model)
+{
+    const Session& s = model.session();
+    std::array<float, 3> axis{float(s.axis.x()), float(s.axis.y()), float(s.axis.z())};
+    float degrees = static_cast<float>(s.degrees);
+    std::array<float, 3> t{float(s.translation.x()), float(s.translation.y()), float(s.translation.z())};
+    if (ImGui::InputFloat3("axis", axis.data()))
+        model.set_rotation(Vec3(axis[0], axis[1], axis[2]), s.degrees);
+    if (ImGui::SliderFloat("angle", &degrees, -180.0f, 180.0f, "%.1f deg"))
+        model.set_rotation(s.axis, degrees);
+    if (ImGui::DragFloat3("translate", t.data(), 0.01f))
+        model.set_translation(Vec3(t[0], t[1], t[2]));
+    bool centroid = s.pivot == "centroid";
+    if (ImGui::Checkbox("pivot at the handle's centroid", &centroid))
+        model.set_pivot(centroid ? "centroid" : "origin");
+}
+
+void scheme_controls(Model& model)
+{
+    DeformationOptions o = model.session().options;
+    // Every combo is drawn every frame (no short-circuit), and any of them factorises again.
+    bool scheme = combo("weights", o.laplacian.weighting,
+                        {Weighting::Uniform, Weighting::Cotangent, Weighting::MeanValue,
+                         Weighting::IntrinsicDelaunay});
+    scheme |= combo("distance", o.strength.distance,
+                    {DistanceKind::Hops, DistanceKind::Geodesic, DistanceKind::Harmonic});
+    scheme |= combo("falloff", o.strength.falloff.kind,
+                    {FalloffKind::Linear, FalloffKind::Sigmoid, FalloffKind::Smoothstep, FalloffKind::None});
+    scheme |= combo("interp", o.interpolation, {Interpolation::MatrixBlend, Interpolation::Slerp});
+    if (scheme)
+        model.set_options(o);
+    // The refinement keeps the factorisation: a new pose shows it.
+    int iterations = o.rotation_iterations;
+    if (ImGui::InputInt("refinements", &iterations, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue))
+        model.set_refinement(std::clamp(iterations, 0, kMaxRefinements), o.rotation_tolerance);
+    double tolerance = o.rotation_tolerance;
+    if (ImGui::InputDouble("tolerance", &tolerance, 0.0, 0.0, "%.2g", ImGuiInputTextFlags_EnterReturnsTrue) &&
+        tolerance >= 0.0 && std::isfinite(tolerance))
+        model.set_refinement(o.rotation_iterations, tolerance);
+    ImGui::Text("setup %s, solve %s", format_ms(model.setup_ms()).c_str(), format_ms(model.solve_ms()).c_str());
+    if (o.rotation_iterations > 0)
+        ImGui::Text("%d refinements, last step %s", model.statistics().iterations,
+                    format_number(model.statistics().last_step).c_str());
+    ImGui::TextWrapped("%s", model.status().c_str());
+}
+
+/// Draws the controls; each acts on the model as it changes.
+void controls(Model& model, Controls& ui)
+{
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(kPanelWidth, static_cast<float>(kWindowHeight)));
+    ImGui::Begin("lapdeform", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
+    ImGui::TextWrapped("%s: %zu vertices", model.session().input.c_str(), model.file().mesh.n_vertices());
+    if (ImGui::CollapsingHeader("Handle", ImGuiTreeNodeFlags_DefaultOpen))
+        handle_controls(model, ui);
+    if (ImGui::CollapsingHeader("Pose", ImGuiTreeNodeFlags_DefaultOpen))
+        pose_controls(model);
+    if (ImGui::CollapsingHeader("Scheme", ImGuiTreeNodeFlags_DefaultOpen))
+        scheme_controls(model);
+    bool show_field = model.session().show_field;
+    if (ImGui::Checkbox("strength field colours", &show_field))
+        model.set_show_field(show_field);
+    if (ImGui::Button("print the deform command"))
+        std::cout << model.session().command_line(ui.save_path) << std::endl;
+    std::array<char, 512> path{};
+    std::copy_n(ui.save_path.begin(), std::min(ui.save_path.size(), path.size() - 1), path.begin());
+    if (ImGui::InputText("file", path.data(), path.size()))
+        ui.save_path = path.data();
+    if (ImGui::Button("save the mesh"))
+    {
+        try
+        {
+            model.save(ui.save_path);
+            ui.message = "saved " + ui.save_path;
+        }
+        catch (const Error& e)
+        {
+            ui.message = e.what();
+        }
+    }
+    ImGui::TextWrapped("%s", ui.message.c_str());
+    ImGui::TextWrapped("Drag on the mesh to turn the camera.");
+    ImGui::End();
+}
+
+Image screenshot(int width, int height)
+{
+    Image image;
+    image.width = width;
+    image.height = height;
+    std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(width) * height * 4);
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, width, height, GL_RGBA, GL_UNSIGNED_BYTE, bottom_up.data());
+    image.rgba.resize(bottom_up.size());
+    const std::size_t row = static_cast<std::size_t>(width) * 4;
+    for (int y = 0; y < height; ++y)
+        std::copy_n(bottom_up.begin() + static_cast<std::ptrdiff_t>((height - 1 - y) * row), row,
+                    image.rgba.begin() + static_cast<std::ptrdiff_t>(y * row));
+    return image;
+}
+
+/// GLFW and its window, released in reverse order.
+class Window
+{
+  public:
+    Window()
+    {
+        glfwSetErrorCallback([](int, const char* text) { last_error() = text; });
+        if (glfwInit() != GLFW_TRUE)
+            throw Error("view: no window system (" + last_error() + "); is DISPLAY set? (xvfb-run "
+                        "runs the viewer without a screen)");
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+        glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+        glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+        glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
+        window_ = glfwCreateWindow(kWindowWidth, kWindowHeight, "lapdeform view", nullptr, nullptr);
+        if (window_ == nullptr)
+        {
+            glfwTerminate();
+            throw Error("view: cannot open an OpenGL 3.3 window (" + last_error() + ")");
+        }
+        glfwMakeContextCurrent(window_);
+        glfwSwapInterval(0);  // frame rates are measured, not capped by the display
+    }
+    ~Window()
+    {
+        glfwDestroyWindow(window_);
+        glfwTerminate();
+    }
+    Window(const Window&) = delete;
+    Window& operator=(const Window&) = delete;
+
+    GLFWwindow* get() const { return window_; }
+
+  private:
+    static std::string& last_error()
+    {
+        static std::string text = "no error text";
+        return text;
+    }
+    GLFWwindow* window_ = nullptr;
+};
+
+/// Dear ImGui on the window, shut down with it.
+class Gui
+{
+  public:
+    explicit Gui(GLFWwindow* window)
+    {
+        IMGUI_CHECKVERSION();
+        ImGui::CreateContext();
+        ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the working directory
+        ImGui_ImplGlfw_InitForOpenGL(window, true);
+        ImGui_ImplOpenGL3_Init("#version 330");
+    }
+    ~Gui()
+    {
+        ImGui_ImplOpenGL3_Shutdown();
+        ImGui_ImplGlfw_Shutdown();
+        ImGui::DestroyContext();
+    }
+    Gui(const Gui&) = delete;
+    Gui& operator=(const Gui&) = delete;
+};
+
+// The frames of an `fps N` measurement.
+struct FpsMeasurement
+{
+    int left = 0, total = 0;
+    Clock::time_point start;
+    std::vector<double> solves;
+};
+
+}  // namespace
+
+void run_window(Model& model, const Script* script, const Log& log)
+{
+    Window window;
+    Gui gui(window.get());
+    MeshView view;
+    Controls ui;
+    ui.save_path = std::filesystem::path(model.session().input).stem().string() + "_edited.obj";
+    bool dirty = true;
+    std::size_t next_line = 0;
+    FpsMeasurement fps;
+    while (!glfwWindowShouldClose(window.get()))
+    {
+        glfwPollEvents();
+        WindowRequest request;
+        if (fps.left > 0)
+        {
+            // A new pose every frame: the measured rate is that of an edit being dragged.
+            model.turn(0.5);
+            fps.solves.push_back(model.solve_ms());
+            dirty = true;
+        }
+        else if (script != nullptr)
+        {
+            if (next_line < script->lines.size())
+            {
+                request = run_line(model, *script, script->lines[next_line++], std::cout);
+                if (request.fps_frames > 0)
+                    fps = {request.fps_frames, request.fps_frames, Clock::now(), {}};
+                dirty = true;
+            }
+            else
+                request.quit = true;
+        }
+
+        int width = 0, height = 0;
+        glfwGetFramebufferSize(window.get(), &width, &height);
+        ImGui_ImplOpenGL3_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        const unsigned long before = model.revision();
+        controls(model, ui);
+        const ImGuiIO& io = ImGui::GetIO();
+        if (!io.WantCaptureMouse && ImGui::IsMouseDragging(ImGuiMouseButton_Left))
+            model.orbit(-io.MouseDelta.x * 0.4, io.MouseDelta.y * 0.4);
+        dirty = dirty || model.revision() != before;
+        const int view_width = width - static_cast<int>(kPanelWidth);
+        if (dirty)
+            view.draw(model, view_width, height);
+        dirty = false;
+        view.show(kPanelWidth);
+        ImGui::Render();
+        glViewport(0, 0, width, height);
+        glClearColor(1.0f, 1.0f, 1.0f, 1.0f);
+        glClear(GL_COLOR_BUFFER_BIT);
+        ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+        if (request.screenshot)
+        {
+            Outputs outputs(model.session().input);
+            outputs.add(*request.screenshot, "screenshot", false);
+            outputs.write(*request.screenshot, [&](const auto& to) { write_png(to, screenshot(width, height)); });
+            outputs.commit();
+            log.line("view     screenshot " + *request.screenshot);
+        }
+        glfwSwapBuffers(window.get());
+        if (fps.left > 0 && --fps.left == 0)
+        {
+            const double seconds = milliseconds_since(fps.start) / 1000.0;
+            std::cout << "view: " << fps.total << " frames, each a new pose solved and drawn, in "
+                      << seconds << " s: " << fps.total / seconds << " frames per second (solve median "
+                      << format_ms(median(fps.solves)) << ", " << model.file().mesh.n_vertices()
+                      << " vertices, " << model.file().mesh.n_faces() << " faces, " << view_width
+                      << "x" << height << " pixels)" << std::endl;
+        }
+        if (request.quit && fps.left == 0)
+            break;
+    }
+}
+
+}  // namespace lapdeform::cli

@@ -1,0 +1,225 @@
+// The viewer's model without a window: each action gives what a session of the same options
+// gives, a refused action changes nothing, and the script runs on it as the controls do.
+
+#include "test_meshes.h"
+
+#include "view/view_model.h"
+#include "view/view_script.h"
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/shapes.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+namespace lapdeform::cli {
+namespace {
+
+constexpr double kRoundoff = 1e-10;  // relative to the bounding-box diagonal
+
+using test::max_distance;
+
+// A bar along x (10 × 1 × 1), its right end the handle, its left end fixed.
+class ViewModel : public ::testing::Test
+{
+  protected:
+    Shape bar_ = make_bar(10.0, 1.0, 20, 3);
+    VertexIndices right_ = test::vertices_where(bar_.mesh, [](const Vec3& p) { return p.x() > 10.0 - 1e-9; });
+    VertexIndices left_ = test::vertices_where(bar_.mesh, [](const Vec3& p) { return p.x() < 1e-9; });
+    double diagonal_ = test::diagonal(positions(bar_.mesh));
+
+    Model model(DeformationOptions options = {}) const
+    {
+        Session s;
+        s.input = "bar.obj";
+        s.handle = {"group:right_end"};
+        s.fixed = {"group:left_end"};
+        s.options = options;
+        return Model(MeshFile{bar_.mesh, bar_.groups, 0, {}, {}, {}}, s);
+    }
+
+    // What a session of `options` gives for `transform`, computed apart from the model.
+    Positions expected(const HandleTransform& transform, const DeformationOptions& options = {}) const
+    {
+        Deformer deformer(bar_.mesh, options);
+        deformer.set_constraints(right_, left_);
+        return deformer.deform(transform);
+    }
+};
+
+TEST_F(ViewModel, StartsAtRestFactorised)
+{
+    const Model m = model();
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_EQ(m.status().rfind("factorised in ", 0), 0u) << m.status();
+    EXPECT_EQ(m.handle(), right_);
+    EXPECT_LT(max_distance(m.current(), positions(bar_.mesh)), kRoundoff * diagonal_);
+}
+
+TEST_F(ViewModel, PoseIsWhatASessionOfTheSameOptionsGives)
+{
+    Model m = model();
+    m.set_pivot("5,0,0");
+    m.set_rotation(Vec3::UnitZ(), 90.0);
+    m.set_translation(Vec3(0.0, 1.0, 0.0));
+    ASSERT_TRUE(m.ok()) << m.status();
+    const auto bend = HandleTransform::rotation_about(Vec3::UnitZ(), 90.0, Vec3(5, 0, 0), Vec3(0, 1, 0));
+    EXPECT_EQ(max_distance(m.current(), expected(bend)), 0.0);
+    // The centroid pivot is the mean of the handle's rest points.
+    m.set_pivot("centroid");
+    Vec3 centroid = Vec3::Zero();
+    for (int i : right_)
+        centroid += point(bar_.mesh, Mesh::VertexHandle(i));
+    centroid /= static_cast<double>(right_.size());
+    const auto about_centroid = HandleTransform::rotation_about(Vec3::UnitZ(), 90.0, centroid, Vec3(0, 1, 0));
+    EXPECT_LT(max_distance(m.current(), expected(about_centroid)), kRoundoff * diagonal_);
+    // Turning adds to the angle.
+    m.set_translation(Vec3::Zero());
+    m.set_pivot("origin");
+    m.set_rotation(Vec3::UnitX(), 10.0);
+    m.turn(0.5);
+    m.turn(0.5);
+    EXPECT_EQ(m.session().degrees, 11.0);
+    EXPECT_LT(max_distance(m.current(), expected(HandleTransform::rotation_about(Vec3::UnitX(), 11.0))),
+              kRoundoff * diagonal_);
+}
+
+TEST_F(ViewModel, NewOptionsFactoriseAgain)
+{
+    Model m = model();
+    m.set_rotation(Vec3::UnitY(), 30.0);
+    DeformationOptions o = m.session().options;
+    o.laplacian.weighting = Weighting::Uniform;
+    o.interpolation = Interpolation::MatrixBlend;
+    m.set_options(o);
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_EQ(max_distance(m.current(), expected(HandleTransform::rotation_about(Vec3::UnitY(), 30.0), o)), 0.0);
+    m.set_refinement(3, 0.0);
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_EQ(m.statistics().iterations, 3);
+    o.rotation_iterations = 3;
+    EXPECT_LT(max_distance(m.current(), expected(HandleTransform::rotation_about(Vec3::UnitY(), 30.0), o)),
+              kRoundoff * diagonal_);
+    EXPECT_THROW(m.set_refinement(-1, 0.0), InvalidInput);
+    EXPECT_THROW(m.set_refinement(kMaxRefinements + 1, 0.0), InvalidInput);
+    EXPECT_THROW(m.set_refinement(1, -1.0), InvalidInput);
+    EXPECT_EQ(m.session().options.rotation_iterations, 3);
+}
+
+TEST_F(ViewModel, RefusedActionLeavesTheSessionAsItWas)
+{
+    Model m = model();
+    m.set_rotation(Vec3::UnitZ(), 45.0);
+    const Positions before = m.current();
+    m.set_handle({"group:nowhere"});
+    EXPECT_FALSE(m.ok());
+    EXPECT_NE(m.status().find("nowhere"), std::string::npos) << m.status();
+    EXPECT_EQ(m.session().handle, std::vector<std::string>{"group:right_end"});
+    EXPECT_EQ(m.handle(), right_);
+    EXPECT_EQ(max_distance(m.current(), before), 0.0);
+    // A handle overlapping the fixed set cannot be factorised either.
+    m.set_handle({"group:left_end"});
+    EXPECT_FALSE(m.ok());
+    EXPECT_EQ(m.handle(), right_);
+    // The next action that succeeds clears the refusal.
+    m.set_rotation(Vec3::UnitZ(), 40.0);
+    EXPECT_TRUE(m.ok()) << m.status();
+    EXPECT_THROW(m.set_pivot("middle"), InvalidInput);
+    EXPECT_EQ(m.session().pivot, "origin");
+    // No handle: the rest shape, nothing to factorise against.
+    m.set_handle({});
+    EXPECT_TRUE(m.ok()) << m.status();
+    EXPECT_TRUE(m.handle().empty());
+    EXPECT_EQ(max_distance(m.current(), positions(bar_.mesh)), 0.0);
+    EXPECT_TRUE(m.panel().scalar.empty());
+}
+
+TEST_F(ViewModel, PanelAndViewFollowTheActions)
+{
+    Model m = model();
+    Panel p = m.panel();
+    EXPECT_EQ(p.highlight, right_);
+    ASSERT_EQ(p.scalar.size(), bar_.mesh.n_vertices());
+    for (int i : right_)
+        EXPECT_EQ(p.scalar[static_cast<std::size_t>(i)], 1.0) << "the handle has full strength";
+    for (int i : left_)
+        EXPECT_EQ(p.scalar[static_cast<std::size_t>(i)], 0.0);
+    unsigned long revision = m.revision();
+    m.set_show_field(false);
+    EXPECT_TRUE(m.panel().scalar.empty());
+    EXPECT_GT(m.revision(), revision);
+    revision = m.revision();
+    m.set_view(View{10.0, 80.0});
+    m.orbit(5.0, 20.0);
+    EXPECT_GT(m.revision(), revision);
+    EXPECT_EQ(m.session().view.azimuth, 15.0);
+    EXPECT_EQ(m.session().view.elevation, 89.0) << "the camera stops short of the pole";
+}
+
+TEST_F(ViewModel, CommandLineSpellsTheSession)
+{
+    Model m = model();
+    m.set_rotation(Vec3(1.0, 1.0, 0.0), 33.3333333);
+    m.set_pivot("centroid");
+    m.set_translation(Vec3(0.0, 0.5, 0.0));
+    const std::string line = m.session().command_line("out.obj");
+    for (const char* part : {"lapdeform deform bar.obj -o out.obj", "--handle group:right_end",
+                             "--fixed group:left_end", "--rotate 1,1,0:33.3333333", "--pivot centroid",
+                             "--translate 0,0.5,0", "--weights cotan"})
+        EXPECT_NE(line.find(part), std::string::npos) << part << " in " << line;
+    EXPECT_EQ(model().session().command_line("o.obj").find("--rotate"), std::string::npos)
+        << "no rotation, no --rotate";
+}
+
+TEST_F(ViewModel, SaveWritesThePoseAndNeverTheInput)
+{
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("lapdeform_view_model_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+    std::filesystem::create_directories(dir);
+    Model m = model();
+    m.set_rotation(Vec3::UnitZ(), 20.0);
+    const std::string path = (dir / "posed.obj").string();
+    m.save(path);
+    EXPECT_LT(max_distance(positions(read_mesh(path).mesh), m.current()), kRoundoff * diagonal_);
+    EXPECT_THROW(m.save((dir / "posed.txt").string()), InvalidInput);
+    std::filesystem::remove_all(dir);
+}
+
+TEST_F(ViewModel, ScriptRunsOnTheModelAsTheControlsDo)
+{
+    Model m = model();
+    std::istringstream text("rotate z:90\npivot 5,0,0\nweights uniform\nprint\nfield off\n"
+                            "screenshot shot.png\nfps 3\nquit\nhandle group:nowhere\n");
+    const Script script = parse_script(text, "edit.txt");
+    std::ostringstream printed;
+    std::vector<WindowRequest> requests;
+    for (std::size_t k = 0; k + 1 < script.lines.size(); ++k)
+        requests.push_back(run_line(m, script, script.lines[k], printed));
+    DeformationOptions uniform;
+    uniform.laplacian.weighting = Weighting::Uniform;
+    EXPECT_EQ(max_distance(m.current(), expected(HandleTransform::rotation_about(Vec3::UnitZ(), 90.0, Vec3(5, 0, 0)),
+                                                 uniform)),
+              0.0);
+    EXPECT_EQ(printed.str(), m.session().command_line("OUTPUT.obj") + "\n");
+    EXPECT_FALSE(m.session().show_field);
+    EXPECT_EQ(requests[5].screenshot, std::optional<std::string>("shot.png"));
+    EXPECT_EQ(requests[6].fps_frames, 3);
+    EXPECT_TRUE(requests[7].quit);
+    EXPECT_FALSE(requests[0].quit || requests[0].screenshot || requests[0].fps_frames != 0);
+    try
+    {
+        run_line(m, script, script.lines.back(), printed);
+        ADD_FAILURE() << "a handle that selects nothing was accepted";
+    }
+    catch (const InvalidInput& e)
+    {
+        EXPECT_EQ(std::string(e.what()).rfind("edit.txt line 9: ", 0), 0u) << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace lapdeform::cli
