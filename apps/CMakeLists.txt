@@ -6,6 +6,7 @@ add_executable(lapdeform_driver
   arguments.cpp
   deform_command.cpp
   compare_command.cpp
+  compare_table.cpp
   field_command.cpp
   report.cpp
   output.cpp

@@ -2,6 +2,7 @@
 
 #include "arguments.h"
 #include "commands.h"
+#include "compare_table.h"
 #include "edit.h"
 #include "graph_options.h"
 #include "output.h"
@@ -11,9 +12,6 @@
 #include <lapdeform/compare.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
-#include <lapdeform/metrics.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <filesystem>
@@ -103,51 +101,6 @@ Rows plan_rows(const EditArguments& a, const DeformationOptions& options)
     return rows;
 }
 
-// The rows as a table: Markdown (cells as `cell` gives them, "n/a" where a metric does not apply)
-// or CSV (ten significant digits, empty where a metric does not apply).
-std::string format_table(const ComparisonTable& table, const std::vector<std::string>& schemes,
-                         bool markdown)
-{
-    const auto value = [markdown](double v) {
-        if (markdown)
-            return cell(v);
-        std::ostringstream text;
-        text.precision(10);
-        if (!std::isnan(v))
-            text << v;
-        return text.str();
-    };
-    const auto line = [markdown](const std::vector<std::string>& cells) {
-        std::string text = markdown ? "| " : "";
-        for (std::size_t k = 0; k < cells.size(); ++k)
-            text += (k == 0 ? "" : markdown ? " | " : ",") + cells[k];
-        return text + (markdown ? " |\n" : "\n");
-    };
-    std::vector<std::string> header{"scheme", "interp", "method"};
-    for (const auto& c : metric_columns())
-        header.emplace_back(c.name);
-    header.insert(header.end(), {"setup_ms", "pose_ms"});
-    std::string text = line(header);
-    if (markdown)
-    {
-        text += "|---|---|---|";
-        for (std::size_t k = 3; k < header.size(); ++k)
-            text += "---:|";
-        text += '\n';
-    }
-    for (std::size_t r = 0; r < table.rows.size(); ++r)
-    {
-        const ComparisonRow& row = table.rows[r];
-        std::vector<std::string> cells{schemes[r], std::string(to_string(row.options.interpolation)),
-                                       std::string(to_string(row.options.method))};
-        for (const auto& c : metric_columns())
-            cells.push_back(value(c.value(row.metrics)));
-        cells.insert(cells.end(), {value(row.setup_ms), value(row.pose_ms)});
-        text += line(cells);
-    }
-    return text;
-}
-
 void run(const CompareArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
@@ -217,55 +170,41 @@ void run(const CompareArguments& a, const CLI::App& command)
                  ": handle weight raised to " + cell(table.rounds[k].handle_weight));
     const double weight = table.rows.front().options.handle_weight;
 
-    std::cout << format_table(table, rows.names, true);
+    std::cout << comparison_table(table, rows.names, TableFormat::Markdown);
     std::cout << "\nSame handle (" << edit.handle.size() << " vertices), fixed set ("
               << edit.fixed.size() << "), strength field (" << to_string(options.strength.distance)
               << ", " << falloff_name(options.strength.falloff) << ") and soft-constraint weight ("
               << cell(weight) << ") for every row; metrics as in lapdeform/metrics.h; "
               << "pose_ms is the median of " << protocol.timed_poses << " solves.\n";
     if (!a.csv.empty())
-        outputs.write_stream(a.csv, [&](std::ostream& out) { out << format_table(table, rows.names, false); });
-
-    nlohmann::json json_rows = nlohmann::json::array();
-    Picture picture;  // one panel per row, the handle in orange
-    picture.arguments = a.picture_arguments;
-    Mesh result = edit.file.mesh;
-    for (std::size_t r = 0; r < table.rows.size(); ++r)
+        outputs.write_stream(a.csv, [&](std::ostream& out) {
+            out << comparison_table(table, rows.names, TableFormat::Csv);
+        });
+    if (!a.json.empty())
+        outputs.write_json(a.json, comparison_json(a.edit.input, edit, options, graph ? &*graph : nullptr,
+                                                   table, rows.names));
+    if (!a.out_dir.empty())
     {
-        const ComparisonRow& row = table.rows[r];
-        const std::string interp(to_string(row.options.interpolation)), method(to_string(row.options.method));
-        if (!a.json.empty())
-            json_rows.push_back(
-                {{"scheme", rows.names[r]}, {"interp", interp}, {"method", method},
-                 {"metrics", metrics_json(row.metrics)},
-                 {"swept_volume", swept_volume_json(edit.file.mesh, row.positions, edit.handle, edit.fixed)},
-                 {"timings_ms", {{"setup", row.setup_ms}, {"pose", row.pose_ms}}}});
-        if (!a.picture.empty())
-            picture.panels.push_back({&edit.file.mesh, row.positions, {}, edit.handle,
-                                      rows.names[r] + " " + interp +
-                                          (row.options.method == Method::Volumetric ? " vgl" : "")});
-        if (!a.out_dir.empty())
+        Mesh result = edit.file.mesh;
+        for (std::size_t r = 0; r < table.rows.size(); ++r)
         {
-            set_positions(result, row.positions);
+            set_positions(result, table.rows[r].positions);
             outputs.write(mesh_path(r), [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
         }
     }
-    if (!a.json.empty())
-        outputs.write_json(a.json, {{"input", a.edit.input},
-                                    {"vertices", edit.file.mesh.n_vertices()},
-                                    {"handle_count", edit.handle.size()},
-                                    {"fixed_count", edit.fixed.size()},
-                                    {"distance", to_string(options.strength.distance)},
-                                    {"falloff", falloff_name(options.strength.falloff)},
-                                    {"solver", to_string(options.solver)},
-                                    {"handle_weight", weight},
-                                    {"rotation_iterations", options.rotation_iterations},
-                                    {"rotation_tolerance", options.rotation_tolerance},
-                                    {"preserve_volume", options.preserve_volume},
-                                    {"graph", graph ? graph_json(graph->statistics) : nlohmann::json()},
-                                    {"rows", json_rows}});
     if (!a.picture.empty())
+    {
+        Picture picture;  // one panel per row, the handle in orange
+        picture.arguments = a.picture_arguments;
+        for (std::size_t r = 0; r < table.rows.size(); ++r)
+        {
+            const DeformationOptions& o = table.rows[r].options;
+            picture.panels.push_back({&edit.file.mesh, table.rows[r].positions, {}, edit.handle,
+                                      rows.names[r] + " " + std::string(to_string(o.interpolation)) +
+                                          (o.method == Method::Volumetric ? " vgl" : "")});
+        }
         outputs.write(a.picture, [&](const auto& to) { write_picture(to, picture); });
+    }
     outputs.commit();
 }
 

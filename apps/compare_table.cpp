@@ -1,0 +1,88 @@
+#include "compare_table.h"
+
+#include "arguments.h"
+#include "graph_options.h"
+#include "report.h"
+
+#include <lapdeform/names.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace lapdeform::cli {
+
+std::string comparison_table(const ComparisonTable& table, const std::vector<std::string>& names,
+                             TableFormat format)
+{
+    const bool markdown = format == TableFormat::Markdown;
+    const auto value = [markdown](double v) {
+        if (markdown)
+            return cell(v);
+        std::ostringstream text;
+        text.precision(10);
+        if (!std::isnan(v))
+            text << v;
+        return text.str();
+    };
+    const auto line = [markdown](const std::vector<std::string>& cells) {
+        std::string text = markdown ? "| " : "";
+        for (std::size_t k = 0; k < cells.size(); ++k)
+            text += (k == 0 ? "" : markdown ? " | " : ",") + cells[k];
+        return text + (markdown ? " |\n" : "\n");
+    };
+    std::vector<std::string> header{"scheme", "interp", "method"};
+    for (const auto& c : metric_columns())
+        header.emplace_back(c.name);
+    header.insert(header.end(), {"setup_ms", "pose_ms"});
+    std::string text = line(header);
+    if (markdown)
+    {
+        text += "|---|---|---|";
+        for (std::size_t k = 3; k < header.size(); ++k)
+            text += "---:|";
+        text += '\n';
+    }
+    for (std::size_t r = 0; r < table.rows.size(); ++r)
+    {
+        const ComparisonRow& row = table.rows[r];
+        std::vector<std::string> cells{names[r], std::string(to_string(row.options.interpolation)),
+                                       std::string(to_string(row.options.method))};
+        for (const auto& c : metric_columns())
+            cells.push_back(value(c.value(row.metrics)));
+        cells.insert(cells.end(), {value(row.setup_ms), value(row.pose_ms)});
+        text += line(cells);
+    }
+    return text;
+}
+
+nlohmann::json comparison_json(const std::string& input, const Edit& edit, const DeformationOptions& options,
+                               const VolumetricGraph* graph, const ComparisonTable& table,
+                               const std::vector<std::string>& names)
+{
+    nlohmann::json rows = nlohmann::json::array();
+    for (std::size_t r = 0; r < table.rows.size(); ++r)
+    {
+        const ComparisonRow& row = table.rows[r];
+        rows.push_back({{"scheme", names[r]},
+                        {"interp", to_string(row.options.interpolation)},
+                        {"method", to_string(row.options.method)},
+                        {"metrics", metrics_json(row.metrics)},
+                        {"swept_volume", swept_volume_json(edit.file.mesh, row.positions, edit.handle, edit.fixed)},
+                        {"timings_ms", {{"setup", row.setup_ms}, {"pose", row.pose_ms}}}});
+    }
+    return {{"input", input},
+            {"vertices", edit.file.mesh.n_vertices()},
+            {"handle_count", edit.handle.size()},
+            {"fixed_count", edit.fixed.size()},
+            {"distance", to_string(options.strength.distance)},
+            {"falloff", falloff_name(options.strength.falloff)},
+            {"solver", to_string(options.solver)},
+            {"handle_weight", table.rows.front().options.handle_weight},
+            {"rotation_iterations", options.rotation_iterations},
+            {"rotation_tolerance", options.rotation_tolerance},
+            {"preserve_volume", options.preserve_volume},
+            {"graph", graph != nullptr ? graph_json(graph->statistics) : nlohmann::json()},
+            {"rows", rows}};
+}
+
+}  // namespace lapdeform::cli
