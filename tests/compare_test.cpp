@@ -234,6 +234,9 @@ TEST(Compare, RefusesWhatCannotBeCompared)
         }
     };
     refused(bar.edit, {}, {}, "no scheme");
+    DeformationOptions stronger;
+    stronger.handle_weight = 10.0;
+    refused(bar.edit, {DeformationOptions{}, stronger}, {}, "weights differ");
     ComparisonEdit edit = bar.edit;
     edit.handle.clear();
     refused(edit, one, {}, "empty");

@@ -34,6 +34,11 @@ void check(const Mesh& mesh, const ComparisonEdit& edit,
 {
     if (schemes.empty())
         throw InvalidInput("compare: no scheme to compare");
+    const DeformationOptions& first = schemes.front();
+    for (const DeformationOptions& s : schemes)
+        if (s.handle_weight != first.handle_weight || s.fixed_weight != first.fixed_weight)
+            throw InvalidInput("compare: the schemes' soft-constraint weights differ; every scheme "
+                               "starts from the same handle and fixed weights");
     if (edit.handle.empty())
         throw InvalidInput("compare: the handle is empty");
     for (int i : edit.handle)
@@ -55,11 +60,12 @@ void check(const Mesh& mesh, const ComparisonEdit& edit,
 
 // The graph each scheme deforms on: the one given, or its own built once (the rounds only
 // change weights, which the graph does not depend on).
-std::vector<std::optional<VolumetricGraph>> own_graphs(const Mesh& mesh,
-                                                       const std::vector<DeformationOptions>& schemes,
-                                                       const ComparisonOptions& o)
+using Graphs = std::vector<std::optional<VolumetricGraph>>;
+
+Graphs own_graphs(const Mesh& mesh, const std::vector<DeformationOptions>& schemes,
+                  const ComparisonOptions& o)
 {
-    std::vector<std::optional<VolumetricGraph>> graphs(schemes.size());
+    Graphs graphs(schemes.size());
     if (o.graph == nullptr)
         for (std::size_t k = 0; k < schemes.size(); ++k)
             if (schemes[k].method == Method::Volumetric)
@@ -67,8 +73,9 @@ std::vector<std::optional<VolumetricGraph>> own_graphs(const Mesh& mesh,
     return graphs;
 }
 
-ComparisonRow run_row(const Mesh& mesh, const ComparisonEdit& edit, const DeformationOptions& scheme,
-                      const VolumetricGraph* graph, const Positions& targets, const ComparisonOptions& o)
+ComparisonRow run_row(const Mesh& mesh, const ComparisonEdit& edit,
+                      const DeformationOptions& scheme, const VolumetricGraph* graph,
+                      const Positions& targets, const ComparisonOptions& o)
 {
     ComparisonRow row;
     row.options = scheme;
@@ -104,7 +111,7 @@ ComparisonTable compare(const Mesh& mesh, const ComparisonEdit& edit,
     for (std::size_t k = 0; k < edit.handle.size(); ++k)
         table.targets.row(static_cast<Eigen::Index>(k)) =
             edit.transform.apply(point(mesh, Mesh::VertexHandle(edit.handle[k]))).transpose();
-    const std::vector<std::optional<VolumetricGraph>> graphs = own_graphs(mesh, schemes, o);
+    const Graphs graphs = own_graphs(mesh, schemes, o);
 
     std::vector<DeformationOptions> current = schemes;
     while (true)
@@ -117,15 +124,16 @@ ComparisonTable compare(const Mesh& mesh, const ComparisonEdit& edit,
                 graph = o.graph != nullptr ? o.graph : &*graphs[k];
             table.rows.push_back(run_row(mesh, edit, current[k], graph, table.targets, o));
         }
-        const auto [lo, hi] = std::minmax_element(
-            table.rows.begin(), table.rows.end(), [](const ComparisonRow& a, const ComparisonRow& b) {
-                return a.metrics.handle_error_rms < b.metrics.handle_error_rms;
-            });
+        const auto by_error = [](const ComparisonRow& a, const ComparisonRow& b) {
+            return a.metrics.handle_error_rms < b.metrics.handle_error_rms;
+        };
+        const auto [lo, hi] = std::minmax_element(table.rows.begin(), table.rows.end(), by_error);
         const double spread = hi->metrics.handle_error_rms - lo->metrics.handle_error_rms;
         table.rounds.push_back({current.front().handle_weight, spread});
-        const bool at_limit = std::any_of(current.begin(), current.end(), [&](const DeformationOptions& s) {
-            return s.handle_weight * o.weight_factor > kMaxWeight;
-        });
+        const bool at_limit =
+            std::any_of(current.begin(), current.end(), [&](const DeformationOptions& s) {
+                return s.handle_weight * o.weight_factor > kMaxWeight;
+            });
         if (spread <= o.agreement || at_limit)
             return table;
         for (DeformationOptions& s : current)

@@ -45,7 +45,7 @@ struct ComparisonOptions
                                ///< diagonal) agree when they differ by at most this; default 1e-3
     double weight_factor = 10.0;  ///< > 1: each raise multiplies every scheme's handle and fixed
                                   ///< weights by this (each capped at 1e8); default 10
-    int timed_poses = 5;       ///< ≥ 1: poses solved per row; the median time is reported; default 5
+    int timed_poses = 5;       ///< ≥ 1: poses solved per row, the median time reported; default 5
     bool keep_positions = false;  ///< store each row's deformed positions; default off
     const VolumetricGraph* graph = nullptr;  ///< the graph that every `Method::Volumetric`
                                              ///< scheme deforms on (built once, its build time
@@ -86,11 +86,13 @@ struct ComparisonTable
 /// of round-off and one pass suffices.
 /// \param mesh    the rest mesh (#V vertices)
 /// \param edit    the edit every scheme makes
-/// \param schemes the schemes, each a full set of options; at least one
-/// \throw InvalidInput naming `compare` when `schemes` is empty, the handle is empty or holds
-///        every vertex (every scheme would return the same rigid motion), or an option of the
-///        protocol is out of range; and as `Deformer`, `Deformer::set_constraints` and
-///        `volumetric_graph` throw for a scheme.
+/// \param schemes the schemes, each a full set of options, all with the same soft-constraint
+///        weights; at least one
+/// \throw InvalidInput naming `compare` when `schemes` is empty or their `handle_weight` or
+///        `fixed_weight` differ, the handle is empty, out of range or holds every vertex (every
+///        scheme would return the same rigid motion), or an option of the protocol is out of
+///        range; and as `Deformer`, `Deformer::set_constraints` and `volumetric_graph` throw
+///        for a scheme.
 /// \throw SolverError as `Deformer::set_constraints` and `Deformer::deform` throw.
 ComparisonTable compare(const Mesh& mesh, const ComparisonEdit& edit,
                         const std::vector<DeformationOptions>& schemes,
