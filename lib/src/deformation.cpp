@@ -809,8 +809,8 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         d.rest = positions(mesh);
     }
     const SparseMatrix& K = d.K();
-    // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix, 20–30 %
-    // faster than through a column-major copy of Kᵀ (tiger's LᵀL: 1.7 against 2.4 ms).
+    // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix,
+    // without the column-major copy of Kᵀ, and faster to form.
     d.KtK = K.transpose() * K;
     d.delta = K * d.rest;
     const Positions vertices = d.rest.topRows(d.n);

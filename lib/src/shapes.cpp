@@ -322,7 +322,8 @@ int find_cell(const std::vector<BoxCell>& cells, BoxCell wanted)
 // The coarse quad cage of the creature (y up, head towards +z, its left side at +x). The body is
 // a box cut 3 × 1 × 3 so that the four bottom corner cells, the middle front cell and the middle
 // back cell are separate faces to extrude legs, neck and tail from. The coordinates are chosen
-// so that the Loop limit surface, which shrinks the cage, spans about the tiger's bounding box.
+// so that the Loop limit surface, which shrinks the cage, has the report's mesh's scale (its
+// edits' pivots and offsets then mean the same on both).
 QuadCage creature_cage()
 {
     std::vector<BoxCell> cells;

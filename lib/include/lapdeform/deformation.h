@@ -1,7 +1,7 @@
 #pragma once
 /// \file deformation.h
-/// Laplacian surface deformation (METHOD.md §1 and §2): the Laplacian, strength-field, transform
-/// and solver modules composed into an interactive session.
+/// Laplacian surface deformation (docs/method.md#surface-energy): the Laplacian, strength-field,
+/// transform and solver modules composed into an interactive session.
 ///
 /// The surface energy, for positions x (#V × 3), Laplacian L, rest coordinates δ = L·P, per-vertex
 /// transforms T_i, handle H with targets q, fixed set F at rest:
@@ -9,13 +9,17 @@
 ///     E(x) = Σ_i ‖(L x)_i − T_i δ_i‖² + w_H Σ_{i∈H} ‖x_i − q_i‖² + w_F Σ_{i∈F} ‖x_i − p_i‖²
 ///
 /// Its minimiser solves (LᵀL + C) x = Lᵀ δ' + C q, C the diagonal of constraint weights. With
-/// hard constraints (and outside a region of interest) the held vertices are eliminated
-/// instead: the unknowns U solve (LᵀL)_UU x_U = (Lᵀ δ')_U − (LᵀL)_UH x_H. The matrix depends on
-/// the mesh, the weights and which vertices are constrained, so it is factored once per
-/// constraint set; a pose is then a right-hand side and a back-substitution — or, for the
-/// matrix blend, a fixed linear combination of four solutions precomputed with the factor
-/// (see `Deformer::deform`). The volumetric method stacks the graph's rows √α·L_G under L:
-/// the unknowns are then the graph's points, of which the surface vertices are the output.
+/// hard constraints (and outside a region of interest) the held vertices are eliminated instead
+/// (docs/method.md#constraints): the unknowns U solve
+///
+///     (LᵀL)_UU x_U = (Lᵀ δ')_U − (LᵀL)_UH x_H.
+///
+/// The matrix depends on the mesh, the weights and which vertices are constrained, so it is
+/// factored once per constraint set; a pose is then a right-hand side and a back-substitution
+/// — or, for the matrix blend, a fixed linear combination of four solutions precomputed with
+/// the factor (see `Deformer::deform`, docs/method.md#poses). The volumetric method stacks the
+/// graph's rows √α·L_G under L: the unknowns are then the graph's points, of which the surface
+/// vertices are the output (docs/method.md#graph-energy).
 ///
 /// The transforms T_i are explicit (interpolated from the handle's), as in the paper. Where the
 /// shape the solve produces turns differently from what the strength field prescribes (a twist,
@@ -24,9 +28,10 @@
 /// SGP 2007) and Lipman et al. ("Differential Coordinates for Interactive Mesh Editing", SMI
 /// 2004) applied to this energy: a local step fits each point's rotation to its one-ring in the
 /// current solution (`fit_rotations`), a global step solves again with those rotations — a
-/// back-substitution with the same factor. `DeformationOptions::preserve_volume` makes every
-/// solve the minimiser of E under the rest volume of each part, by back-substitutions with the
-/// same factor too.
+/// back-substitution with the same factor (docs/method.md#rotation-refinement).
+/// `DeformationOptions::preserve_volume` makes every solve the minimiser of E under the rest
+/// volume of each part, by back-substitutions with the same factor too
+/// (docs/method.md#volume-constraint).
 
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
@@ -45,9 +50,10 @@ namespace lapdeform {
 enum class Method
 {
     Surface,     ///< the surface Laplacian term alone (the report's); the default
-    Volumetric,  ///< the Volumetric Graph Laplacian (METHOD.md §2): the surface term plus
-                 ///< α Σ_{i∈G} ‖(L_G x)_i − T_i δ_i‖² over the points G of a volumetric graph
-                 ///< (closed meshes only), which resists volume loss under large edits
+    Volumetric,  ///< the Volumetric Graph Laplacian (docs/method.md#volumetric-graph): the
+                 ///< surface term plus α Σ_{i∈G} ‖(L_G x)_i − T_i δ_i‖² over the points G of a
+                 ///< volumetric graph (closed meshes only), which resists volume loss under
+                 ///< large edits
 };
 
 /// The graph term of `Method::Volumetric`.
@@ -84,7 +90,7 @@ struct DeformationOptions
     double graph_weight = 3.0;  ///< α₀ ∈ [1e-8, 1e8]: the graph term's weight is
                                 ///< α = α₀·|M|/|G| (surface vertices over graph points);
                                 ///< default 3, the best of 1, 3, 10, 30 in docs/vgl.md (more
-                                ///< keeps bars' volume but costs detail and the armadillo's)
+                                ///< keeps thin parts' volume but costs detail)
     Interpolation interpolation = Interpolation::Slerp;  ///< default: slerp
     SolverKind solver = SolverKind::Auto;  ///< default: the fastest Cholesky this build has
     Ordering ordering = Ordering::Auto;   ///< fill-reducing ordering of the CHOLMOD back ends;

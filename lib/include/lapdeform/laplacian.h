@@ -1,7 +1,7 @@
 #pragma once
 /// \file laplacian.h
 /// Discrete Laplace operators on triangle meshes: pure per-triangle weight kernels and a sparse
-/// assembler built on them.
+/// assembler built on them (docs/method.md#laplacian).
 ///
 /// **Sign convention.** lapdeform's L is positive semi-definite, as in the report and in
 /// Sorkine et al. 2004: (L x)_i = Σ_j w_ij (x_i − x_j), so the diagonal is positive, the

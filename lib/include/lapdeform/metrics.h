@@ -1,7 +1,8 @@
 #pragma once
 /// \file metrics.h
-/// Measures of a deformation, for comparing weighting schemes fairly (METHOD.md §5): how well
-/// the constraints are met and how much of the surface's detail and local shape survives.
+/// Measures of a deformation, for comparing weighting schemes fairly
+/// (docs/method.md#comparing-schemes): how well the constraints are met and how much of the
+/// surface's detail and local shape survives.
 ///
 /// Every metric depends on the rest mesh, the deformed positions and the constraints alone,
 /// never on the scheme that produced the deformation. Where a metric needs edge weights it uses

@@ -45,8 +45,9 @@ Mesh make_icosphere(int subdivisions = 2);
 /// \throw InvalidInput naming the violated precondition.
 Mesh make_grid(int nx, int ny, double h = 1.0);
 
-/// A closed, genus-0 four-legged creature of about the size of the report's tiger (y up, head
-/// towards +z, about 5,800 vertices), made by Loop-subdividing a box-modelled cage three times.
+/// A closed, genus-0 four-legged creature (y up, head towards +z, the orientation of the
+/// report's mesh), made by Loop-subdividing a box-modelled cage three times: a stand-in for the
+/// report's head edits that the repository can ship.
 /// Groups: `head`, `neck`, `body`, `leg_front_left`, `leg_front_right`, `leg_back_left`,
 /// `leg_back_right`, `tail`.
 ///
@@ -58,8 +59,8 @@ Mesh make_grid(int nx, int ny, double h = 1.0);
 /// tail its walls and tip, the head its walls and the snout's end. Faces are listed group by
 /// group in the order of `groups.names` (so an OBJ round trip keeps the group indices); vertices
 /// are in Loop order (cage vertices first, then edge points). "Left" is the creature's own
-/// left, +x. The bounding box is about [−56, 56] × [−181, 147] × [−254, 251] (the tiger's is
-/// [−83, 83] × [−181, 181] × [−250, 250]); the smallest triangle angle is above 14°.
+/// left, +x. The bounding box is about [−56, 56] × [−181, 147] × [−254, 251], the scale of
+/// the report's mesh; the smallest triangle angle is above 14°.
 Shape make_creature();
 
 }  // namespace lapdeform

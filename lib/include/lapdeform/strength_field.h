@@ -1,7 +1,8 @@
 #pragma once
 /// \file strength_field.h
 /// How strongly each vertex follows the handle: a distance from the handle, normalised by its
-/// largest value, mapped through a falloff (METHOD.md §1 step 4 and §2).
+/// largest value, mapped through a falloff (docs/method.md#strength-field; the report's two
+/// decays: docs/method.md#report-system).
 
 #include <lapdeform/types.h>
 
@@ -25,6 +26,7 @@ enum class FalloffKind
 {
     Linear,      ///< f(t) = 1 − t (the report's first decay)
     Sigmoid,     ///< f(t) = 1 − σ(a·t − b), σ(x) = 1/(1 + e^−x): the report's second decay
+                 ///< (its `transRatio = sigmoid(56 d/d_max − 12)` is the identity's share)
     Smoothstep,  ///< f(t) = 1 − (3t² − 2t³): C¹, flat at both ends
     None,        ///< f(t) = 1: every vertex takes the full handle transform
 };

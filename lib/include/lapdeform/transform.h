@@ -1,7 +1,8 @@
 #pragma once
 /// \file transform.h
-/// The handle's transform and its propagation to per-vertex transforms T_i (METHOD.md §1 step 5
-/// and §2), and the local step that fits them to a deformed shape instead.
+/// The handle's transform and its propagation to per-vertex transforms T_i
+/// (docs/method.md#transforms), and the local step that fits them to a deformed shape instead
+/// (docs/method.md#rotation-refinement).
 
 #include <lapdeform/types.h>
 

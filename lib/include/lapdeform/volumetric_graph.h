@@ -5,16 +5,19 @@
 /// edges, whose graph Laplacian term resists the volume loss and local folds of surface-only
 /// Laplacian editing.
 ///
-/// Construction (the paper's outline; the constants are ours, see `VolumetricGraphOptions`):
+/// Construction (the paper's outline; the constants are lapdeform's, see `VolumetricGraphOptions`
+/// and docs/method.md#graph-construction):
 /// 1. **Inner shell** M_in: the surface's connectivity, each vertex moved inward along the
-///    (recomputed) vertex normal in `offset_steps` steps towards its target offset — a fraction
-///    of the local thickness (the distance to the surface along an inward ray), capped by a
-///    fraction of the component's bounding-box diagonal. After every step the moved triangles
-///    are tested, with exact shared-vertex rules, against M_in itself and against M (a BVH of
-///    each); the vertices of an offending triangle go back, halve their step and, after
+///    (recomputed, angle-weighted) vertex normal in `offset_steps` steps towards its target
+///    offset — a fraction of the local thickness (the distance to the surface along an inward
+///    ray, or the diameter of the ball tangent at the vertex that holds its one-ring, whichever
+///    is smaller), capped by a fraction of the component's bounding-box diagonal and limited to
+///    grow by `offset_slope` per unit of distance along the edges. After every step the moved
+///    triangles are tested, with exact shared-vertex rules, against M_in itself and against M (a
+///    BVH of each); the vertices of an offending triangle go back, halve their step and, after
 ///    `step_refinements` halvings, stop. So M_in never intersects itself or M — but where M
-///    intersects itself already (the tiger has 216 such triangle pairs), M_in keeps the same
-///    pairs intersecting rather than freezing there: at the start M_in is M.
+///    intersects itself already (`GraphStatistics::surface_intersections` counts the pairs),
+///    M_in keeps the same pairs intersecting rather than freezing there: at the start M_in is M.
 /// 2. **Lattice**: a body-centred cubic lattice (grid points and cell centres) of spacing about
 ///    the shell's mean edge length (bounded by a node budget), its nodes kept when strictly
 ///    inside M_in (exact winding numbers along the grid lines) and at least a clearance away
