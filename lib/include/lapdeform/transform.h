@@ -43,7 +43,8 @@ struct HandleTransform
     Vec3 apply(const Vec3& p) const { return linear() * (p - pivot) + pivot + translation; }
 };
 
-/// How a vertex of strength s blends the handle's linear map A = R·S with the identity.
+/// How a vertex of strength s blends the handle's linear map A = R·S with the identity
+/// (docs/method.md#matrix-blend, docs/method.md#slerp).
 enum class Interpolation
 {
     MatrixBlend,  ///< T = s·A + (1 − s)·I: the report's blend; it shrinks details where 0 < s < 1
@@ -105,8 +106,9 @@ class LinearBlend
     Interpolation interpolation_;
 };
 
-/// Per-vertex transforms T_i = T(s_i) for every strength s_i.
-/// \return strengths.size() matrices.
+/// Per-vertex transforms T_i = T(s_i) for every strength s_i (see `LinearBlend`).
+/// \param strengths one s_i ∈ [0, 1] per vertex (`StrengthField::strength`)
+/// \return strengths.size() matrices, in the order of `strengths`.
 std::vector<Mat3> propagate(const HandleTransform& transform, const std::vector<double>& strengths,
                             Interpolation interpolation);
 
