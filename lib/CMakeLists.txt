@@ -15,6 +15,9 @@ add_library(lapdeform
   src/validation.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
+  src/curve.cpp
+  src/curve_target.cpp
+  src/curve_deformer.cpp
   src/detail/cubic.cpp
   src/detail/signed_volume.cpp
   src/detail/multifrontal_lu.cpp

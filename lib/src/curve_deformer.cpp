@@ -1,0 +1,115 @@
+// The curve-editing session: curves as the handle of a `Deformer`, one factorisation per curve
+// set, one solve per set of targets.
+
+#include <lapdeform/curve.h>
+#include <lapdeform/errors.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace lapdeform {
+
+namespace {
+
+const CurveOptions& checked(const CurveOptions& options)
+{
+    const CurveTransformOptions& t = options.transforms;
+    if (!(t.min_scale > 0.0) || !(t.max_scale >= t.min_scale) || !std::isfinite(t.max_scale))
+        throw InvalidInput("CurveDeformer: the scale range must satisfy 0 < min_scale <= max_scale "
+                           "(finite)");
+    return options;
+}
+
+}  // namespace
+
+CurveDeformer::CurveDeformer(const Mesh& mesh, const CurveOptions& options)
+    : options_(checked(options)), mesh_(mesh), deformer_(mesh, options.deformation)
+{
+}
+
+void CurveDeformer::set_curves(const std::vector<VertexIndices>& curves, const VertexIndices& fixed)
+{
+    for (std::size_t c = 0; c < curves.size(); ++c)
+        if (curves[c].size() < 2)
+            throw InvalidInput("CurveDeformer::set_curves: curve " + std::to_string(c) + " has " +
+                               std::to_string(curves[c].size()) + " vertices (a curve needs 2)");
+    CurveField field = curve_field(mesh_, curves, fixed, options_.deformation.strength);
+    VertexIndices handle;
+    for (const VertexIndices& curve : curves)
+        handle.insert(handle.end(), curve.begin(), curve.end());
+    // A failed factorisation leaves the deformer without constraints, and so this session.
+    curves_.clear();
+    deformer_.set_constraints(handle, fixed);
+    curves_ = curves;
+    field_ = std::move(field);
+    ++statistics_.factorizations;
+}
+
+CurvePose CurveDeformer::pose(const std::vector<Polyline>& targets) const
+{
+    if (curves_.empty())
+        throw InvalidInput("CurveDeformer::pose: no curves (call set_curves first)");
+    if (targets.size() != curves_.size())
+        throw InvalidInput("CurveDeformer::pose: " + std::to_string(targets.size()) + " targets for " +
+                           std::to_string(curves_.size()) + " curves (one target polyline per curve)");
+    const Positions& P = deformer_.rest_positions();
+    std::vector<std::vector<HandleTransform>> local(curves_.size());
+    Eigen::Index n_handle = 0;
+    for (const VertexIndices& curve : curves_)
+        n_handle += static_cast<Eigen::Index>(curve.size());
+    CurvePose out;
+    out.targets.resize(n_handle, 3);
+    Eigen::Index row = 0;
+    for (std::size_t c = 0; c < curves_.size(); ++c)
+    {
+        const VertexIndices& curve = curves_[c];
+        Positions rest(static_cast<Eigen::Index>(curve.size()), 3);
+        for (std::size_t k = 0; k < curve.size(); ++k)
+            rest.row(static_cast<Eigen::Index>(k)) = P.row(curve[k]);
+        Positions q;
+        try
+        {
+            q = curve_targets(rest, targets[c], options_.view);
+        }
+        catch (const InvalidInput& e)
+        {
+            throw InvalidInput("curve " + std::to_string(c) + ": " + e.what());
+        }
+        const std::optional<ScreenPlane> screen =
+            targets[c].cols() == 2 ? std::optional<ScreenPlane>(options_.view) : std::nullopt;
+        local[c] = curve_transforms(rest, q, screen, options_.transforms);
+        out.targets.middleRows(row, q.rows()) = q;
+        row += q.rows();
+    }
+    const VertexIndices& fixed = deformer_.fixed();
+    Positions fixed_targets(static_cast<Eigen::Index>(fixed.size()), 3);
+    for (std::size_t k = 0; k < fixed.size(); ++k)
+        fixed_targets.row(static_cast<Eigen::Index>(k)) = P.row(fixed[k]);
+    const std::vector<Mat3> transforms =
+        propagate_curve_transforms(field_, local, options_.deformation.interpolation);
+    out.positions = deformer_.deform(transforms, out.targets, fixed_targets, &out.statistics);
+
+    const VertexIndices& handle = deformer_.handle();
+    double sum = 0.0;
+    for (std::size_t k = 0; k < handle.size(); ++k)
+    {
+        const double e = (out.positions.row(handle[k]) - out.targets.row(static_cast<Eigen::Index>(k))).norm();
+        out.max_error = std::max(out.max_error, e);
+        sum += e * e;
+    }
+    out.rms_error = std::sqrt(sum / static_cast<double>(handle.size()));
+    ++statistics_.poses;
+    return out;
+}
+
+CurvePose curve_deform(const Mesh& mesh, const std::vector<VertexIndices>& curves,
+                       const std::vector<Polyline>& targets, const VertexIndices& fixed,
+                       const CurveOptions& options)
+{
+    CurveDeformer session(mesh, options);
+    session.set_curves(curves, fixed);
+    return session.pose(targets);
+}
+
+}  // namespace lapdeform
