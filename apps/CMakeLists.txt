@@ -5,6 +5,7 @@ add_executable(lapdeform_driver
   main.cpp
   arguments.cpp
   deform_command.cpp
+  curve_command.cpp
   compare_command.cpp
   field_command.cpp
   report.cpp

@@ -14,6 +14,10 @@ namespace lapdeform::cli {
 /// `lapdeform deform INPUT -o OUTPUT …`: the report's interactive session from the command line.
 void add_deform_command(CLI::App& app);
 
+/// `lapdeform curve INPUT -o OUTPUT --curve … --target …`: a control curve driven to target
+/// polylines, one mesh per target on one factorisation.
+void add_curve_command(CLI::App& app);
+
 /// `lapdeform compare INPUT --handle … --weights a,b,…`: one edit, several schemes, measured alike.
 void add_compare_command(CLI::App& app);
 

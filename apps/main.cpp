@@ -39,6 +39,7 @@ int main(int argc, char** argv)
                  "lapdeform"};
     app.require_subcommand(1);
     lapdeform::cli::add_deform_command(app);
+    lapdeform::cli::add_curve_command(app);
     lapdeform::cli::add_compare_command(app);
     lapdeform::cli::add_field_command(app);
     lapdeform::cli::add_check_command(app);

@@ -22,15 +22,14 @@ namespace {
 
 constexpr double kExact = 1e-9;     // relative to the bounding-box diagonal: rest and rigid motions
 constexpr double kRounding = 1e-12; // values computed in a few floating-point operations
-constexpr double kSoftBend = 5e-3;   // soft curve constraints of weight 1 on the bent bar, relative
+constexpr double kSoftBend = 5e-3;  // soft curve constraints of weight 1 on the bent bar, relative
                                     // to the diagonal (the energy trades them against the bend)
 
 using test::diagonal;
 using test::max_distance;
 using test::vertices_where;
 
-template <typename F>
-std::string error_of(F&& f)
+template <typename F> std::string error_of(F&& f)
 {
     try
     {
@@ -45,7 +44,8 @@ std::string error_of(F&& f)
 
 Polyline polyline(std::initializer_list<std::initializer_list<double>> rows)
 {
-    Polyline p(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(rows.begin()->size()));
+    Polyline p(static_cast<Eigen::Index>(rows.size()),
+               static_cast<Eigen::Index>(rows.begin()->size()));
     Eigen::Index i = 0;
     for (const auto& r : rows)
     {
@@ -81,10 +81,10 @@ TEST(CurveScreen, ViewsHaveRenderAxes)
     EXPECT_NEAR((front.right - Vec3::UnitX()).norm(), 0.0, kRounding);
     EXPECT_NEAR((front.up - Vec3::UnitY()).norm(), 0.0, kRounding);
     EXPECT_NEAR((front.towards - Vec3::UnitZ()).norm(), 0.0, kRounding);
-    const ScreenPlane side = parse_screen_plane("side");  // from +x: −z to the right
+    const ScreenPlane side = parse_screen_plane("side"); // from +x: −z to the right
     EXPECT_NEAR((side.right + Vec3::UnitZ()).norm(), 0.0, kRounding);
     EXPECT_NEAR((side.up - Vec3::UnitY()).norm(), 0.0, kRounding);
-    const ScreenPlane top = parse_screen_plane("top");  // from +y: −z up on the screen
+    const ScreenPlane top = parse_screen_plane("top"); // from +y: −z up on the screen
     EXPECT_NEAR((top.right - Vec3::UnitX()).norm(), 0.0, kRounding);
     EXPECT_NEAR((top.up + Vec3::UnitZ()).norm(), 0.0, kRounding);
     const ScreenPlane oblique = parse_screen_plane("30,20");
@@ -92,7 +92,8 @@ TEST(CurveScreen, ViewsHaveRenderAxes)
     EXPECT_NEAR((axes.transpose() * axes - Mat3::Identity()).norm(), 0.0, kRounding);
     EXPECT_NEAR(axes.determinant(), 1.0, kRounding);
     const Vec3 p(0.3, -1.2, 2.5);
-    EXPECT_NEAR((oblique.lift(oblique.project(p), oblique.towards.dot(p)) - p).norm(), 0.0, kRounding);
+    EXPECT_NEAR((oblique.lift(oblique.project(p), oblique.towards.dot(p)) - p).norm(), 0.0,
+                kRounding);
 }
 
 TEST(CurveScreen, BadViewsAreRefused)
@@ -105,13 +106,26 @@ TEST(CurveScreen, BadViewsAreRefused)
 
 TEST(CurveConstruction, IdsAreCheckedForRangeRepeatsAndAdjacency)
 {
-    const Mesh grid = make_grid(4, 4);  // vertex (i, j) is j·5 + i
+    const Mesh grid = make_grid(4, 4); // vertex (i, j) is j·5 + i
     EXPECT_EQ(curve_from_ids(grid, {0, 1, 2, 7}), (VertexIndices{0, 1, 2, 7}));
-    EXPECT_NE(error_of([&] { curve_from_ids(grid, {0, 1, 0}); }).find("vertex 0 is repeated"),
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_ids(grid, {0, 1, 0});
+                  })
+                  .find("vertex 0 is repeated"),
               std::string::npos);
-    EXPECT_NE(error_of([&] { curve_from_ids(grid, {0, 25}); }).find("out of range"), std::string::npos);
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_ids(grid, {0, 25});
+                  })
+                  .find("out of range"),
+              std::string::npos);
     EXPECT_NE(error_of([&] { curve_from_ids(grid, {3}); }).find("at least 2"), std::string::npos);
-    EXPECT_NE(error_of([&] { curve_from_ids(grid, {0, 1, 3}); }).find("vertices 1 and 3"),
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_ids(grid, {0, 1, 3});
+                  })
+                  .find("vertices 1 and 3"),
               std::string::npos);
     EXPECT_EQ(curve_from_ids(grid, {0, 1, 3}, CurveAdjacency::Sequence), (VertexIndices{0, 1, 3}));
 }
@@ -120,15 +134,30 @@ TEST(CurveConstruction, WaypointsAreJoinedByShortestPaths)
 {
     const Mesh grid = make_grid(4, 4);
     // Along the bottom row, then up the right column: straight lines are the unique shortest paths.
-    EXPECT_EQ(curve_from_waypoints(grid, {0, 4, 24}), (VertexIndices{0, 1, 2, 3, 4, 9, 14, 19, 24}));
+    EXPECT_EQ(curve_from_waypoints(grid, {0, 4, 24}),
+              (VertexIndices{0, 1, 2, 3, 4, 9, 14, 19, 24}));
     // Along the diagonal the quads are split on, one edge per quad.
     EXPECT_EQ(curve_from_waypoints(grid, {0, 24}), (VertexIndices{0, 6, 12, 18, 24}));
-    EXPECT_NE(error_of([&] { curve_from_waypoints(grid, {0, 4, 2}); }).find("meets the curve again at vertex 3"),
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_waypoints(grid, {0, 4, 2});
+                  })
+                  .find("meets the curve again at vertex 3"),
               std::string::npos);
-    EXPECT_NE(error_of([&] { curve_from_waypoints(grid, {0, 0}); }).find("follows itself"), std::string::npos);
-    const Mesh apart = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}},
-                                       {{0, 1, 2}, {3, 4, 5}});
-    EXPECT_NE(error_of([&] { curve_from_waypoints(apart, {0, 4}); }).find("no path"), std::string::npos);
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_waypoints(grid, {0, 0});
+                  })
+                  .find("follows itself"),
+              std::string::npos);
+    const Mesh apart = test::make_mesh(
+        {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {5, 0, 0}, {6, 0, 0}, {5, 1, 0}}, {{0, 1, 2}, {3, 4, 5}});
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_from_waypoints(apart, {0, 4});
+                  })
+                  .find("no path"),
+              std::string::npos);
 }
 
 // A 4 × 4 sheet in z = 0 (vertices at integer x, y in [−2, 2]) in front of a 2 × 2 sheet in
@@ -136,7 +165,8 @@ TEST(CurveConstruction, WaypointsAreJoinedByShortestPaths)
 Mesh two_sheets()
 {
     Mesh mesh;
-    auto add_sheet = [&](int n, double x0, double z) {
+    auto add_sheet = [&](int n, double x0, double z)
+    {
         const int first = static_cast<int>(mesh.n_vertices());
         for (int j = 0; j <= n; ++j)
             for (int i = 0; i <= n; ++i)
@@ -170,10 +200,16 @@ TEST(CurveConstruction, StrokePicksOnlyVisibleVerticesInStrokeOrder)
     // Screen x from −3 to 3 is world x from 3 to −3: 14 (x = 2), the back row 30, 29, 28 (x =
     // 1.5, 0.5, −0.5), then 11 (x = −1) and 10 (x = −2).
     EXPECT_EQ(behind, (VertexIndices{14, 30, 29, 28, 11, 10}));
-    const std::vector<char> visible = visible_vertices(mesh, positions(mesh), parse_screen_plane("front"));
+    const std::vector<char> visible =
+        visible_vertices(mesh, positions(mesh), parse_screen_plane("front"));
     for (int i = 25; i < 34; ++i)
         EXPECT_FALSE(visible[i]) << "back vertex " << i;
-    EXPECT_NE(error_of([&] { curve_from_stroke(mesh, parse_screen_plane("front"), polyline({{9.0, 9.0}, {9.5, 9.0}}), {0.3}); })
+    EXPECT_NE(error_of(
+                  [&]
+                  {
+                      curve_from_stroke(mesh, parse_screen_plane("front"),
+                                        polyline({{9.0, 9.0}, {9.5, 9.0}}), {0.3});
+                  })
                   .find("picks 0 visible vertices"),
               std::string::npos);
 }
@@ -183,13 +219,13 @@ TEST(CurveConstruction, StrokeAcrossASpherePicksItsNearSide)
     const Mesh sphere = make_icosphere(3);
     const Positions P = positions(sphere);
     const double radius = 0.05;
-    const VertexIndices picked =
-        curve_from_stroke(sphere, parse_screen_plane("front"), polyline({{-1.2, 0.0}, {1.2, 0.0}}), {radius});
+    const VertexIndices picked = curve_from_stroke(sphere, parse_screen_plane("front"),
+                                                   polyline({{-1.2, 0.0}, {1.2, 0.0}}), {radius});
     int hidden_near_stroke = 0;
     for (Eigen::Index i = 0; i < P.rows(); ++i)
         if (std::abs(P(i, 1)) <= radius && P(i, 2) < -0.1)
             ++hidden_near_stroke;
-    EXPECT_GT(hidden_near_stroke, 0);  // the far side passes under the stroke too
+    EXPECT_GT(hidden_near_stroke, 0); // the far side passes under the stroke too
     ASSERT_GE(picked.size(), 10u);
     for (std::size_t k = 0; k < picked.size(); ++k)
     {
@@ -211,19 +247,25 @@ TEST(CurveReading, PolylinesAndIdsKeepTheirOrder)
     EXPECT_EQ(read_polyline(space, "s.txt").cols(), 3);
     std::istringstream ids("5 3\n# skip\n9\n");
     EXPECT_EQ(read_curve_ids(ids, "ids.txt"), (VertexIndices{5, 3, 9}));
-    auto polyline_error = [](const std::string& text) {
+    auto polyline_error = [](const std::string& text)
+    {
         std::istringstream in(text);
         return error_of([&] { read_polyline(in, "t.txt"); });
     };
-    EXPECT_NE(polyline_error("0 0\n1 x\n").find("t.txt:2: 'x' is not a finite number"), std::string::npos);
+    EXPECT_NE(polyline_error("0 0\n1 x\n").find("t.txt:2: 'x' is not a finite number"),
+              std::string::npos);
     EXPECT_NE(polyline_error("0 0\n1 nan\n").find("t.txt:2:"), std::string::npos);
-    EXPECT_NE(polyline_error("0 0\n1 2 3\n").find("t.txt:2: a point of 3 coordinates after points of 2"),
+    EXPECT_NE(
+        polyline_error("0 0\n1 2 3\n").find("t.txt:2: a point of 3 coordinates after points of 2"),
+        std::string::npos);
+    EXPECT_NE(polyline_error("0\n").find("t.txt:1: a point has 2 or 3 coordinates"),
               std::string::npos);
-    EXPECT_NE(polyline_error("0\n").find("t.txt:1: a point has 2 or 3 coordinates"), std::string::npos);
-    EXPECT_NE(polyline_error("# nothing\n1 2\n").find("t.txt: a polyline needs at least 2 points, got 1"),
-              std::string::npos);
+    EXPECT_NE(
+        polyline_error("# nothing\n1 2\n").find("t.txt: a polyline needs at least 2 points, got 1"),
+        std::string::npos);
     std::istringstream bad_ids("1\n-2\n");
-    EXPECT_NE(error_of([&] { read_curve_ids(bad_ids, "ids.txt"); }).find("ids.txt:2: '-2'"), std::string::npos);
+    EXPECT_NE(error_of([&] { read_curve_ids(bad_ids, "ids.txt"); }).find("ids.txt:2: '-2'"),
+              std::string::npos);
 }
 
 // ---- arc length ----
@@ -241,7 +283,11 @@ TEST(CurveArcLength, ResamplingIsExactOnKnownPolylines)
     const Polyline zigzag = polyline({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {1, 1, 1}});
     EXPECT_EQ(arc_lengths(zigzag).back(), 3.0);
     EXPECT_EQ(resample_by_arc_length(zigzag, {2.25}), polyline({{1, 1, 0.25}}));
-    EXPECT_NE(error_of([] { resample_by_arc_length(polyline({{0, 0}}), {0.0}); }).find("at least 2"),
+    EXPECT_NE(error_of(
+                  [] {
+                      resample_by_arc_length(polyline({{0, 0}}), {0.0});
+                  })
+                  .find("at least 2"),
               std::string::npos);
 }
 
@@ -252,16 +298,31 @@ TEST(CurveArcLength, TargetsMapArcLengthFractions)
     const Positions rest = polyline({{0, 0, 5}, {1, 0, 6}, {3, 0, 7}, {6, 0, 8}});
     const Positions flat = polyline({{0, 0, 5}, {1, 0, 5}, {3, 0, 5}, {6, 0, 5}});
     const Positions in_space = curve_targets(flat, polyline({{0, 0, 0}, {0, 12, 0}}));
-    EXPECT_NEAR(max_distance(in_space, polyline({{0, 0, 0}, {0, 2, 0}, {0, 6, 0}, {0, 12, 0}})), 0.0, kRounding);
+    EXPECT_NEAR(max_distance(in_space, polyline({{0, 0, 0}, {0, 2, 0}, {0, 6, 0}, {0, 12, 0}})),
+                0.0, kRounding);
     // In the front plane the rest curve's depth (z) stays; its projection has the same steps.
-    const Positions on_screen = curve_targets(rest, polyline({{0, 0}, {0, 12}}), parse_screen_plane("front"));
-    EXPECT_NEAR(max_distance(on_screen, polyline({{0, 0, 5}, {0, 2, 6}, {0, 6, 7}, {0, 12, 8}})), 0.0, kRounding);
-    EXPECT_NE(error_of([&] { curve_targets(rest, polyline({{0, 0}, {0, 0}})); }).find("zero length"),
+    const Positions on_screen =
+        curve_targets(rest, polyline({{0, 0}, {0, 12}}), parse_screen_plane("front"));
+    EXPECT_NEAR(max_distance(on_screen, polyline({{0, 0, 5}, {0, 2, 6}, {0, 6, 7}, {0, 12, 8}})),
+                0.0, kRounding);
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_targets(rest, polyline({{0, 0}, {0, 0}}));
+                  })
+                  .find("zero length"),
               std::string::npos);
-    EXPECT_NE(error_of([&] { curve_targets(rest, polyline({{0, 0}, {0, NAN}})); }).find("point 1 is not finite"),
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_targets(rest, polyline({{0, 0}, {0, NAN}}));
+                  })
+                  .find("point 1 is not finite"),
               std::string::npos);
     const Positions end_on = polyline({{0, 0, 0}, {0, 0, 1}});
-    EXPECT_NE(error_of([&] { curve_targets(end_on, polyline({{0, 0}, {1, 0}})); }).find("end-on"),
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_targets(end_on, polyline({{0, 0}, {1, 0}}));
+                  })
+                  .find("end-on"),
               std::string::npos);
 }
 
@@ -270,11 +331,13 @@ TEST(CurveArcLength, TargetsMapArcLengthFractions)
 TEST(CurveTransforms, RotationsTakeTangentsAndScalesFollowLength)
 {
     const Positions rest = polyline({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}});
-    const Positions up = polyline({{0, 0, 3}, {0, 2, 3}, {0, 4, 3}});  // along y, twice as long
+    const Positions up = polyline({{0, 0, 3}, {0, 2, 3}, {0, 4, 3}}); // along y, twice as long
     const ScreenPlane front = parse_screen_plane("front");
     for (const HandleTransform& t : curve_transforms(rest, up, front))
     {
-        EXPECT_NEAR((t.rotation.toRotationMatrix() - Eigen::AngleAxisd(EIGEN_PI / 2, Vec3::UnitZ()).toRotationMatrix()).norm(),
+        EXPECT_NEAR((t.rotation.toRotationMatrix() -
+                     Eigen::AngleAxisd(EIGEN_PI / 2, Vec3::UnitZ()).toRotationMatrix())
+                        .norm(),
                     0.0, kRounding);
         EXPECT_NEAR((t.stretch - 2.0 * Mat3::Identity()).norm(), 0.0, kRounding);
     }
@@ -289,15 +352,19 @@ TEST(CurveTransforms, RotationsTakeTangentsAndScalesFollowLength)
     EXPECT_NEAR((R * Vec3::UnitY() - Vec3::UnitY()).norm(), 0.0, kRounding);
     // A curve that turns back on itself: 180° about the view axis, sign kept by atan2.
     const Positions back = polyline({{2, 0, 0}, {1, 0, 0}, {0, 0, 0}});
-    EXPECT_NEAR(std::abs(curve_transforms(rest, back, front)[0].rotation.angle()), EIGEN_PI, kRounding);
-    EXPECT_NE(error_of([&] { curve_transforms(rest, up, front, {CurveScaling::Clamped, 0.0, 1.0}); })
+    EXPECT_NEAR(std::abs(curve_transforms(rest, back, front)[0].rotation.angle()), EIGEN_PI,
+                kRounding);
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_transforms(rest, up, front, {CurveScaling::Clamped, 0.0, 1.0});
+                  })
                   .find("scale range"),
               std::string::npos);
 }
 
 TEST(CurveTransforms, PropagationTakesTheNearestCurveAndFades)
 {
-    const Mesh grid = make_grid(6, 2);  // 7 × 3 vertices, (i, j) = j·7 + i
+    const Mesh grid = make_grid(6, 2); // 7 × 3 vertices, (i, j) = j·7 + i
     const VertexIndices left{0, 7, 14}, right{6, 13, 20}, fixed{3};
     StrengthOptions strength;
     strength.falloff.kind = FalloffKind::None;
@@ -311,18 +378,25 @@ TEST(CurveTransforms, PropagationTakesTheNearestCurveAndFades)
     HandleTransform a, b;
     a.rotation = Eigen::AngleAxisd(0.3, Vec3::UnitZ());
     b.stretch = 2.0 * Mat3::Identity();
-    const std::vector<Mat3> T = propagate_curve_transforms(field, {{a, a, a}, {b, b, b}}, Interpolation::Slerp);
+    const std::vector<Mat3> T =
+        propagate_curve_transforms(field, {{a, a, a}, {b, b, b}}, Interpolation::Slerp);
     EXPECT_NEAR((T[8] - a.linear()).norm(), 0.0, kRounding);
     EXPECT_NEAR((T[12] - b.linear()).norm(), 0.0, kRounding);
-    EXPECT_EQ(T[3], Mat3::Identity());  // fixed
+    EXPECT_EQ(T[3], Mat3::Identity()); // fixed
     // A linear falloff halfway between the curve and the fixed vertex: half the angle.
     strength.falloff.kind = FalloffKind::Linear;
     const CurveField faded = curve_field(grid, {left}, {6}, strength);
     const Mat3 half = propagate_curve_transforms(faded, {{a, a, a}}, Interpolation::Slerp)[3];
-    EXPECT_NEAR((half - Eigen::AngleAxisd(0.15, Vec3::UnitZ()).toRotationMatrix()).norm(), 0.0, kRounding);
-    EXPECT_NE(error_of([&] { curve_field(grid, {left, {7, 8}}, {}); }).find("vertex 7 is on curve 0"),
+    EXPECT_NEAR((half - Eigen::AngleAxisd(0.15, Vec3::UnitZ()).toRotationMatrix()).norm(), 0.0,
+                kRounding);
+    EXPECT_NE(error_of(
+                  [&] {
+                      curve_field(grid, {left, {7, 8}}, {});
+                  })
+                  .find("vertex 7 is on curve 0"),
               std::string::npos);
-    EXPECT_NE(error_of([&] { curve_field(grid, {left}, {14}); }).find("fixed vertex 14"), std::string::npos);
+    EXPECT_NE(error_of([&] { curve_field(grid, {left}, {14}); }).find("fixed vertex 14"),
+              std::string::npos);
 }
 
 // ---- the session ----
@@ -338,10 +412,13 @@ struct BarCurve
 
     BarCurve()
     {
-        const VertexIndices ends = vertices_where(mesh, [](const Vec3& p) {
-            return std::abs(p.y() - 0.5) < 1e-12 && std::abs(p.z()) < 1e-12 &&
-                   (p.x() < 1e-12 || p.x() > 10.0 - 1e-12);
-        });
+        const VertexIndices ends =
+            vertices_where(mesh,
+                           [](const Vec3& p)
+                           {
+                               return std::abs(p.y() - 0.5) < 1e-12 && std::abs(p.z()) < 1e-12 &&
+                                      (p.x() < 1e-12 || p.x() > 10.0 - 1e-12);
+                           });
         curve = curve_from_waypoints(mesh, ends);
         fixed = vertices_where(mesh, [](const Vec3& p) { return p.x() < 1e-12; });
         fixed.erase(std::find(fixed.begin(), fixed.end(), curve.front()));
@@ -384,7 +461,8 @@ TEST(CurveDeformer, RigidTargetsMoveTheWholeMeshRigidly)
     const Positions rest = rows_of(bar.P, bar.curve);
     // In the front plane: a turn about the view axis and a shift in the plane. In space: a turn
     // about an axis across the (straight) curve, which the minimal rotation of its tangent is.
-    const HandleTransform in_plane = HandleTransform::rotation_about(Vec3::UnitZ(), 50.0, Vec3(3, 0, 0), Vec3(1, -2, 0));
+    const HandleTransform in_plane =
+        HandleTransform::rotation_about(Vec3::UnitZ(), 50.0, Vec3(3, 0, 0), Vec3(1, -2, 0));
     const HandleTransform in_space =
         HandleTransform::rotation_about(Vec3(0, 1, 1), 70.0, Vec3(2, 1, 0), Vec3(0.5, 1, -3));
     for (CurveOptions options : every_method())
@@ -400,7 +478,8 @@ TEST(CurveDeformer, RigidTargetsMoveTheWholeMeshRigidly)
                 const Positions expected =
                     test::rigid_motion(bar.mesh, {}, {}, plane ? in_plane : in_space).expected;
                 const Positions moved = rows_of(expected, bar.curve);
-                const CurvePose pose = session.pose({plane ? project(moved, options.view) : Polyline(moved)});
+                const CurvePose pose =
+                    session.pose({plane ? project(moved, options.view) : Polyline(moved)});
                 EXPECT_LE(max_distance(pose.positions, expected), kExact * diagonal(bar.P))
                     << "refinement " << refine << (plane ? ", in the plane" : ", in space");
             }
@@ -429,7 +508,8 @@ TEST(CurveDeformer, BentBarFollowsItsArcAndKeepsTheFixedEnd)
     const Vec3 centre(0.0, 0.5 - R, 0.0);
     for (const CurveOptions& options : every_method())
     {
-        const CurvePose pose = curve_deform(bar.mesh, {bar.curve}, {quarter_arc(angle, 400)}, bar.fixed, options);
+        const CurvePose pose =
+            curve_deform(bar.mesh, {bar.curve}, {quarter_arc(angle, 400)}, bar.fixed, options);
         // The targets lie on the arc (within the polyline's sagitta) and keep their depth.
         for (Eigen::Index k = 0; k < pose.targets.rows(); ++k)
         {
@@ -463,8 +543,11 @@ TEST(CurveDeformer, RetargetingFactorsOnceAndEachFrameIsASingleRun)
         EXPECT_EQ(session.statistics().poses, 3);
         for (std::size_t k = 0; k < angles.size(); ++k)
         {
-            const Positions single = curve_deform(bar.mesh, {bar.curve}, {quarter_arc(angles[k], 200)}, bar.fixed, options).positions;
-            EXPECT_LE(max_distance(frames[k], single), kRounding * diagonal(bar.P)) << "frame " << k;
+            const Positions single = curve_deform(bar.mesh, {bar.curve},
+                                                  {quarter_arc(angles[k], 200)}, bar.fixed, options)
+                                         .positions;
+            EXPECT_LE(max_distance(frames[k], single), kRounding * diagonal(bar.P))
+                << "frame " << k;
         }
     }
 }
@@ -475,13 +558,21 @@ TEST(CurveDeformer, BadUseIsRefused)
     CurveDeformer session(bar.mesh);
     EXPECT_NE(error_of([&] { session.pose({quarter_arc(1.0, 10)}); }).find("call set_curves first"),
               std::string::npos);
-    EXPECT_NE(error_of([&] { session.set_curves({{bar.curve.front()}}); }).find("curve 0 has 1 vertices"),
-              std::string::npos);
-    EXPECT_NE(error_of([&] { session.set_curves({bar.curve}, {bar.curve[3]}); }).find("fixed vertex"),
-              std::string::npos);
+    EXPECT_NE(
+        error_of([&] { session.set_curves({{bar.curve.front()}}); }).find("curve 0 has 1 vertices"),
+        std::string::npos);
+    EXPECT_NE(
+        error_of([&] { session.set_curves({bar.curve}, {bar.curve[3]}); }).find("fixed vertex"),
+        std::string::npos);
     session.set_curves({bar.curve}, bar.fixed);
-    EXPECT_NE(error_of([&] { session.pose({}); }).find("0 targets for 1 curves"), std::string::npos);
-    EXPECT_NE(error_of([&] { session.pose({polyline({{0, 0}})}); }).find("curve 0: "), std::string::npos);
+    EXPECT_NE(error_of([&] { session.pose({}); }).find("0 targets for 1 curves"),
+              std::string::npos);
+    EXPECT_NE(error_of(
+                  [&] {
+                      session.pose({polyline({{0, 0}})});
+                  })
+                  .find("curve 0: "),
+              std::string::npos);
     CurveOptions bad;
     bad.transforms.max_scale = 0.1;
     EXPECT_NE(error_of([&] { const CurveDeformer refused(bar.mesh, bad); }).find("scale range"),

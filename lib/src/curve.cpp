@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <numeric>
@@ -37,7 +38,8 @@ struct PathTree
 PathTree shortest_paths(const Mesh& mesh, const VertexIndices& sources, int stop = -1)
 {
     const std::size_t n = mesh.n_vertices();
-    PathTree tree{std::vector<double>(n, kInfinity), std::vector<int>(n, -1), std::vector<int>(n, -1)};
+    PathTree tree{std::vector<double>(n, kInfinity), std::vector<int>(n, -1),
+                  std::vector<int>(n, -1)};
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
     for (int s : sources)
@@ -95,7 +97,8 @@ double mean_edge_length(const Mesh& mesh)
     for (const Mesh::EdgeHandle e : mesh.edges())
     {
         const Mesh::HalfedgeHandle h = mesh.halfedge_handle(e, 0);
-        sum += (point(mesh, mesh.to_vertex_handle(h)) - point(mesh, mesh.from_vertex_handle(h))).norm();
+        sum += (point(mesh, mesh.to_vertex_handle(h)) - point(mesh, mesh.from_vertex_handle(h)))
+                   .norm();
     }
     return mesh.n_edges() == 0 ? 0.0 : sum / static_cast<double>(mesh.n_edges());
 }
@@ -119,9 +122,10 @@ ScreenPlane ScreenPlane::from_view(double azimuth, double elevation)
     // The axes `render` draws with (render/src/renderer.cpp, view_rotation): straight down (up)
     // +y cannot be up on the screen, so the far side, −z (+z), is.
     const Vec3 towards(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
-    const Vec3 world_up = std::abs(towards.y()) > 1.0 - 1e-9
-                              ? Vec3(Vec3(-std::sin(a), 0.0, -std::cos(a)) * (towards.y() > 0 ? 1.0 : -1.0))
-                              : Vec3(Vec3::UnitY());
+    const Vec3 world_up =
+        std::abs(towards.y()) > 1.0 - 1e-9
+            ? Vec3(Vec3(-std::sin(a), 0.0, -std::cos(a)) * (towards.y() > 0 ? 1.0 : -1.0))
+            : Vec3(Vec3::UnitY());
     ScreenPlane plane;
     plane.towards = towards;
     plane.right = world_up.cross(towards).normalized();
@@ -183,13 +187,16 @@ Polyline read_polyline(std::istream& in, std::string_view source)
     Eigen::Index columns = 0;
     for_each_token(
         in,
-        [&](std::string_view word, int line) {
+        [&](std::string_view word, int line)
+        {
             double v = 0.0;
             if (!parse_number(word, v))
-                throw InvalidInput(at(source, line) + "'" + std::string(word) + "' is not a finite number");
+                throw InvalidInput(at(source, line) + "'" + std::string(word) +
+                                   "' is not a finite number");
             point.push_back(v);
         },
-        [&](int line) {
+        [&](int line)
+        {
             if (point.empty())
                 return;
             const auto n = static_cast<Eigen::Index>(point.size());
@@ -219,7 +226,8 @@ VertexIndices read_curve_ids(std::istream& in, std::string_view source)
     VertexIndices ids;
     for_each_token(
         in,
-        [&](std::string_view word, int line) {
+        [&](std::string_view word, int line)
+        {
             int id = -1;
             const auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), id);
             if (ec != std::errc() || ptr != word.data() + word.size() || id < 0)
@@ -229,6 +237,30 @@ VertexIndices read_curve_ids(std::istream& in, std::string_view source)
         },
         [](int) {});
     return ids;
+}
+
+namespace {
+
+std::ifstream open_text(const std::filesystem::path& file)
+{
+    std::ifstream in(file);
+    if (!in)
+        throw IoError(file.string() + ": cannot open the file");
+    return in;
+}
+
+}  // namespace
+
+Polyline read_polyline(const std::filesystem::path& file)
+{
+    std::ifstream in = open_text(file);
+    return read_polyline(in, file.string());
+}
+
+VertexIndices read_curve_ids(const std::filesystem::path& file)
+{
+    std::ifstream in = open_text(file);
+    return read_curve_ids(in, file.string());
 }
 
 VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAdjacency adjacency)
@@ -246,8 +278,8 @@ VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAd
         seen[i] = 1;
         if (adjacency == CurveAdjacency::Path && k > 0 && !adjacent(mesh, ids[k - 1], i))
             throw InvalidInput("curve_from_ids: vertices " + std::to_string(ids[k - 1]) + " and " +
-                               std::to_string(i) + " (positions " + std::to_string(k - 1) + " and " +
-                               std::to_string(k) + ") share no edge");
+                               std::to_string(i) + " (positions " + std::to_string(k - 1) +
+                               " and " + std::to_string(k) + ") share no edge");
     }
     return ids;
 }
@@ -279,9 +311,9 @@ VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoi
         for (auto it = path.rbegin(); it != path.rend(); ++it)
         {
             if (seen[*it])
-                throw InvalidInput("curve_from_waypoints: the path from waypoint " + std::to_string(a) +
-                                   " to " + std::to_string(b) + " meets the curve again at vertex " +
-                                   std::to_string(*it));
+                throw InvalidInput("curve_from_waypoints: the path from waypoint " +
+                                   std::to_string(a) + " to " + std::to_string(b) +
+                                   " meets the curve again at vertex " + std::to_string(*it));
             seen[*it] = 1;
             curve.push_back(*it);
         }
@@ -294,7 +326,8 @@ std::vector<char> visible_vertices(const Mesh& mesh, const Positions& x, const S
     const TriangleBvh bvh(x, triangles_of(mesh));
     std::vector<char> visible(x.rows(), 0);
     for (Eigen::Index i = 0; i < x.rows(); ++i)
-        visible[i] = !bvh.cast_ray(x.row(i).transpose(), view.towards, kInfinity, static_cast<int>(i));
+        visible[i] =
+            !bvh.cast_ray(x.row(i).transpose(), view.towards, kInfinity, static_cast<int>(i));
     return visible;
 }
 
@@ -302,8 +335,9 @@ VertexIndices curve_from_stroke(const Mesh& mesh, const ScreenPlane& view, const
                                 const StrokeOptions& options)
 {
     if (stroke.rows() < 2 || stroke.cols() != 2)
-        throw InvalidInput("curve_from_stroke: a stroke needs at least 2 screen points (k x 2), got " +
-                           std::to_string(stroke.rows()) + " x " + std::to_string(stroke.cols()));
+        throw InvalidInput(
+            "curve_from_stroke: a stroke needs at least 2 screen points (k x 2), got " +
+            std::to_string(stroke.rows()) + " x " + std::to_string(stroke.cols()));
     if (!stroke.allFinite())
         throw InvalidInput("curve_from_stroke: a stroke point is not finite");
     if (!(options.radius >= 0.0) || !std::isfinite(options.radius))
@@ -339,26 +373,30 @@ VertexIndices curve_from_stroke(const Mesh& mesh, const ScreenPlane& view, const
             }
         }
         if (best <= radius)
-            candidates.push_back({along, view.towards.dot(x.row(i).transpose()), static_cast<int>(i)});
+            candidates.push_back(
+                {along, view.towards.dot(x.row(i).transpose()), static_cast<int>(i)});
     }
     if (!candidates.empty())
     {
         const TriangleBvh bvh(x, triangles_of(mesh));
         candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                        [&](const Candidate& c) {
-                                            return bvh.cast_ray(x.row(c.vertex).transpose(), view.towards,
-                                                                kInfinity, c.vertex)
+                                        [&](const Candidate& c)
+                                        {
+                                            return bvh
+                                                .cast_ray(x.row(c.vertex).transpose(), view.towards,
+                                                          kInfinity, c.vertex)
                                                 .has_value();
                                         }),
                          candidates.end());
     }
     if (candidates.size() < 2)
-        throw InvalidInput("curve_from_stroke: the stroke picks " + std::to_string(candidates.size()) +
-                           " visible vertices within " + std::to_string(radius) +
-                           " of it (a curve needs 2)");
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-        return std::tie(a.along, b.depth, a.vertex) < std::tie(b.along, a.depth, b.vertex);
-    });
+        throw InvalidInput("curve_from_stroke: the stroke picks " +
+                           std::to_string(candidates.size()) + " visible vertices within " +
+                           std::to_string(radius) + " of it (a curve needs 2)");
+    std::sort(
+        candidates.begin(), candidates.end(),
+        [](const Candidate& a, const Candidate& b)
+        { return std::tie(a.along, b.depth, a.vertex) < std::tie(b.along, a.depth, b.vertex); });
     VertexIndices curve;
     curve.reserve(candidates.size());
     for (const Candidate& c : candidates)

@@ -51,8 +51,9 @@ CurvePose CurveDeformer::pose(const std::vector<Polyline>& targets) const
     if (curves_.empty())
         throw InvalidInput("CurveDeformer::pose: no curves (call set_curves first)");
     if (targets.size() != curves_.size())
-        throw InvalidInput("CurveDeformer::pose: " + std::to_string(targets.size()) + " targets for " +
-                           std::to_string(curves_.size()) + " curves (one target polyline per curve)");
+        throw InvalidInput("CurveDeformer::pose: " + std::to_string(targets.size()) +
+                           " targets for " + std::to_string(curves_.size()) +
+                           " curves (one target polyline per curve)");
     const Positions& P = deformer_.rest_positions();
     std::vector<std::vector<HandleTransform>> local(curves_.size());
     Eigen::Index n_handle = 0;
@@ -94,7 +95,8 @@ CurvePose CurveDeformer::pose(const std::vector<Polyline>& targets) const
     double sum = 0.0;
     for (std::size_t k = 0; k < handle.size(); ++k)
     {
-        const double e = (out.positions.row(handle[k]) - out.targets.row(static_cast<Eigen::Index>(k))).norm();
+        const double e =
+            (out.positions.row(handle[k]) - out.targets.row(static_cast<Eigen::Index>(k))).norm();
         out.max_error = std::max(out.max_error, e);
         sum += e * e;
     }

@@ -81,7 +81,8 @@ Polyline resample_by_arc_length(const Polyline& polyline, const std::vector<doub
         else if (t == 1.0)
             out.row(static_cast<Eigen::Index>(k)) = polyline.row(j + 1);
         else
-            out.row(static_cast<Eigen::Index>(k)) = polyline.row(j) + t * (polyline.row(j + 1) - polyline.row(j));
+            out.row(static_cast<Eigen::Index>(k)) =
+                polyline.row(j) + t * (polyline.row(j + 1) - polyline.row(j));
     }
     return out;
 }
@@ -89,17 +90,19 @@ Polyline resample_by_arc_length(const Polyline& polyline, const std::vector<doub
 Positions curve_targets(const Positions& rest, const Polyline& target, const ScreenPlane& view)
 {
     if (target.rows() < 2 || (target.cols() != 2 && target.cols() != 3))
-        throw InvalidInput("curve_targets: a target needs at least 2 points of 2 or 3 coordinates, got " +
-                           shape(target));
+        throw InvalidInput(
+            "curve_targets: a target needs at least 2 points of 2 or 3 coordinates, got " +
+            shape(target));
     if (!target.allFinite())
         for (Eigen::Index j = 0; j < target.rows(); ++j)
             if (!target.row(j).allFinite())
-                throw InvalidInput("curve_targets: target point " + std::to_string(j) + " is not finite");
+                throw InvalidInput("curve_targets: target point " + std::to_string(j) +
+                                   " is not finite");
     if (rest.rows() < 2)
         throw InvalidInput("curve_targets: a curve needs at least 2 vertices, got " +
                            std::to_string(rest.rows()));
     const bool screen = target.cols() == 2;
-    Eigen::MatrixXd seen(rest.rows(), target.cols());  // the rest curve where the target lives
+    Eigen::MatrixXd seen(rest.rows(), target.cols()); // the rest curve where the target lives
     for (Eigen::Index i = 0; i < rest.rows(); ++i)
         seen.row(i) = screen ? Eigen::RowVectorXd(view.project(rest.row(i).transpose()).transpose())
                              : Eigen::RowVectorXd(rest.row(i));
@@ -119,7 +122,8 @@ Positions curve_targets(const Positions& rest, const Polyline& target, const Scr
         return q;
     Positions lifted(rest.rows(), 3);
     for (Eigen::Index i = 0; i < rest.rows(); ++i)
-        lifted.row(i) = view.lift(q.row(i).transpose(), view.towards.dot(rest.row(i).transpose())).transpose();
+        lifted.row(i) =
+            view.lift(q.row(i).transpose(), view.towards.dot(rest.row(i).transpose())).transpose();
     return lifted;
 }
 
@@ -128,20 +132,23 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
                                               const CurveTransformOptions& options)
 {
     if (rest.rows() != targets.rows() || rest.rows() < 2)
-        throw InvalidInput("curve_transforms: " + std::to_string(rest.rows()) + " curve points and " +
-                           std::to_string(targets.rows()) + " targets (at least 2 each, as many)");
+        throw InvalidInput("curve_transforms: " + std::to_string(rest.rows()) +
+                           " curve points and " + std::to_string(targets.rows()) +
+                           " targets (at least 2 each, as many)");
     if (!(options.min_scale > 0.0) || !(options.max_scale >= options.min_scale) ||
         !std::isfinite(options.max_scale))
-        throw InvalidInput("curve_transforms: the scale range must satisfy 0 < min_scale <= max_scale "
-                           "(finite)");
+        throw InvalidInput(
+            "curve_transforms: the scale range must satisfy 0 < min_scale <= max_scale "
+            "(finite)");
     const Eigen::Index n = rest.rows();
     Eigen::MatrixXd p(n, screen ? 2 : 3), q(n, screen ? 2 : 3);
     for (Eigen::Index i = 0; i < n; ++i)
     {
         p.row(i) = screen ? Eigen::RowVectorXd(screen->project(rest.row(i).transpose()).transpose())
                           : Eigen::RowVectorXd(rest.row(i));
-        q.row(i) = screen ? Eigen::RowVectorXd(screen->project(targets.row(i).transpose()).transpose())
-                          : Eigen::RowVectorXd(targets.row(i));
+        q.row(i) = screen
+                       ? Eigen::RowVectorXd(screen->project(targets.row(i).transpose()).transpose())
+                       : Eigen::RowVectorXd(targets.row(i));
     }
     const Eigen::MatrixXd tp = tangents(p), tq = tangents(q);
     const double scale_p = std::max(arc_lengths(p).back(), arc_lengths(q).back());
@@ -149,8 +156,8 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
     for (Eigen::Index i = 0; i < n; ++i)
     {
         HandleTransform& t = out[i];
-        const bool directed = tp.row(i).norm() > kNullTangent * scale_p &&
-                              tq.row(i).norm() > kNullTangent * scale_p;
+        const bool directed =
+            tp.row(i).norm() > kNullTangent * scale_p && tq.row(i).norm() > kNullTangent * scale_p;
         if (directed && screen)
         {
             const Eigen::Vector2d a = tp.row(i).transpose(), b = tq.row(i).transpose();
@@ -158,8 +165,8 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
             t.rotation = Eigen::AngleAxisd(angle, screen->towards);
         }
         else if (directed)
-            t.rotation = Eigen::AngleAxisd(
-                Eigen::Quaterniond::FromTwoVectors(Vec3(tp.row(i).transpose()), Vec3(tq.row(i).transpose())));
+            t.rotation = Eigen::AngleAxisd(Eigen::Quaterniond::FromTwoVectors(
+                Vec3(tp.row(i).transpose()), Vec3(tq.row(i).transpose())));
         double sigma = 1.0;
         if (options.scaling != CurveScaling::Off)
         {
@@ -195,7 +202,8 @@ std::vector<Mat3> propagate_curve_transforms(const CurveField& field,
         if (static_cast<std::size_t>(c) >= blends.size() ||
             static_cast<std::size_t>(field.position[i]) >= blends[c].size())
             throw InvalidInput("propagate_curve_transforms: no local transform for position " +
-                               std::to_string(field.position[i]) + " of curve " + std::to_string(c));
+                               std::to_string(field.position[i]) + " of curve " +
+                               std::to_string(c));
         out[i] = blends[c][field.position[i]](field.strength.strength[i]);
     }
     return out;

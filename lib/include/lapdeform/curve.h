@@ -41,6 +41,7 @@
 #include <lapdeform/transform.h>
 #include <lapdeform/types.h>
 
+#include <filesystem>
 #include <istream>
 #include <optional>
 #include <string_view>
@@ -54,9 +55,10 @@ using Polyline = Eigen::MatrixXd;
 /// An orthographic camera's axes, as `render`'s views give them.
 struct ScreenPlane
 {
-    Vec3 right = Vec3::UnitX();    ///< screen x
-    Vec3 up = Vec3::UnitY();       ///< screen y
-    Vec3 towards = Vec3::UnitZ();  ///< from the scene towards the camera; the camera looks along −towards
+    Vec3 right = Vec3::UnitX(); ///< screen x
+    Vec3 up = Vec3::UnitY();    ///< screen y
+    Vec3 towards =
+        Vec3::UnitZ(); ///< from the scene towards the camera; the camera looks along −towards
 
     /// The camera from azimuth `azimuth` (degrees about +y, from +z towards +x) and elevation
     /// `elevation` (degrees above the x–z plane), +y up on the screen (−z when looking straight
@@ -94,11 +96,19 @@ Polyline read_polyline(std::istream& in, std::string_view source);
 /// \throw InvalidInput naming `source` and the line on a token that is not a non-negative integer.
 VertexIndices read_curve_ids(std::istream& in, std::string_view source);
 
+/// `read_polyline` of a file, named in messages.
+/// \throw IoError naming `file` when it cannot be opened; InvalidInput as `read_polyline`.
+Polyline read_polyline(const std::filesystem::path& file);
+
+/// `read_curve_ids` of a file, named in messages.
+/// \throw IoError naming `file` when it cannot be opened; InvalidInput as `read_curve_ids`.
+VertexIndices read_curve_ids(const std::filesystem::path& file);
+
 /// Whether consecutive curve vertices must share an edge.
 enum class CurveAdjacency
 {
-    Path,      ///< consecutive vertices share a mesh edge (a path over the mesh); the default
-    Sequence,  ///< any ordered vertices (as a stroke picks them)
+    Path,     ///< consecutive vertices share a mesh edge (a path over the mesh); the default
+    Sequence, ///< any ordered vertices (as a stroke picks them)
 };
 
 /// A control curve from ordered vertex ids.
@@ -127,8 +137,8 @@ std::vector<char> visible_vertices(const Mesh& mesh, const Positions& x, const S
 /// Options of `curve_from_stroke`.
 struct StrokeOptions
 {
-    double radius = 0.0;  ///< screen distance within which a vertex is picked, in mesh units,
-                          ///< > 0; default 0: half the mesh's mean edge length
+    double radius = 0.0; ///< screen distance within which a vertex is picked, in mesh units,
+                         ///< > 0; default 0: half the mesh's mean edge length
 };
 
 /// A control curve from a stroke drawn in a view: the visible vertices projecting within
@@ -159,22 +169,23 @@ Polyline resample_by_arc_length(const Polyline& polyline, const std::vector<doub
 /// \throw InvalidInput when the target has fewer than 2 points, neither 2 nor 3 columns, a point
 ///        that is not finite, or zero length; when the rest curve has fewer than 2 points or zero
 ///        length (in the screen plane, for a 2D target: a curve seen end-on).
-Positions curve_targets(const Positions& rest, const Polyline& target, const ScreenPlane& view = {});
+Positions curve_targets(const Positions& rest, const Polyline& target,
+                        const ScreenPlane& view = {});
 
 /// How the local transforms scale.
 enum class CurveScaling
 {
-    On,       ///< σ_i, the ratio of target to rest length about vertex i; the default
-    Off,      ///< σ_i = 1: rotations only
-    Clamped,  ///< σ_i clamped to [min_scale, max_scale]
+    On,      ///< σ_i, the ratio of target to rest length about vertex i; the default
+    Off,     ///< σ_i = 1: rotations only
+    Clamped, ///< σ_i clamped to [min_scale, max_scale]
 };
 
 /// Options of `curve_transforms`.
 struct CurveTransformOptions
 {
-    CurveScaling scaling = CurveScaling::On;  ///< default: on
-    double min_scale = 0.5;  ///< lower clamp of `CurveScaling::Clamped`, > 0; default 0.5
-    double max_scale = 2.0;  ///< upper clamp, ≥ min_scale; default 2
+    CurveScaling scaling = CurveScaling::On; ///< default: on
+    double min_scale = 0.5; ///< lower clamp of `CurveScaling::Clamped`, > 0; default 0.5
+    double max_scale = 2.0; ///< upper clamp, ≥ min_scale; default 2
 };
 
 /// The local transform of every curve vertex: the rotation taking its rest tangent to its target
@@ -193,10 +204,11 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
 /// Which curve vertex each mesh vertex follows, and how strongly.
 struct CurveField
 {
-    std::vector<int> curve;     ///< #V: the nearest curve (index into the curves), −1 if unreachable
-    std::vector<int> position;  ///< #V: the nearest vertex's position along that curve, −1 if unreachable
-    StrengthField strength;     ///< `strength_field` of the curves' union, fixed set as given
-    std::vector<char> fixed;    ///< #V flags of the fixed set
+    std::vector<int> curve; ///< #V: the nearest curve (index into the curves), −1 if unreachable
+    std::vector<int>
+        position; ///< #V: the nearest vertex's position along that curve, −1 if unreachable
+    StrengthField strength;  ///< `strength_field` of the curves' union, fixed set as given
+    std::vector<char> fixed; ///< #V flags of the fixed set
 };
 
 /// The field of `curves`: the nearest curve vertex by shortest paths over edge lengths (of equally
@@ -231,18 +243,18 @@ struct CurveOptions
 /// What a curve session has done.
 struct CurveStatistics
 {
-    int factorizations = 0;  ///< successful `set_curves` calls (each factors the system once)
-    int poses = 0;           ///< successful `pose` calls
+    int factorizations = 0; ///< successful `set_curves` calls (each factors the system once)
+    int poses = 0;          ///< successful `pose` calls
 };
 
 /// One posed frame.
 struct CurvePose
 {
-    Positions positions;      ///< #V × 3 deformed positions
-    Positions targets;        ///< the curve vertices' targets, curves concatenated (n × 3)
-    double max_error = 0.0;   ///< max over the curve vertices of ‖x_i − q_i‖, mesh units
-    double rms_error = 0.0;   ///< root mean square of the same distances
-    PoseStatistics statistics;  ///< the solve's refinement and volume statistics
+    Positions positions;       ///< #V × 3 deformed positions
+    Positions targets;         ///< the curve vertices' targets, curves concatenated (n × 3)
+    double max_error = 0.0;    ///< max over the curve vertices of ‖x_i − q_i‖, mesh units
+    double rms_error = 0.0;    ///< root mean square of the same distances
+    PoseStatistics statistics; ///< the solve's refinement and volume statistics
 };
 
 /// An interactive curve-editing session on a `Deformer`: the curve vertices are its handle (in
@@ -285,7 +297,7 @@ class CurveDeformer
     Deformer deformer_;
     std::vector<VertexIndices> curves_;
     CurveField field_;
-    mutable CurveStatistics statistics_;  // counts poses, which do not change the session
+    mutable CurveStatistics statistics_; // counts poses, which do not change the session
 };
 
 /// One-off curve edit: a `CurveDeformer` set up and posed once.

@@ -1,0 +1,236 @@
+// `lapdeform curve`: a control curve driven to target polylines, one factorisation for every frame.
+
+#include "arguments.h"
+#include "commands.h"
+#include "edit.h"
+#include "output.h"
+
+#include <lapdeform/curve.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace lapdeform::cli {
+
+namespace {
+
+struct CurveArguments
+{
+    EditArguments edit;
+    std::string output;
+    std::string curve;
+    std::vector<std::string> targets;
+    std::string view = "front";
+    double stroke_radius = 0.0;
+    std::string scale = "on";
+    std::string report;
+};
+
+// `ids:FILE`, `path:I,J,K` or `stroke:FILE`, as a curve of `mesh`.
+VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const ScreenPlane& view)
+{
+    const std::size_t colon = a.curve.find(':');
+    const std::string kind = a.curve.substr(0, colon);
+    const std::string value = colon == std::string::npos ? "" : a.curve.substr(colon + 1);
+    try
+    {
+        if (kind == "ids")
+            return curve_from_ids(mesh, read_curve_ids(std::filesystem::path(value)));
+        if (kind == "path")
+        {
+            std::string spaced = value;
+            std::replace(spaced.begin(), spaced.end(), ',', ' ');
+            std::istringstream in(spaced);
+            return curve_from_waypoints(mesh, read_curve_ids(in, "path"));
+        }
+        if (kind == "stroke")
+            return curve_from_stroke(mesh, view, read_polyline(std::filesystem::path(value)),
+                                     {a.stroke_radius});
+    }
+    catch (const InvalidInput& e)
+    {
+        throw InvalidInput("--curve '" + a.curve + "': " + e.what());
+    }
+    throw InvalidInput("--curve '" + a.curve + "': expected ids:FILE, path:I,J,K or stroke:FILE");
+}
+
+// Every --target: a file, or a folder whose files are frames in name order.
+std::vector<std::filesystem::path> target_files(const std::vector<std::string>& targets)
+{
+    std::vector<std::filesystem::path> files;
+    for (const std::string& t : targets)
+    {
+        std::vector<std::filesystem::path> in_folder;
+        if (!std::filesystem::is_directory(t))
+            in_folder.emplace_back(t);
+        else
+        {
+            for (const auto& entry : std::filesystem::directory_iterator(t))
+                if (entry.is_regular_file())
+                    in_folder.push_back(entry.path());
+        }
+        if (in_folder.empty())
+            throw InvalidInput("--target '" + t + "': the folder has no file");
+        std::sort(in_folder.begin(), in_folder.end());
+        files.insert(files.end(), in_folder.begin(), in_folder.end());
+    }
+    return files;
+}
+
+CurveTransformOptions parse_scale(const std::string& text)
+{
+    CurveTransformOptions o;
+    const std::size_t comma = text.find(',');
+    if (text == "on" || text == "off")
+        o.scaling = text == "on" ? CurveScaling::On : CurveScaling::Off;
+    else if (text.rfind("clamped:", 0) != 0 || comma == std::string::npos)
+        throw InvalidInput("--scale '" + text + "': expected on, off or clamped:MIN,MAX");
+    else
+    {
+        o.scaling = CurveScaling::Clamped;
+        o.min_scale = parse_number("--scale", text.substr(8, comma - 8));
+        o.max_scale = parse_number("--scale", text.substr(comma + 1));
+        if (!(o.min_scale > 0.0 && o.max_scale >= o.min_scale))
+            throw InvalidInput("--scale '" + text + "': expected 0 < MIN <= MAX");
+    }
+    return o;
+}
+
+void run(const CurveArguments& a, const CLI::App& command)
+{
+    const Log log(a.edit.quiet);
+    CurveOptions options;
+    options.deformation = deformation_options(a.edit, command);
+    options.view = parse_screen_plane(a.view);
+    options.transforms = parse_scale(a.scale);
+    if (!a.edit.region.empty())
+        throw InvalidInput("--roi: curve moves the whole mesh (use --fixed to hold a part)");
+    // Every target is read and every path checked before the mesh is loaded.
+    const std::vector<std::filesystem::path> files = target_files(a.targets);
+    std::vector<Polyline> targets;
+    for (const auto& file : files)
+        targets.push_back(read_polyline(file));
+    Outputs outputs(a.edit.input);
+    const auto frames = frame_paths(a.output, static_cast<int>(targets.size()));
+    for (const auto& path : frames)
+        outputs.add(path, "--output", true);
+    if (!a.report.empty())
+        outputs.add(a.report, "--report", false);
+
+    const Edit edit = load_edit(a.edit, log);
+    const Mesh& mesh = edit.file.mesh;
+    const VertexIndices curve = parse_curve(a, mesh, options.view);
+    // A fixed selection that reaches the curve (a group sharing its first ring) yields it.
+    VertexIndices fixed;
+    for (int i : edit.fixed)
+        if (std::find(curve.begin(), curve.end(), i) == curve.end())
+            fixed.push_back(i);
+    if (fixed.size() < edit.fixed.size())
+        log.line("note: " + std::to_string(edit.fixed.size() - fixed.size()) +
+                 " vertices of --fixed are on the curve and follow it");
+    auto start = Clock::now();
+    std::optional<CurveDeformer> session;
+    try
+    {
+        session.emplace(mesh, options);
+        session->set_curves({curve}, fixed);
+    }
+    catch (const InvalidInput& e)
+    {
+        throw InvalidInput((session ? "--curve/--fixed: " : a.edit.input + ": ") + e.what());
+    }
+    const double setup_ms = milliseconds_since(start);
+    const Deformer& deformer = session->deformer();
+    log.line("setup    curve of " + std::to_string(curve.size()) + " vertices, " +
+             std::to_string(deformer.unknowns()) + " unknowns factored in " + format_ms(setup_ms));
+
+    nlohmann::json records = nlohmann::json::array();
+    std::vector<double> pose_ms;
+    Mesh result = mesh;
+    for (std::size_t k = 0; k < targets.size(); ++k)
+    {
+        start = Clock::now();
+        CurvePose pose;
+        try
+        {
+            pose = session->pose({targets[k]});
+        }
+        catch (const InvalidInput& e)
+        {
+            throw InvalidInput("--target '" + files[k].string() + "': " + e.what());
+        }
+        pose_ms.push_back(milliseconds_since(start));
+        set_positions(result, pose.positions);
+        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
+        records.push_back({{"target", files[k].string()}, {"output", frames[k].string()},
+                           {"pose_ms", pose_ms.back()}, {"max_error", pose.max_error},
+                           {"rms_error", pose.rms_error}});
+        log.line("pose     " + std::to_string(k + 1) + "/" + std::to_string(targets.size()) +
+                 " in " + format_ms(pose_ms.back()) + ", curve off its target by max " +
+                 format_number(pose.max_error) + ", rms " + format_number(pose.rms_error) +
+                 " -> " + frames[k].string());
+    }
+    if (!a.report.empty())
+    {
+        nlohmann::json o = options_json(options.deformation);
+        o.update({{"curve", a.curve}, {"view", a.view}, {"scale", a.scale},
+                  {"fixed", a.edit.fixed}, {"stroke_radius", a.stroke_radius}});
+        const nlohmann::json solver = {{"backend", to_string(deformer.solver().kind())},
+                                       {"unknowns", deformer.unknowns()},
+                                       {"factorizations", session->statistics().factorizations}};
+        const nlohmann::json timings = {{"load", edit.load_ms}, {"setup", setup_ms},
+                                        {"pose_median", median(pose_ms)}, {"pose", pose_ms}};
+        outputs.write_json(a.report, {{"input", a.edit.input}, {"vertices", mesh.n_vertices()},
+                                      {"faces", mesh.n_faces()}, {"curve", curve},
+                                      {"fixed_count", fixed.size()}, {"options", o},
+                                      {"solver", solver}, {"timings_ms", timings},
+                                      {"frames", records}});
+    }
+    outputs.commit();
+    if (!a.report.empty())
+        log.line("report   " + a.report);
+}
+
+}  // namespace
+
+void add_curve_command(CLI::App& app)
+{
+    auto args = std::make_shared<CurveArguments>();
+    CLI::App* cmd = app.add_subcommand(
+        "curve", "Deform a mesh by a control curve driven to target polylines, one mesh a target.");
+    cmd->footer(
+        "Curves: ids:FILE (vertex ids in order along mesh edges, '#' comments), path:I,J,K "
+        "(waypoints joined by shortest paths), stroke:FILE (x y points in --view: the visible "
+        "vertices within --stroke-radius of it, in its order).\n"
+        "Targets: one point a line, x y in --view's plane (front: x right, y up; the curve keeps "
+        "its depth) or x y z, matched to the curve by arc length. Several --target files, or a "
+        "folder of them in name order, are frames: OUTPUT_000.ext, ... on one factorisation.\n"
+        "Example: lapdeform curve creature.obj -o curled.obj --curve path:170,2724 --view side "
+        "--target curl.txt --fixed group:body");
+    add_edit_options(*cmd, args->edit, EditOptionSet{false, true, true});
+    cmd->remove_option(cmd->get_option("--handle"));  // the curve takes the handle's place
+    cmd->add_option("-o,--output", args->output, "Output mesh (frames: numbered)")
+        ->required();
+    cmd->add_option("--curve", args->curve, "Control curve: ids:FILE, path:I,J,K or stroke:FILE")
+        ->required();
+    cmd->add_option("--target", args->targets, "Target polyline file or folder (frames)")
+        ->required();
+    cmd->add_option("--view", args->view, "Plane of 2D targets: front, side, top, AZ,EL")
+        ->capture_default_str();
+    cmd->add_option("--stroke-radius", args->stroke_radius,
+                    "Screen distance of a stroke's vertices, mesh units (0: half the mean edge)")
+        ->capture_default_str();
+    cmd->add_option("--scale", args->scale, "Local transforms' scale: on, off or clamped:MIN,MAX")
+        ->capture_default_str();
+    cmd->add_option("--report", args->report, "JSON report: options, timings, errors");
+    cmd->callback([args, cmd] { run(*args, *cmd); });
+}
+
+}  // namespace lapdeform::cli
