@@ -7,6 +7,7 @@
 
 #include <lapdeform/curve.h>
 #include <lapdeform/errors.h>
+#include <lapdeform/metrics.h>
 #include <lapdeform/shapes.h>
 
 #include <Eigen/Geometry>
@@ -525,6 +526,23 @@ TEST(CurveDeformer, BentBarFollowsItsArcAndKeepsTheFixedEnd)
         const Vec3 last = pose.positions.row(bar.curve.back()).transpose();
         const Vec3 before = pose.positions.row(bar.curve[bar.curve.size() - 2]).transpose();
         EXPECT_LT((last - before).normalized().dot(Vec3::UnitY()), -0.9);
+    }
+}
+
+TEST(CurveDeformer, PreservedVolumeHoldsUnderABend)
+{
+    const BarCurve bar;
+    const double rest = signed_volume(bar.mesh);
+    for (const Method method : {Method::Surface, Method::Volumetric})
+    {
+        CurveOptions options;
+        options.deformation.method = method;
+        options.deformation.preserve_volume = true;
+        options.deformation.rotation_iterations = 2;
+        const CurvePose pose =
+            curve_deform(bar.mesh, {bar.curve}, {quarter_arc(EIGEN_PI / 2, 200)}, bar.fixed, options);
+        EXPECT_NEAR(signed_volume(bar.mesh, pose.positions) / rest, 1.0, kExact);
+        EXPECT_GT(pose.statistics.volume_solves, 0);
     }
 }
 

@@ -138,7 +138,7 @@ std::vector<char> visible_vertices(const Mesh& mesh, const Positions& x, const S
 struct StrokeOptions
 {
     double radius = 0.0; ///< screen distance within which a vertex is picked, in mesh units,
-                         ///< > 0; default 0: half the mesh's mean edge length
+                         ///< ≥ 0; 0 (the default): half the mesh's mean edge length
 };
 
 /// A control curve from a stroke drawn in a view: the visible vertices projecting within
