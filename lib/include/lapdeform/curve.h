@@ -55,10 +55,10 @@ using Polyline = Eigen::MatrixXd;
 /// An orthographic camera's axes, as `render`'s views give them.
 struct ScreenPlane
 {
-    Vec3 right = Vec3::UnitX(); ///< screen x
-    Vec3 up = Vec3::UnitY();    ///< screen y
-    Vec3 towards =
-        Vec3::UnitZ(); ///< from the scene towards the camera; the camera looks along −towards
+    Vec3 right = Vec3::UnitX();    ///< screen x; default (front) +x
+    Vec3 up = Vec3::UnitY();       ///< screen y; default +y
+    Vec3 towards = Vec3::UnitZ();  ///< from the scene towards the camera, which looks along
+                                   ///< −towards; default +z
 
     /// The camera from azimuth `azimuth` (degrees about +y, from +z towards +x) and elevation
     /// `elevation` (degrees above the x–z plane), +y up on the screen (−z when looking straight
@@ -204,11 +204,12 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
 /// Which curve vertex each mesh vertex follows, and how strongly.
 struct CurveField
 {
-    std::vector<int> curve; ///< #V: the nearest curve (index into the curves), −1 if unreachable
-    std::vector<int>
-        position; ///< #V: the nearest vertex's position along that curve, −1 if unreachable
-    StrengthField strength;  ///< `strength_field` of the curves' union, fixed set as given
-    std::vector<char> fixed; ///< #V flags of the fixed set
+    std::vector<int> curve;     ///< #V: the nearest curve (an index into the curves); −1 where
+                                ///< no curve is reachable
+    std::vector<int> position;  ///< #V: that curve vertex's position along its curve; −1 where
+                                ///< no curve is reachable
+    StrengthField strength;     ///< `strength_field` of the curves' union, fixed set as given
+    std::vector<char> fixed;    ///< #V flags of the fixed set
 };
 
 /// The field of `curves`: the nearest curve vertex by shortest paths over edge lengths (of equally
@@ -224,7 +225,7 @@ CurveField curve_field(const Mesh& mesh, const std::vector<VertexIndices>& curve
 /// unreachable vertices.
 /// \param local one list per curve, as long as the curve
 /// \return #V matrices
-/// \throw InvalidInput when the lists do not match the field's curves.
+/// \throw InvalidInput when a vertex's nearest curve or position has no local transform.
 std::vector<Mat3> propagate_curve_transforms(const CurveField& field,
                                              const std::vector<std::vector<HandleTransform>>& local,
                                              Interpolation interpolation);
