@@ -5,6 +5,7 @@ add_executable(lapdeform_driver
   main.cpp
   arguments.cpp
   deform_command.cpp
+  curve_command.cpp
   compare_command.cpp
   compare_table.cpp
   field_command.cpp

@@ -17,6 +17,9 @@ add_library(lapdeform
   src/predicates.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
+  src/curve.cpp
+  src/curve_target.cpp
+  src/curve_deformer.cpp
   src/detail/cubic.cpp
   src/detail/signed_volume.cpp
   src/detail/multifrontal_lu.cpp
