@@ -17,8 +17,6 @@ add_library(lapdeform
   src/volumetric_graph.cpp
   src/detail/cubic.cpp
   src/detail/signed_volume.cpp
-  src/detail/multifrontal_lu.cpp
-  src/detail/sparse_symbolic.cpp
 )
 add_library(lapdeform::lapdeform ALIAS lapdeform)
 target_include_directories(lapdeform PUBLIC
@@ -29,24 +27,27 @@ find_package(Threads REQUIRED)
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
   PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)
-# CHOLMOD (SuiteSparse) back ends of the solver module: optional. Its supernodal module is GPL:
-# a lapdeform built with it is distributed under the GPL's terms (see solver.h).
+# SuiteSparse back ends of the solver module, CHOLMOD's Cholesky and UMFPACK's LU: optional.
+# CHOLMOD's supernodal module and UMFPACK are GPL: a lapdeform built with them is distributed
+# under the GPL's terms (see solver.h).
 find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h)
 find_library(CHOLMOD_LIBRARY cholmod)
-if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY)
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse)  # as Eigen's UmfPackSupport includes it
+find_library(UMFPACK_LIBRARY umfpack)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_INCLUDE_DIR AND UMFPACK_LIBRARY)
   set(cholmod_found ON)
 else()
   set(cholmod_found OFF)
 endif()
-option(LAPDEFORM_WITH_CHOLMOD "Build the CHOLMOD solver back ends (libsuitesparse-dev; GPL)" ${cholmod_found})
+option(LAPDEFORM_WITH_CHOLMOD "Build the SuiteSparse solver back ends, CHOLMOD and UMFPACK (libsuitesparse-dev; GPL)" ${cholmod_found})
 if(LAPDEFORM_WITH_CHOLMOD)
   if(NOT cholmod_found)
-    message(FATAL_ERROR "LAPDEFORM_WITH_CHOLMOD is ON but CHOLMOD was not found (libsuitesparse-dev)")
+    message(FATAL_ERROR "LAPDEFORM_WITH_CHOLMOD is ON but CHOLMOD or UMFPACK was not found (libsuitesparse-dev)")
   endif()
-  target_sources(lapdeform PRIVATE src/detail/cholmod_factor.cpp src/detail/prefault.cpp)
-  target_include_directories(lapdeform SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR})
-  # A full path, so the installed package links it too (the static library needs it).
-  target_link_libraries(lapdeform PRIVATE ${CHOLMOD_LIBRARY})
+  target_sources(lapdeform PRIVATE src/detail/cholmod_factor.cpp)
+  target_include_directories(lapdeform SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR} ${UMFPACK_INCLUDE_DIR})
+  # Full paths, so the installed package links them too (the static library needs them).
+  target_link_libraries(lapdeform PRIVATE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY})
   # libgomp, the OpenMP runtime CHOLMOD runs on, whatever the compiler's own: its loops are kept
   # on the calling thread through it (src/detail/cholmod_factor.cpp).
   find_library(GOMP_LIBRARY NAMES libgomp.so.1)  # not "gomp": LLVM ships a libgomp.so that is its libomp
@@ -55,9 +56,9 @@ if(LAPDEFORM_WITH_CHOLMOD)
                         "(libgomp1); or configure with -DLAPDEFORM_WITH_CHOLMOD=OFF")
   endif()
   target_link_libraries(lapdeform PRIVATE ${GOMP_LIBRARY})
-  message(STATUS "lapdeform: CHOLMOD solver back ends on (${CHOLMOD_LIBRARY})")
+  message(STATUS "lapdeform: SuiteSparse solver back ends on (${CHOLMOD_LIBRARY}, ${UMFPACK_LIBRARY})")
 else()
-  message(STATUS "lapdeform: CHOLMOD not found or off: Eigen's solvers only")
+  message(STATUS "lapdeform: SuiteSparse not found or off: Eigen's solvers only")
 endif()
 target_compile_definitions(lapdeform PRIVATE LAPDEFORM_HAS_CHOLMOD=$<BOOL:${LAPDEFORM_WITH_CHOLMOD}>)
 

@@ -26,8 +26,6 @@ add_executable(lapdeform_tests
   volumetric_deformation_test.cpp
   volume_constraint_test.cpp
   graph_driver_test.cpp
-  sparse_symbolic_test.cpp
-  multifrontal_lu_test.cpp
   cubic_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
@@ -40,7 +38,7 @@ if(TARGET lapdeform_driver)
   add_dependencies(lapdeform_tests lapdeform_driver)
 endif()
 if(LAPDEFORM_WITH_CHOLMOD)  # a unit of the CHOLMOD back ends
-  target_sources(lapdeform_tests PRIVATE prefault_test.cpp)
+  target_sources(lapdeform_tests PRIVATE cholmod_factor_test.cpp)
 endif()
 if(TARGET lapdeform_render)
   target_sources(lapdeform_tests PRIVATE render_test.cpp)

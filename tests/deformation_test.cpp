@@ -779,8 +779,12 @@ TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
     o.solver = SolverKind::Cholesky;
     Deformer ldlt(file.mesh, o);
     ldlt.set_constraints(head, {});
+    // L and U, each with its diagonal, hold what the Cholesky factor's L would twice over: the
+    // LU keeps its pivots on the diagonal of an AMD order, as the Cholesky factor does.
+    constexpr double kOrderingTies = 0.02;  // of two AMD implementations' fill
     const auto n = static_cast<double>(lu.unknowns());
-    EXPECT_EQ(lu.solver().factor_nonzeros(), 2.0 * (ldlt.solver().factor_nonzeros() + n));
+    const double cholesky = 2.0 * (ldlt.solver().factor_nonzeros() + n);
+    EXPECT_NEAR(lu.solver().factor_nonzeros(), cholesky, kOrderingTies * cholesky);
 }
 
 }  // namespace

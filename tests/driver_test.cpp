@@ -534,9 +534,10 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 #else
     if (!solver_available(SolverKind::Cholmod))
         GTEST_SKIP() << "the limits are CHOLMOD's: Eigen's factor of this bar fits in them";
-    // A 65k-vertex bar loads in a few MB, its factor needs hundreds. At 300 MB the allocation
-    // that fails is one of CHOLMOD's own; at 450 MB it would be OpenBLAS's buffer, whose mapping
-    // OpenBLAS retries forever, unless it is reserved first.
+    // A 65k-vertex bar loads in a few MB, its factor needs hundreds. At 300 MB the analysis
+    // finds that the factor does not fit and refuses, stating its estimate; at 450 MB the
+    // factor fits the estimate and an allocation fails, where it would be OpenBLAS's buffer,
+    // whose mapping OpenBLAS retries forever, unless it is reserved first.
     ASSERT_EQ(run("generate bar --segments 400 --segments-across 40 -o bar.ply --quiet").exit_code, 0);
     for (const char* limit_kb : {"300000", "450000"})
     {
@@ -545,7 +546,14 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
             "bar.ply --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 --rotate z:30",
             "out.ply", limit_kb);
         EXPECT_EQ(r.exit_code, 1) << r.err;
-        EXPECT_EQ(r.err, kOutOfMemory);
+        const bool refused = r.err.rfind("lapdeform: LinearSolver::analyze: the Cholesky factor", 0) == 0 &&
+                             r.err.find("needs an estimated") != std::string::npos &&
+                             r.err.find('\n') + 1 == r.err.size();
+        EXPECT_TRUE(refused || r.err == kOutOfMemory) << r.err;
+        if (std::string(limit_kb) == "300000")
+        {
+            EXPECT_TRUE(refused) << r.err;
+        }
         EXPECT_EQ(read_text(dir_ / "out.ply"), "previous result\n");
     }
 #endif
@@ -556,10 +564,9 @@ TEST_F(Driver, LuOutOfMemoryIsOneLineNotACrash)
 #if defined(__SANITIZE_ADDRESS__)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
-    // The LU of the creature's volumetric graph outgrows SparseLU's default first storage (20
-    // times the matrix's non-zeros): under these limits SparseLU, the LU before the multifrontal
-    // one, grew that storage on an exhausted address space and crashed (a double free at 350 MB).
-    // Each limit now fits or fails cleanly.
+    // The LU of the creature's volumetric graph, under limits around what it needs: each limit
+    // fits or fails cleanly (Eigen 3.4's SparseLU, an earlier LU, grew its storage on an
+    // exhausted address space and crashed, a double free at 350 MB).
     for (const char* limit_kb : {"300000", "350000", "400000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);

@@ -260,14 +260,14 @@ TEST(Solver, CholmodSupernodalStartsNoOpenMPThread)
     EXPECT_EQ(get_levels(), kLevels);
 }
 
-// A supernodal factor of more than 8 MiB (BackgroundPrefault::kMinBytes in the library) has its
-// pages faulted in by a second thread while CHOLMOD fills it: the factor is as good as one that
-// CHOLMOD allocates itself, which the refactorisation on the same pattern reuses.
-TEST(Solver, CholmodLargeFactorFaultedInMeanwhileSolves)
+// A large supernodal factor (many supernodes, dense BLAS calls) solves to round-off, a
+// refactorisation on the same pattern gives the same solution, and a failed first
+// factorisation leaves the analysis fit for the next one.
+TEST(Solver, CholmodLargeFactorRefactorsOnItsPattern)
 {
     if (!solver_available(SolverKind::Cholmod))
         GTEST_SKIP() << "this build has no CHOLMOD";
-    constexpr double kLargeFactor = 1.2e6;  // non-zeros: 9.2 MiB of values
+    constexpr double kLargeFactor = 1.2e6;  // non-zeros
     const SparseMatrix A = squared_grid_laplacian(140, 2);
     const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(
         A.rows(), 3, [](Eigen::Index i, Eigen::Index j) { return std::sin(0.37 * double(i + 7 * j)); });
@@ -279,8 +279,6 @@ TEST(Solver, CholmodLargeFactorFaultedInMeanwhileSolves)
     solver.factorize(A);
     EXPECT_LT((solver.solve(B) - X).cwiseAbs().maxCoeff(), kRoundoff * X.cwiseAbs().maxCoeff());
 
-    // A first factorisation that fails at once, while the thread is still at work, is the same
-    // SolverError as ever, and the next one on the pattern gives the same factor.
     LinearSolver failing(SolverKind::Cholmod);
     const SparseMatrix negative = -A;
     failing.analyze(negative);
@@ -344,11 +342,44 @@ TEST(Solver, SingularMatrixIsASolverError)
         EXPECT_THROW(solve_once(A, Eigen::MatrixXd::Ones(3, 1), kind), SolverError) << to_string(kind);
 }
 
-// The LU solves four right-hand sides a pass over its factor: every width, up to and past two
-// passes, gives a dense LU's solution.
+// The LU refuses a singular matrix when it factors it, saying so, rather than solving into
+// infinities: a structurally singular one (an empty column) and a numerically singular one (two
+// equal rows in a symmetric pattern).
+TEST(Solver, LURefusesASingularMatrixWithAReason)
+{
+    SparseMatrix empty_column = path_matrix(4);
+    for (Eigen::Index i = 0; i < 4; ++i)
+    {
+        empty_column.coeffRef(i, 2) = 0.0;
+        empty_column.coeffRef(2, i) = 0.0;
+    }
+    empty_column.prune(0.0);
+    empty_column.makeCompressed();
+    SparseMatrix equal_rows(3, 3);
+    for (Eigen::Index i = 0; i < 3; ++i)
+        for (Eigen::Index j = 0; j < 3; ++j)
+            equal_rows.insert(i, j) = (i == 2 ? 0 : i) + j + 1.0;  // rows 0 and 2 are equal
+    equal_rows.makeCompressed();
+    for (const SparseMatrix& A : {empty_column, equal_rows})
+    {
+        LinearSolver lu(SolverKind::LU);
+        try
+        {
+            lu.compute(A);
+            ADD_FAILURE() << "the LU factored a singular matrix";
+        }
+        catch (const SolverError& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("singular"), std::string::npos) << e.what();
+        }
+        EXPECT_THROW(lu.solve(Eigen::MatrixXd::Ones(A.rows(), 1)), SolverError);
+    }
+}
+
+// Every number of right-hand sides gives a dense LU's solution.
 TEST(Solver, LUSolvesAnyNumberOfColumnsAsADenseLU)
 {
-    const SparseMatrix A = random_spd(300, 17);  // supernodes of several columns
+    const SparseMatrix A = random_spd(300, 17);
     const Eigen::PartialPivLU<Eigen::MatrixXd> dense{Eigen::MatrixXd(A)};
     LinearSolver lu(SolverKind::LU);
     lu.compute(A);
@@ -361,9 +392,8 @@ TEST(Solver, LUSolvesAnyNumberOfColumnsAsADenseLU)
     }
 }
 
-// A matrix with no diagonal makes the LU pivot on rows off the diagonal (within the one supernode
-// AMD's order makes of it): the solve must undo those row interchanges as well as the ordering.
-// tridiag(a, 0, a) of even order is regular.
+// A matrix with no diagonal makes the LU pivot on rows off the diagonal: the solve must undo
+// those row interchanges as well as the ordering. tridiag(a, 0, a) of even order is regular.
 TEST(Solver, LUSolvesThroughRowInterchanges)
 {
     constexpr int n = 12;
@@ -381,10 +411,9 @@ TEST(Solver, LUSolvesThroughRowInterchanges)
     EXPECT_LT((solve_once(A, A * X, SolverKind::LU) - X).cwiseAbs().maxCoeff(), 10 * kRoundoff);
 }
 
-// Diagonals a millionth of the entries beside them, far below the LU's pivot threshold: some
-// column finds no pivot among its supernode's rows, so SparseLU factors the matrix instead (seen
-// outside the test, where its pivoting moves 181 of the 200 rows), and the LU still gives a
-// dense LU's solution, to within the system's conditioning.
+// Diagonals a millionth of the entries beside them, far below any diagonal pivot threshold: the
+// LU pivots off the diagonal and still gives a dense LU's solution, to within the system's
+// conditioning.
 TEST(Solver, LUSolvesAWeakDiagonalThroughOffDiagonalPivots)
 {
     constexpr int n = 200;
@@ -436,13 +465,17 @@ TEST(Solver, SolveWithNothingFactoredIsASolverError)
     }
 }
 
-TEST(Solver, TheLUOfAPatternThatIsNotSymmetricIsInvalidInput)
+// The LU needs no symmetry: a pattern with an entry below the diagonal only solves as densely.
+TEST(Solver, LUSolvesAMatrixWhosePatternIsNotSymmetric)
 {
-    SparseMatrix A = path_matrix(4);
-    A.insert(3, 0) = -0.5;  // below the diagonal only
+    SparseMatrix A = path_matrix(6);
+    A.insert(5, 0) = -0.5;  // below the diagonal only
     A.makeCompressed();
-    LinearSolver lu(SolverKind::LU);
-    EXPECT_THROW(lu.analyze(A), InvalidInput);
+    const Eigen::MatrixXd B = Eigen::MatrixXd::NullaryExpr(6, 3, [](Eigen::Index i, Eigen::Index j) {
+        return std::cos(1.3 * double(i) + double(j));
+    });
+    const Eigen::MatrixXd expected = Eigen::MatrixXd(A).partialPivLu().solve(B);
+    EXPECT_LT((solve_once(A, B, SolverKind::LU) - expected).cwiseAbs().maxCoeff(), kRoundoff);
 }
 
 }  // namespace

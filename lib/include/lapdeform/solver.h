@@ -2,18 +2,15 @@
 /// \file solver.h
 /// Sparse direct solvers behind one interface, split into symbolic analysis (depends on the
 /// pattern), numeric factorisation (depends on the values) and solves (depend on the right-hand
-/// side), so a deformation session pays each only when its input changes (METHOD.md §4).
+/// side), so a deformation session pays each only when its input changes (docs/method.md).
 ///
-/// Back ends: Eigen's SimplicialLDLT and lapdeform's multifrontal LU, with Eigen's SparseLU behind
-/// it (always built), and CHOLMOD's simplicial and supernodal Cholesky when lapdeform is built
+/// Back ends: Eigen's SimplicialLDLT (always built); an LU, UMFPACK's when lapdeform is built with
+/// SuiteSparse and Eigen's SparseLU otherwise; and CHOLMOD's simplicial and supernodal Cholesky
 /// with SuiteSparse (CMake option LAPDEFORM_WITH_CHOLMOD, on when libsuitesparse-dev is found).
-/// CHOLMOD's supernodal module is GPL-licensed: a lapdeform built with it is distributed under
-/// the GPL's terms. CHOLMOD's own OpenMP loops run on the calling thread (faster, measured on 2
-/// cores: README, Benchmarks); the BLAS keeps its threads. The LU factors two subtrees of its
-/// elimination tree on two threads where its work is large enough (about a millisecond or more)
-/// and the machine has two cores. While a supernodal factor of 8 MiB or more is computed for the
-/// first time after an analysis, a thread of the library's maps its pages, so that the
-/// factorisation finds them mapped (faster where page faults are dear, as on virtual machines).
+/// CHOLMOD's supernodal module and UMFPACK are GPL-licensed: a lapdeform built with them is
+/// distributed under the GPL's terms. CHOLMOD's own OpenMP loops run on the calling thread; the
+/// BLAS keeps its threads. The SuiteSparse back ends use 64-bit indices throughout, so a factor
+/// may exceed 2³¹ non-zeros.
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -31,10 +28,9 @@ enum class SolverKind
                ///< unknowns), CHOLMOD simplicial otherwise; Eigen's SimplicialLDLT without
                ///< CHOLMOD. The default.
     Cholesky,  ///< Eigen SimplicialLDLT (AMD ordering): symmetric positive definite systems
-    LU,        ///< LU of the AMD-permuted matrix with threshold partial pivoting (a diagonal
-               ///< pivot stays unless below 1 % of its column's largest entry): lapdeform's
-               ///< multifrontal LU, which pivots within supernodes, and Eigen SparseLU where a
-               ///< column finds no pivot there. For systems with a symmetric pattern, positive
+    LU,        ///< sparse LU with partial pivoting: UMFPACK (its symmetric strategy on a
+               ///< symmetric pattern: AMD ordering, diagonal pivots preferred) with SuiteSparse,
+               ///< Eigen SparseLU (COLAMD ordering) without. Any regular square matrix, positive
                ///< definite or not: the report's choice, and an independent cross-check of the
                ///< Cholesky back ends
     Cholmod,   ///< CHOLMOD supernodal LLᵀ (dense BLAS kernels on supernodes): large systems
@@ -48,39 +44,33 @@ enum class Ordering
             ///< `kMetisFlopsPerEntry` flops per stored entry of A, keeping the ordering of
             ///< fewer flops: surfaces keep AMD, volumetric graphs get METIS. The default.
     AMD,    ///< approximate minimum degree: fast to compute
-    METIS,  ///< METIS nested dissection: less fill and fewer flops on large meshes, but on
-            ///< surfaces its analysis costs about as much as the factorisation saves
-            ///< (armadillo 233k: 25 % fewer non-zeros in L, analysis 6× longer); on volumetric
-            ///< graphs it saves far more (bunny 30k, VGL: 45 % fewer non-zeros, 73 % fewer flops)
+    METIS,  ///< METIS nested dissection: less fill and fewer flops on large systems at the
+            ///< price of a longer analysis, which pays on volumetric graphs more than on
+            ///< surfaces (docs/performance.md)
 };
 
 /// From `Ordering::Auto`, METIS is tried when AMD's factorisation needs more flops than this
-/// per stored entry of A (both triangles). METIS pays where the flops it saves outweigh its
-/// longer analysis (about 0.6 µs per entry against 2·10¹⁰ flop/s when it saves half): at
-/// about 2.5·10⁴. Surfaces stay below (LᵀL of the 477k-vertex bunny: 1.9·10⁴), volumetric
-/// graphs of a few 10⁴ points exceed it (VGL of the 14k armadillo: 3.1·10⁴, of the 30k
-/// bunny: 1.5·10⁵), while small ones stay with AMD, which METIS would not beat (tiger: 3·10³).
+/// per stored entry of A (both triangles), and kept where it needs fewer flops than AMD's. It
+/// decides where METIS's longer analysis can be repaid by the flops it saves: surfaces' systems
+/// stay below it and keep AMD, volumetric graphs' systems of more than a few 10⁴ points exceed it
+/// (docs/performance.md gives the measurements behind the value).
 inline constexpr double kMetisFlopsPerEntry = 2.5e4;
 
 /// From `Auto`, CHOLMOD factors supernodally where the analysis counts at least this many flops
-/// per non-zero of L (CHOLMOD's `supernodal_switch`, 40 by its default): dense kernels on
-/// supernodes pay where columns share long runs of rows. Setup with either factorisation forced
-/// (simplicial against supernodal): tiger LᵀL, 69 flops per entry, 17.1 against 20.5 ms; a
-/// 2.7k-vertex bar, 87, 8.8 against 7.2 ms; a 10k-vertex icosphere, 306, 198 against 44 ms.
+/// per non-zero of L (CHOLMOD's `supernodal_switch`, 40 by its default), simplicially below: it
+/// decides where dense kernels on supernodes, which pay where columns share long runs of rows,
+/// beat the simplicial factorisation's column-by-column updates (docs/performance.md).
 inline constexpr double kSupernodalFlopsPerEntry = 80.0;
 
 /// From `Auto`, a supernodal factor of a system below this order is copied into simplicial form
-/// at its second solve, and that solve and the later ones use the copy: on small systems the
+/// at its second solve, and that solve and the later ones use the copy: it decides where the
 /// supernodal solve's dense calls per supernode cost more than the simplicial solve's index
-/// reads. Solves of LᵀL + S (supernodal, copy, simplicial LDLᵀ): a 2.6k-vertex icosphere 0.48,
-/// 0.35, 0.32 ms; the creature (5.8k) 0.90, 0.67, 0.61 ms; a 9.8k-vertex bar 2.00, 1.78,
-/// 1.72 ms; a 10k-vertex icosphere 3.25, 3.67, 4.04 ms. The copy keeps the supernodes' padding
-/// zeros, hence its 4–13 % over LDLᵀ. Making it costs one to three solves in memory the
-/// process reuses, and its page faults in fresh memory (7–36 ms for those systems here).
+/// reads (small systems). Making the copy costs about one to three solves, and its memory stays
+/// until the next factorisation (docs/performance.md).
 inline constexpr Eigen::Index kSimplicialSolveMaxOrder = 10000;
 
 /// Whether this build of lapdeform has the back end (`Cholmod` and `CholmodSimplicial` need
-/// SuiteSparse; the others are always there).
+/// SuiteSparse; the others are always there, the LU as UMFPACK with SuiteSparse).
 bool solver_available(SolverKind kind);
 
 /// A prefactored sparse symmetric linear system A·X = B.
@@ -104,16 +94,21 @@ class LinearSolver
     LinearSolver& operator=(const LinearSolver&) = delete;
 
     /// Symbolic analysis (fill-reducing ordering, elimination tree) of A's pattern; `Auto`
-    /// picks its back end here (see `SolverKind::Auto`).
-    /// \pre A is square, compressed and symmetric (both triangles stored)
-    /// \throw InvalidInput (the LU back end) when A's pattern is not symmetric
+    /// picks its back end here (see `SolverKind::Auto`). The CHOLMOD back ends count the
+    /// factor's non-zeros here and estimate the memory its factorisation needs.
+    /// \pre A is square and compressed; symmetric (both triangles stored) for every back end
+    ///      but the LU
+    /// \throw SolverError (the CHOLMOD back ends, `Auto` with SuiteSparse) when the factor would
+    ///        not fit in the memory available (the machine's physical memory, or what the
+    ///        address-space limit RLIMIT_AS leaves): one line stating the estimate and what
+    ///        shrinks the system.
     void analyze(const Eigen::SparseMatrix<double>& A);
 
     /// Numeric factorisation of A, which must have the pattern last given to `analyze` and be
     /// compressed.
-    /// \throw SolverError when the factorisation fails or, for the Cholesky back ends, A is not
+    /// \throw SolverError when the factorisation fails: for the Cholesky back ends when A is not
     ///        positive definite (the message names the column: typically a part of the mesh
-    ///        with no constraint, or weights that cancel).
+    ///        with no constraint, or weights that cancel), for the LU when A is singular.
     /// \throw std::bad_alloc when the factor does not fit in memory (every back end; likewise
     ///        from `analyze` and `solve`).
     void factorize(const Eigen::SparseMatrix<double>& A);

@@ -1,10 +1,15 @@
 #pragma once
-// A check, before an allocation that a library would not survive failing, that the address space
-// (RLIMIT_AS, `ulimit -v`) can hold it.
+// The memory a process can use: a check, before an allocation that a library would not survive
+// failing, that the address space (RLIMIT_AS, `ulimit -v`) can hold it, and the memory left for
+// one large allocation.
 
 #include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <cstddef>
+#include <cstdio>
 #include <new>
 
 namespace lapdeform::detail {
@@ -18,6 +23,37 @@ inline void require_address_space(std::size_t bytes)
     if (probe == MAP_FAILED)
         throw std::bad_alloc();
     munmap(probe, bytes);
+}
+
+/// \return the bytes of the process's address space mapped now (Linux: /proc/self/statm's first
+///         field), 0 where it cannot be read.
+inline std::size_t mapped_bytes()
+{
+    std::FILE* statm = std::fopen("/proc/self/statm", "r");
+    if (statm == nullptr)
+        return 0;
+    unsigned long pages = 0;
+    const bool read = std::fscanf(statm, "%lu", &pages) == 1;
+    std::fclose(statm);
+    return read ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
+}
+
+/// \return the memory one more allocation can take: the machine's physical memory, or less
+///         where the address-space limit (RLIMIT_AS) leaves less beside what is mapped now.
+///         A figure for refusing work that cannot fit, not a promise (other processes share the
+///         physical memory).
+inline std::size_t available_memory()
+{
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+    std::size_t available = pages > 0 && page > 0 ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(page)
+                                                  : static_cast<std::size_t>(-1);
+    rlimit limit{};
+    if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY)
+    {
+        const std::size_t cap = static_cast<std::size_t>(limit.rlim_cur);
+        available = std::min(available, cap - std::min(cap, mapped_bytes()));
+    }
+    return available;
 }
 
 }  // namespace lapdeform::detail

@@ -1,18 +1,21 @@
 #include "cholmod_factor.h"
 
 #include "address_space.h"
-#include "prefault.h"
 
 #include <lapdeform/errors.h>
 
 #include <suitesparse/cholmod.h>
 
+#include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <new>
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 // Two functions of the OpenMP runtime's C API, from libgomp, which CHOLMOD runs on. Declared
 // here rather than through <omp.h>, which is the compiler's own (clang's is for its libomp).
@@ -23,18 +26,80 @@ namespace lapdeform::detail {
 
 namespace {
 
-// A view of A as CHOLMOD's symmetric matrix of its lower triangle (no copy; CHOLMOD reads only).
-cholmod_sparse view_lower(const Eigen::SparseMatrix<double>& A)
+using Long = SuiteSparse_long;
+
+// CHOLMOD's two interfaces: 32-bit indices (cholmod_*) and 64-bit ones (cholmod_l_*), the same
+// calls on the same structs. A factor starts with 32-bit indices, which its solves read in a
+// third less memory traffic than 64-bit ones, and moves to 64-bit where the analysis finds it
+// too large for them (more than 2³¹ entries), so no factor outgrows its indices.
+struct Interface
 {
+    int itype;
+    std::size_t index_bytes;
+    int (*start)(cholmod_common*);
+    int (*finish)(cholmod_common*);
+    cholmod_factor* (*analyze)(cholmod_sparse*, cholmod_common*);
+    int (*factorize)(cholmod_sparse*, cholmod_factor*, cholmod_common*);
+    int (*free_factor)(cholmod_factor**, cholmod_common*);
+    cholmod_factor* (*copy_factor)(cholmod_factor*, cholmod_common*);
+    int (*change_factor)(int, int, int, int, int, cholmod_factor*, cholmod_common*);
+    int (*solve2)(int, cholmod_factor*, cholmod_dense*, cholmod_sparse*, cholmod_dense**,
+                  cholmod_sparse**, cholmod_dense**, cholmod_dense**, cholmod_common*);
+    int (*free_dense)(cholmod_dense**, cholmod_common*);
+};
+
+constexpr Interface kNarrow{CHOLMOD_INT, sizeof(int), &cholmod_start, &cholmod_finish,
+                            &cholmod_analyze, &cholmod_factorize, &cholmod_free_factor,
+                            &cholmod_copy_factor, &cholmod_change_factor, &cholmod_solve2,
+                            &cholmod_free_dense};
+constexpr Interface kWide{CHOLMOD_LONG, sizeof(Long), &cholmod_l_start, &cholmod_l_finish,
+                          &cholmod_l_analyze, &cholmod_l_factorize, &cholmod_l_free_factor,
+                          &cholmod_l_copy_factor, &cholmod_l_change_factor, &cholmod_l_solve2,
+                          &cholmod_l_free_dense};
+
+// Entry k of a factor's index array (p, Perm) in the interface's width.
+long index_at(const void* array, std::size_t k, const Interface& api)
+{
+    return api.itype == CHOLMOD_LONG ? static_cast<long>(static_cast<const Long*>(array)[k])
+                                     : static_cast<long>(static_cast<const int*>(array)[k]);
+}
+
+// A's pattern in 64 bits, for the 64-bit interface.
+struct LongPattern
+{
+    std::vector<Long> start;  // n + 1 column starts
+    std::vector<Long> row;    // nnz(A) row indices
+
+    explicit LongPattern(const Eigen::SparseMatrix<double>& A)
+        : start(A.outerIndexPtr(), A.outerIndexPtr() + A.cols() + 1),
+          row(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros())
+    {
+    }
+};
+
+// A view of A as CHOLMOD's symmetric matrix of its lower triangle (no copy of the values;
+// CHOLMOD reads only): its own 32-bit pattern, or the 64-bit copy where one is given.
+cholmod_sparse view_lower(const Eigen::SparseMatrix<double>& A, const LongPattern* wide)
+{
+    assert(wide == nullptr || wide->row.size() == static_cast<std::size_t>(A.nonZeros()));
     cholmod_sparse s{};
     s.nrow = static_cast<std::size_t>(A.rows());
     s.ncol = static_cast<std::size_t>(A.cols());
     s.nzmax = static_cast<std::size_t>(A.nonZeros());
-    s.p = const_cast<int*>(A.outerIndexPtr());
-    s.i = const_cast<int*>(A.innerIndexPtr());
+    if (wide != nullptr)
+    {
+        s.p = const_cast<Long*>(wide->start.data());
+        s.i = const_cast<Long*>(wide->row.data());
+        s.itype = CHOLMOD_LONG;
+    }
+    else
+    {
+        s.p = const_cast<int*>(A.outerIndexPtr());
+        s.i = const_cast<int*>(A.innerIndexPtr());
+        s.itype = CHOLMOD_INT;
+    }
     s.x = const_cast<double*>(A.valuePtr());
     s.stype = -1;
-    s.itype = CHOLMOD_INT;
     s.xtype = CHOLMOD_REAL;
     s.dtype = CHOLMOD_DOUBLE;
     s.sorted = 1;
@@ -65,14 +130,16 @@ cholmod_dense view(const Eigen::MatrixXd& B)
 }
 
 // One symbolic analysis of `a` with one CHOLMOD ordering; `c` then holds its flop count and
-// non-zeros.
-cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c)
+// non-zeros. \return nullptr where the factor is too large for the interface's indices
+cholmod_factor* analyze_with(cholmod_sparse& a, int ordering, cholmod_common& c, const Interface& api)
 {
     c.method[0].ordering = ordering;
-    cholmod_factor* factor = cholmod_analyze(&a, &c);
+    cholmod_factor* factor = api.analyze(&a, &c);
     if (factor == nullptr || c.status < CHOLMOD_OK)
     {
-        cholmod_free_factor(&factor, &c);
+        api.free_factor(&factor, &c);
+        if (c.status == CHOLMOD_TOO_LARGE)
+            return nullptr;
         fail("LinearSolver::analyze", c.status);
     }
     return factor;
@@ -106,11 +173,19 @@ class SerialOpenMP
 constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
 constexpr int kReserveOrder = 256;  // small: any supernodal factorisation calls the BLAS
 
+// The room an unpacked simplicial factor gets beyond the analysis's count, from CHOLMOD's
+// defaults (cholmod_common's grow0 = 1.2 times its columns' room, each grow1 = 1.2 times its
+// count plus grow2 = 5 entries): 1.44·nnz(L) + 6n.
+constexpr double kSimplicialGrowth = 1.44;
+constexpr double kSimplicialColumnRoom = 6.0;
+
+}  // namespace
+
 // Takes, once per thread, what OpenBLAS keeps (above), so that no factorisation can make it
 // hang: it checks that the address space holds the buffer and then factors a tridiagonal matrix
 // of kReserveOrder, which makes OpenBLAS take it.
 // \throw std::bad_alloc when the address space cannot hold it
-void reserve_runtime_memory()
+void reserve_blas_buffer()
 {
     thread_local bool reserved = false;
     if (reserved)
@@ -132,7 +207,7 @@ void reserve_runtime_memory()
     c.nmethods = 1;
     c.method[0].ordering = CHOLMOD_NATURAL;
     c.print = 0;
-    cholmod_sparse a = view_lower(A);
+    cholmod_sparse a = view_lower(A, nullptr);
     cholmod_factor* factor = cholmod_analyze(&a, &c);
     if (factor != nullptr)
         cholmod_factorize(&a, factor, &c);
@@ -144,11 +219,43 @@ void reserve_runtime_memory()
     reserved = true;
 }
 
+namespace {
+
+// The bytes a numeric factorisation of `L` (symbolic, of a matrix with `entries` stored
+// non-zeros) allocates: L's values and row indices and, for a supernodal factor, its largest
+// update matrix; and the permuted copies of A's lower triangle and its transpose that
+// cholmod_factorize makes first.
+double factorization_bytes(const cholmod_factor& L, double lnz, double entries, std::size_t index_bytes)
+{
+    const double entry = static_cast<double>(sizeof(double) + index_bytes);
+    double bytes = entry * entries;
+    if (L.is_super)
+        bytes += sizeof(double) * (static_cast<double>(L.xsize) + static_cast<double>(L.maxcsize)) +
+                 static_cast<double>(index_bytes) * static_cast<double>(L.ssize);
+    else  // room to grow, as cholmod_change_factor gives an unpacked simplicial factor
+        bytes += entry * (kSimplicialGrowth * lnz + kSimplicialColumnRoom * static_cast<double>(L.n));
+    return bytes;
+}
+
+// Memory for a message: MiB below a GiB, GiB with a decimal above.
+std::string memory(double bytes)
+{
+    constexpr double kMiB = 1 << 20, kGiB = 1 << 30;
+    char text[32];
+    if (bytes < kGiB)
+        std::snprintf(text, sizeof text, "%.0f MiB", bytes / kMiB);
+    else
+        std::snprintf(text, sizeof text, "%.1f GiB", bytes / kGiB);
+    return text;
+}
+
 }  // namespace
 
 struct CholmodFactor::State
 {
+    const Interface* api = &kNarrow;
     cholmod_common common{};
+    std::optional<LongPattern> pattern;  // A's in 64 bits, from the last analysis (64-bit only)
     cholmod_factor* factor = nullptr;
     // `Auto` only: a simplicial copy of a small supernodal factor, made at the second solve after
     // a factorisation and used by it and the later ones (see kSimplicialSolveMaxOrder); the
@@ -160,39 +267,71 @@ struct CholmodFactor::State
     cholmod_dense* x = nullptr;
     cholmod_dense* y = nullptr;
     cholmod_dense* e = nullptr;
-    double lnz = 0.0;  // non-zeros of L as the analysis counts them (no amalgamation zeros)
+    double lnz = 0.0;    // non-zeros of L as the analysis counts them (no amalgamation zeros)
+    double bytes = 0.0;  // what the numeric factorisation allocates, as the analysis estimates it
 
-    State() { cholmod_start(&common); }
+    explicit State(SolverKind kind) : supernodal_(kind == SolverKind::Cholmod             ? CHOLMOD_SUPERNODAL
+                                                  : kind == SolverKind::CholmodSimplicial ? CHOLMOD_SIMPLICIAL
+                                                                                          : CHOLMOD_AUTO)
+    {
+        start();
+    }
     ~State()
     {
-        release_workspace();
-        cholmod_free_factor(&solve_factor, &common);
-        cholmod_free_factor(&factor, &common);
-        cholmod_finish(&common);
+        release();
+        api->finish(&common);
     }
+    State(const State&) = delete;
+    State& operator=(const State&) = delete;
+
     void release_workspace()
     {
-        cholmod_free_dense(&x, &common);
-        cholmod_free_dense(&y, &common);
-        cholmod_free_dense(&e, &common);
+        api->free_dense(&x, &common);
+        api->free_dense(&y, &common);
+        api->free_dense(&e, &common);
     }
+    void release()
+    {
+        release_workspace();
+        api->free_factor(&solve_factor, &common);
+        api->free_factor(&factor, &common);
+        pattern.reset();
+        lnz = bytes = 0.0;
+    }
+    // Releases everything and starts over with the interface.
+    void use(const Interface& next)
+    {
+        release();
+        if (api == &next)
+            return;
+        api->finish(&common);
+        api = &next;
+        start();
+    }
+
+  private:
+    void start()
+    {
+        common = cholmod_common{};
+        api->start(&common);
+        common.supernodal = supernodal_;
+        common.supernodal_switch = kSupernodalFlopsPerEntry;  // CHOLMOD_AUTO: fl / lnz against it
+        // A supernodal factor is LLᵀ and stays supernodal (final_asis); a simplicial one is LDLᵀ:
+        // no square roots.
+        common.final_ll = 0;
+        common.nmethods = 1;  // one ordering per cholmod_analyze; `analyze` chooses between them
+        common.postorder = 1;
+        common.print = 0;  // failures are reported by status and thrown, never printed
+    }
+
+    int supernodal_;
 };
 
-CholmodFactor::CholmodFactor(SolverKind kind, Ordering ordering)
-    : simplicial_solves_(kind == SolverKind::Auto), ordering_(ordering), state_(std::make_unique<State>())
+CholmodFactor::CholmodFactor(SolverKind kind, Ordering ordering, bool wide_indices)
+    : simplicial_solves_(kind == SolverKind::Auto), wide_indices_(wide_indices), ordering_(ordering),
+      state_(std::make_unique<State>(kind))
 {
     assert(kind == SolverKind::Auto || kind == SolverKind::Cholmod || kind == SolverKind::CholmodSimplicial);
-    cholmod_common& c = state_->common;
-    c.supernodal = kind == SolverKind::Cholmod             ? CHOLMOD_SUPERNODAL
-                   : kind == SolverKind::CholmodSimplicial ? CHOLMOD_SIMPLICIAL
-                                                           : CHOLMOD_AUTO;
-    c.supernodal_switch = kSupernodalFlopsPerEntry;  // CHOLMOD_AUTO: fl / lnz against it
-    // A supernodal factor is LLᵀ and stays supernodal (final_asis); a simplicial one is LDLᵀ: no
-    // square roots.
-    c.final_ll = 0;
-    c.nmethods = 1;  // one ordering per cholmod_analyze; `analyze` chooses between them
-    c.postorder = 1;
-    c.print = 0;  // failures are reported by status and thrown, never printed
 }
 
 CholmodFactor::~CholmodFactor() = default;
@@ -201,27 +340,52 @@ Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
 {
     const SerialOpenMP serial;
     State& s = *state_;
-    s.release_workspace();
-    cholmod_free_factor(&s.solve_factor, &s.common);
-    cholmod_free_factor(&s.factor, &s.common);
-    cholmod_sparse a = view_lower(A);
-    Ordering used = ordering_ == Ordering::METIS ? Ordering::METIS : Ordering::AMD;
-    s.factor = analyze_with(a, used == Ordering::METIS ? CHOLMOD_METIS : CHOLMOD_AMD, s.common);
-    s.lnz = s.common.lnz;
-    // CHOLMOD's own default tries METIS from 500 flops per non-zero of L, which sends large
-    // surfaces to METIS too, where its longer analysis does not pay (see kMetisFlopsPerEntry).
-    if (ordering_ == Ordering::Auto &&
-        s.common.fl > kMetisFlopsPerEntry * static_cast<double>(A.nonZeros()))
+    s.use(wide_indices_ ? kWide : kNarrow);
+    Ordering used = Ordering::AMD;
+    for (;;)  // at most twice: 32-bit indices, then 64-bit where the factor outgrows them
     {
-        const double amd_flops = s.common.fl;
-        cholmod_factor* nested = analyze_with(a, CHOLMOD_METIS, s.common);
-        if (s.common.fl < amd_flops)
+        if (s.api == &kWide)
+            s.pattern.emplace(A);
+        cholmod_sparse a = view_lower(A, s.pattern ? &*s.pattern : nullptr);
+        used = ordering_ == Ordering::METIS ? Ordering::METIS : Ordering::AMD;
+        s.factor = analyze_with(a, used == Ordering::METIS ? CHOLMOD_METIS : CHOLMOD_AMD, s.common, *s.api);
+        if (s.factor == nullptr)
         {
-            std::swap(s.factor, nested);
-            s.lnz = s.common.lnz;
-            used = Ordering::METIS;
+            if (s.api == &kWide)
+                fail("LinearSolver::analyze", CHOLMOD_TOO_LARGE);
+            s.use(kWide);
+            continue;
         }
-        cholmod_free_factor(&nested, &s.common);
+        s.lnz = s.common.lnz;
+        // CHOLMOD's own default tries METIS from 500 flops per non-zero of L, which sends large
+        // surfaces to METIS too, where its longer analysis does not pay (see kMetisFlopsPerEntry).
+        if (ordering_ == Ordering::Auto &&
+            s.common.fl > kMetisFlopsPerEntry * static_cast<double>(A.nonZeros()))
+        {
+            const double amd_flops = s.common.fl;
+            cholmod_factor* nested = analyze_with(a, CHOLMOD_METIS, s.common, *s.api);
+            if (nested != nullptr && s.common.fl < amd_flops)
+            {
+                std::swap(s.factor, nested);
+                s.lnz = s.common.lnz;
+                used = Ordering::METIS;
+            }
+            s.api->free_factor(&nested, &s.common);
+        }
+        break;
+    }
+    s.bytes = factorization_bytes(*s.factor, s.lnz, static_cast<double>(A.nonZeros()), s.api->index_bytes);
+    // Refused here, before the factorisation would run for minutes into swap or fail halfway.
+    const double available = static_cast<double>(available_memory());
+    if (s.bytes > available)
+    {
+        const double bytes = s.bytes, lnz = s.lnz;
+        s.release();
+        throw SolverError("LinearSolver::analyze: the Cholesky factor (" +
+                          std::to_string(static_cast<long long>(lnz)) + " non-zeros) needs an estimated " +
+                          memory(bytes) + ", more than the " + memory(available) +
+                          " of memory available; hard constraints, a region of interest, the graph's "
+                          "edge energy or a smaller graph shrink it");
     }
     return used;
 }
@@ -230,50 +394,28 @@ void CholmodFactor::factorize(const Eigen::SparseMatrix<double>& A)
 {
     const SerialOpenMP serial;
     State& s = *state_;
-    cholmod_free_factor(&s.solve_factor, &s.common);  // of the last values
+    assert(s.factor != nullptr && "analyze() first");
+    s.api->free_factor(&s.solve_factor, &s.common);  // of the last values
     s.solves = 0;
     if (s.factor->is_super)
-        reserve_runtime_memory();
-    // The first factorisation after an analysis allocates L's values here rather than inside
-    // cholmod_factorize (which would do the same, uninitialised, and zero each supernode as it
-    // reaches it; the permuted copies of A that it makes first then live beside them as they
-    // did), so that a second thread can fault them in from the far end meanwhile.
-    std::optional<BackgroundPrefault> prefault;
-    const bool allocated = s.factor->is_super && s.factor->xtype == CHOLMOD_PATTERN;
-    if (allocated)
-    {
-        if (!cholmod_change_factor(CHOLMOD_REAL, 1, 1, 1, 1, s.factor, &s.common))
-            fail("LinearSolver::factorize", s.common.status);
-        prefault.emplace(s.factor->x, s.factor->xsize * sizeof(double));
-    }
-    cholmod_sparse a = view_lower(A);
-    cholmod_factorize(&a, s.factor, &s.common);
-    prefault.reset();
-    // Where CHOLMOD fails before it computes anything (its workspace out of memory), it returns
-    // a factor it allocated to its symbolic form; so does this one, which leaves no values of
-    // garbage to solve with.
-    if (allocated && s.common.status < CHOLMOD_OK)
-    {
-        const int status = s.common.status;
-        cholmod_change_factor(CHOLMOD_PATTERN, 1, 1, 1, 1, s.factor, &s.common);
-        s.common.status = status;
-    }
+        reserve_blas_buffer();
+    cholmod_sparse a = view_lower(A, s.pattern ? &*s.pattern : nullptr);
+    s.api->factorize(&a, s.factor, &s.common);
     // CHOLMOD's supernodal LLᵀ stops at a non-positive pivot; its simplicial LDLᵀ factors
     // indefinite matrices too, so its D is checked here: its diagonal leads each column of L.
     std::size_t minor = s.factor->minor;
     if (s.common.status == CHOLMOD_OK && !s.factor->is_super && !s.factor->is_ll)
     {
-        const auto* p = static_cast<const int*>(s.factor->p);
         const auto* x = static_cast<const double*>(s.factor->x);
         for (std::size_t j = 0; j < s.factor->n && minor == s.factor->n; ++j)
-            if (!(x[p[j]] > 0.0))
+            if (!(x[index_at(s.factor->p, j, *s.api)] > 0.0))
                 minor = j;
     }
     if (s.common.status == CHOLMOD_NOT_POSDEF || minor < s.factor->n)
     {
         // L's column `minor` is A's column Perm[minor] (CHOLMOD factors the permuted matrix).
-        const auto* perm = static_cast<const int*>(s.factor->Perm);
-        const long column = perm != nullptr ? perm[minor] : static_cast<long>(minor);
+        const long column = s.factor->Perm != nullptr ? index_at(s.factor->Perm, minor, *s.api)
+                                                      : static_cast<long>(minor);
         throw SolverError("LinearSolver::factorize: the matrix is not positive definite "
                           "(column " + std::to_string(column) + ")",
                           column);
@@ -290,17 +432,17 @@ void CholmodFactor::solve(const Eigen::MatrixXd& B, Eigen::MatrixXd& X)
     if (simplicial_solves_ && s.solves < 2 && ++s.solves == 2 && s.factor->is_super &&
         s.factor->n < static_cast<std::size_t>(kSimplicialSolveMaxOrder))
     {
-        s.solve_factor = cholmod_copy_factor(s.factor, &s.common);
+        s.solve_factor = s.api->copy_factor(s.factor, &s.common);
         if (s.solve_factor == nullptr ||
-            !cholmod_change_factor(CHOLMOD_REAL, 1, 0, 1, 1, s.solve_factor, &s.common))
+            !s.api->change_factor(CHOLMOD_REAL, 1, 0, 1, 1, s.solve_factor, &s.common))
         {
-            cholmod_free_factor(&s.solve_factor, &s.common);
+            s.api->free_factor(&s.solve_factor, &s.common);
             fail("LinearSolver::solve", s.common.status);
         }
     }
     cholmod_factor* factor = s.solve_factor != nullptr ? s.solve_factor : s.factor;
     cholmod_dense b = view(B);
-    if (!cholmod_solve2(CHOLMOD_A, factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
+    if (!s.api->solve2(CHOLMOD_A, factor, &b, nullptr, &s.x, nullptr, &s.y, &s.e, &s.common))
         fail("LinearSolver::solve", s.common.status);
     X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(s.x->x), B.rows(), B.cols());
 }
@@ -309,6 +451,10 @@ double CholmodFactor::factor_nonzeros() const
 {
     return state_->factor != nullptr ? state_->lnz : 0.0;
 }
+
+double CholmodFactor::estimated_bytes() const { return state_->bytes; }
+
+bool CholmodFactor::wide_indices() const { return state_->api == &kWide; }
 
 bool CholmodFactor::supernodal() const
 {
