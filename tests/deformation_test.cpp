@@ -761,14 +761,13 @@ TEST(Tiger, RaisingTheHeadWithTheReportPreset)
     EXPECT_LT(tail_largest, 0.5 * head_largest);
 }
 
-// The report's LU keeps its pivots on the diagonal of this positive definite system, so it
-// factors within its supernodes, without SparseLU: L and U (each with its diagonal) have the
-// pattern of the LDLᵀ's L (strict, D apart) under the same AMD ordering. Partial pivoting at
-// Eigen's default threshold would take off-diagonal pivots here (8 % more non-zeros); the
-// procedural meshes tried (icospheres, the creature, bars, flipped grids) factor without any at
-// either threshold.
+// The report's LU (UMFPACK, its symmetric strategy) keeps its pivots on the diagonal of this
+// positive definite system's AMD order: L and U (each with its diagonal) hold what the LDLᵀ's L
+// (strict, D apart) holds, twice over.
 TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
 {
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "without SuiteSparse the LU is SparseLU, whose COLAMD order fills in otherwise";
     const auto path = shared_mesh("tiger.obj");
     if (!path)
         GTEST_SKIP() << shared_meshes_hint;
@@ -779,8 +778,6 @@ TEST(Tiger, ReportsLuFillsInAsItsCholeskyFactor)
     o.solver = SolverKind::Cholesky;
     Deformer ldlt(file.mesh, o);
     ldlt.set_constraints(head, {});
-    // L and U, each with its diagonal, hold what the Cholesky factor's L would twice over: the
-    // LU keeps its pivots on the diagonal of an AMD order, as the Cholesky factor does.
     constexpr double kOrderingTies = 0.02;  // of two AMD implementations' fill
     const auto n = static_cast<double>(lu.unknowns());
     const double cholesky = 2.0 * (ldlt.solver().factor_nonzeros() + n);

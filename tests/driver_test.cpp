@@ -565,8 +565,11 @@ TEST_F(Driver, LuOutOfMemoryIsOneLineNotACrash)
     GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
 #else
     // The LU of the creature's volumetric graph, under limits around what it needs: each limit
-    // fits or fails cleanly (Eigen 3.4's SparseLU, an earlier LU, grew its storage on an
-    // exhausted address space and crashed, a double free at 350 MB).
+    // fits or fails cleanly, UMFPACK's BLAS buffer reserved first (OpenBLAS would retry its
+    // mapping forever).
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "without SuiteSparse the LU is Eigen 3.4's SparseLU, which can crash when "
+                        "growing its storage fails (a double free at 350 MB)";
     for (const char* limit_kb : {"300000", "350000", "400000"})
     {
         SCOPED_TRACE(std::string("ulimit -v ") + limit_kb);
