@@ -4,6 +4,7 @@
 #include "picture.h"
 
 #include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
 
 #include <iostream>
 #include <new>
@@ -34,6 +35,7 @@ void keep_freed_memory()
 int main(int argc, char** argv)
 {
     keep_freed_memory();
+    lapdeform::install_temporary_cleanup();
     CLI::App app{"lapdeform: large mesh deformation with Laplacian coordinates "
                  "(Zhou et al., SIGGRAPH 2005)",
                  "lapdeform"};

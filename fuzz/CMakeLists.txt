@@ -8,7 +8,7 @@ endif()
 set(fuzz_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 target_compile_options(lapdeform PRIVATE -fsanitize=fuzzer-no-link ${fuzz_sanitizers})
 
-foreach(name obj_reader off_ply_reader selection ids deform)
+foreach(name obj_reader off_ply_reader stl_reader selection ids deform)
   add_executable(fuzz_${name} ${name}_fuzzer.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${fuzz_sanitizers})
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${fuzz_sanitizers})

@@ -31,7 +31,7 @@ struct Cleanup
 {
     ~Cleanup()
     {
-        for (const char* extension : {".obj", ".off", ".ply"})
+        for (const char* extension : {".obj", ".off", ".ply", ".stl"})
         {
             std::error_code ec;
             std::filesystem::remove(std::filesystem::temp_directory_path() /

@@ -1,7 +1,15 @@
 include(GNUInstallDirs)
 add_library(lapdeform
   src/types.cpp
-  src/mesh_io.cpp
+  src/io/atomic_file.cpp
+  src/io/faces.cpp
+  src/io/mesh_io.cpp
+  src/io/obj.cpp
+  src/io/off.cpp
+  src/io/output.cpp
+  src/io/ply.cpp
+  src/io/stl.cpp
+  src/io/text.cpp
   src/shapes.cpp
   src/laplacian.cpp
   src/strength_field.cpp

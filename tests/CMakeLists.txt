@@ -11,6 +11,7 @@ add_executable(lapdeform_tests
   metrics_test.cpp
   selection_test.cpp
   mesh_io_test.cpp
+  write_faults_test.cpp
   shapes_test.cpp
   driver_test.cpp
   bench_driver_test.cpp

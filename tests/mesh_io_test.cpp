@@ -332,7 +332,10 @@ TEST(MeshIo, ObjGroupsAndFaceSyntax)
     EXPECT_EQ(file.groups.of_face, (std::vector<int>{-1, 0, 1, 1, 0}));
     EXPECT_EQ(file.groups.vertices(file.mesh, "head"), (lapdeform::VertexIndices{0, 1, 2, 4}));
     EXPECT_EQ(file.groups.vertices(file.mesh, "body part"), (lapdeform::VertexIndices{0, 2, 3, 4}));
-    EXPECT_TRUE(file.notices.empty());
+    EXPECT_EQ(file.notices,
+              std::vector<std::string>{(dir / "groups.obj").string() +
+                                       ": skipped statements the mesh does not keep: 1 'l', "
+                                       "1 'mtllib', 1 's', 1 'usemtl', 1 'vn', 3 'vt'"});
 }
 
 TEST(MeshIo, ObjGroupsAreWrittenBack)
@@ -963,4 +966,136 @@ TEST(MeshIo, PlyQualityIsReadBack)
     EXPECT_EQ(lapdeform::read_mesh(dir / "ascii.ply").quality, (std::vector<double>{0.25, 0.5, 1.0}));
     write_file(dir / "plain.ply", header + face + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     EXPECT_TRUE(lapdeform::read_mesh(dir / "plain.ply").quality.empty());
+}
+
+TEST(MeshIo, ByteOrderMarkIsSkippedInEveryTextFormat)
+{
+    TempDir dir;
+    const std::string bom = "\xEF\xBB\xBF";
+    const std::string cases[][2] = {
+        {"bom.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n"},
+        {"bom.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n"},
+        {"bom.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n"},
+        {"bom.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                    "vertex 0 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\n"
+                    "vertex 0 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid s\n"},
+    };
+    for (const auto& [file, text] : cases)
+    {
+        SCOPED_TRACE(file);
+        const MeshFile plain = lapdeform::read_mesh(write_file(dir / ("plain_" + file), text));
+        const MeshFile marked = lapdeform::read_mesh(write_file(dir / file, bom + text));
+        ASSERT_EQ(marked.mesh.n_vertices(), 4u);  // the first vertex is not lost
+        EXPECT_EQ(triangles(marked.mesh), triangles(plain.mesh));
+        for (int k = 0; k < 4; ++k)
+            EXPECT_EQ(at(marked.mesh, k), at(plain.mesh, k));
+        EXPECT_EQ(marked.notices, plain.notices);
+    }
+}
+
+TEST(MeshIo, UnknownObjKeywordsAreReportedOncePerKeyword)
+{
+    TempDir dir;
+    const MeshFile file = lapdeform::read_mesh(write_file(
+        dir / "odd.obj", "v 0 0 0\nvx 1 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvx 2 0 0\n"
+                         "mtllib a.mtl\nusemtl m\nf 1 2 3\nbogus\n"));
+    ASSERT_EQ(file.mesh.n_vertices(), 3u);
+    const std::vector<std::string> expected = {
+        (dir / "odd.obj").string() +
+            ": skipped statements the mesh does not keep: 1 'mtllib', 1 'usemtl', 2 'vt'",
+        (dir / "odd.obj").string() + ": line 2: unknown statement 'vx' skipped (2 lines in all)",
+        (dir / "odd.obj").string() + ": line 11: unknown statement 'bogus' skipped",
+    };
+    EXPECT_EQ(file.notices, expected);
+
+    // A file of garbage keywords gets a bounded number of notices.
+    std::string garbage = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (int k = 0; k < 50; ++k)
+        garbage += "k" + std::to_string(k) + "\n";
+    const MeshFile noisy = lapdeform::read_mesh(write_file(dir / "noisy.obj", garbage));
+    ASSERT_EQ(noisy.notices.size(), 11u);
+    EXPECT_EQ(noisy.notices.back(), (dir / "noisy.obj").string() + ": 40 more unknown keywords skipped");
+}
+
+namespace {
+
+/// A binary STL of `triangles` (9 floats each), its header counting `declared` triangles.
+std::string binary_stl(const std::vector<std::array<float, 9>>& triangles, std::uint32_t declared)
+{
+    std::string s(80, ' ');
+    const auto put = [&](const void* p, std::size_t n)
+    { s.append(static_cast<const char*>(p), n); };  // the tests run on little-endian hosts
+    put(&declared, 4);
+    for (const auto& t : triangles)
+    {
+        const float normal[3] = {0.0f, 0.0f, 0.0f};
+        put(normal, sizeof normal);
+        put(t.data(), sizeof(float) * 9);
+        s.append(2, '\0');
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST(MeshIo, StlErrorsSayWhatIsWrong)
+{
+    TempDir dir;
+    const std::array<float, 9> t0 = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::array<float, 9> t1 = {0, 0, 0, 0, 1, 0, 0, 0, 1};
+    std::array<float, 9> bad = t1;
+    bad[4] = std::numeric_limits<float>::quiet_NaN();
+    const std::string two = binary_stl({t0, t1}, 2);
+    const struct
+    {
+        const char* file;
+        std::string content;
+        const char* what;
+    } cases[] = {
+        {"truncated.stl", two.substr(0, two.size() - 7),
+         "truncated: the header counts 2 triangles, the file holds 1 whole one"},
+        {"count_low.stl", binary_stl({t0, t1}, 1),
+         "wrong triangle count: the header counts 1 triangles (50 bytes), but 100 bytes follow"},
+        {"count_zero.stl", binary_stl({}, 0), "no face (the header counts 0 triangles)"},
+        {"nan.stl", binary_stl({t0, bad}, 2),
+         "triangle 1: corner 1 has a non-finite coordinate"},
+        {"short.stl", std::string(20, '\x01'), "not an STL file (20 bytes"},
+        {"ascii_cut.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n",
+         "truncated: the file ends in facet 0"},
+        {"ascii_nan.stl",
+         "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n",
+         "line 5: non-finite coordinate"},
+        {"ascii_empty.stl", "solid s\nendsolid s\n", "no face (the solid has no facet)"},
+        {"ascii_word.stl", "solid s\nfacet normal 0 0 1\nouter lop\n",
+         "line 3: expected 'loop', found 'lop'"},
+    };
+    for (const auto& c : cases)
+    {
+        SCOPED_TRACE(c.file);
+        expect_read_error(write_file(dir / c.file, c.content), c.what);
+    }
+}
+
+TEST(MeshIo, StlCornersMergeAndBothFormatsAgree)
+{
+    TempDir dir;
+    // Two triangles sharing an edge, one corner written as −0: four vertices, not six.
+    const MeshFile binary = lapdeform::read_mesh(write_file(
+        dir / "b.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {-0.0f, 0, 0, 0, 1, 0, 0, 0, 1}}, 2)));
+    EXPECT_EQ(binary.mesh.n_vertices(), 4u);
+    EXPECT_EQ(triangles(binary.mesh), (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+    // A binary file whose header starts with "solid" is still binary.
+    std::string solid_header = binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 1);
+    solid_header.replace(0, 5, "solid");
+    EXPECT_EQ(lapdeform::read_mesh(write_file(dir / "s.stl", solid_header)).mesh.n_faces(), 1u);
+
+    const MeshFile ascii = lapdeform::read_mesh(write_file(
+        dir / "a.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                       "vertex 0 1 0\nendloop\nendfacet\nfacet normal 1 0 0\nouter loop\n"
+                       "vertex -0 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid s\n"));
+    EXPECT_EQ(triangles(ascii.mesh), triangles(binary.mesh));
+    for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(at(ascii.mesh, k), at(binary.mesh, k));
 }

@@ -5,7 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <sstream>
+
+#include <unistd.h>
 
 namespace lapdeform {
 namespace {
@@ -90,6 +94,101 @@ TEST(ReadVertexIds, BadTokensNameFileAndLine)
     EXPECT_NE(message_of([&] { read_vertex_ids(word, "h.txt", 4); }).find("'two'"), std::string::npos);
     std::istringstream huge("99999999999999999999999");
     EXPECT_NE(message_of([&] { read_vertex_ids(huge, "h.txt", 4); }).find("out of range"), std::string::npos);
+}
+
+TEST(ReadVertexIds, ByteOrderMarkIsSkipped)
+{
+    std::istringstream in("\xEF\xBB\xBF" "2 0\n");
+    EXPECT_EQ(read_vertex_ids(in, "h.txt", 4), (VertexIndices{0, 2}));
+}
+
+TEST(ReadDmatIds, OneColumnWithItsRowCount)
+{
+    // libigl's writeDMAT of a 3 × 1 matrix: "1 3", then one value a line.
+    std::istringstream in("1 3\n4\n0\n2.0\n");
+    EXPECT_EQ(read_dmat_ids(in, "h.dmat", 5), (VertexIndices{0, 2, 4}));
+    std::istringstream commented("\xEF\xBB\xBF# ids\n1 2\n\n1\n# done\n3\n");
+    EXPECT_EQ(read_dmat_ids(commented, "h.dmat", 5), (VertexIndices{1, 3}));
+}
+
+TEST(ReadDmatIds, MalformedFilesAreRefusedWithTheirLine)
+{
+    const struct
+    {
+        const char* text;
+        const char* what;
+    } cases[] = {
+        {"", "h.dmat: empty .dmat file"},
+        {"1\n0\n", "h.dmat: line 1: '1' is not a .dmat header"},
+        {"1 2 3\n", "h.dmat: line 1: '1 2 3' is not a .dmat header"},
+        {"3 1\n0\n1\n2\n", "h.dmat: line 1: the .dmat header gives 3 columns"},
+        {"0 0\n2 1\n", "h.dmat: line 1: binary .dmat files are not read"},
+        {"1 2\n0\n", "h.dmat: the header gives 2 rows, the file holds 1"},
+        {"1 1\n0\n1\n", "h.dmat: line 3: more values than the header's 1 rows"},
+        {"1 2\n0\n1.5\n", "h.dmat: line 3: '1.5' is not a vertex index"},
+        {"1 2\n0\n-1\n", "h.dmat: line 3: '-1' is not a vertex index"},
+        {"1 1\n5\n", "h.dmat: line 2: vertex index 5 out of range (5 vertices)"},
+        {"1 2\n0 1\n", "h.dmat: line 2: one value per line expected"},
+    };
+    for (const auto& c : cases)
+    {
+        SCOPED_TRACE(c.text);
+        std::istringstream in(c.text);
+        EXPECT_NE(message_of([&] { read_dmat_ids(in, "h.dmat", 5); }).find(c.what),
+                  std::string::npos)
+            << message_of([&] { std::istringstream again(c.text); read_dmat_ids(again, "h.dmat", 5); });
+    }
+}
+
+TEST(ReadSel, RolesOfTheBenchmarkFormat)
+{
+    // One value per vertex: 0 fixed, 1 free (in the region), 2 handle (in the region too).
+    std::istringstream in("# 6 vertices\n0\n1\n2\n\n2\n1\n0\n");
+    const SelRoles roles = read_sel(in, "bar.sel", 6);
+    EXPECT_EQ(roles.handle, (VertexIndices{2, 3}));
+    EXPECT_EQ(roles.fixed, (VertexIndices{0, 5}));
+    EXPECT_EQ(roles.roi, (VertexIndices{1, 2, 3, 4}));
+}
+
+TEST(ReadSel, MalformedFilesAreRefusedWithTheirLine)
+{
+    const struct
+    {
+        const char* text;
+        const char* what;
+    } cases[] = {
+        {"0\n2\n3\n", "bar.sel: line 3: '3' is not a role (0 fixed, 1 free, 2 handle)"},
+        {"0\n2 1\n1\n", "bar.sel: line 2: '2 1' is not a role"},
+        {"0\n2\n", "bar.sel: 2 values for the mesh's 3 vertices"},
+        {"0\n2\n1\n1\n", "bar.sel: line 4: more values than the mesh's 3 vertices"},
+        {"0\n1\n1\n", "bar.sel: no vertex is marked 2 (handle)"},
+    };
+    for (const auto& c : cases)
+    {
+        SCOPED_TRACE(c.text);
+        std::istringstream in(c.text);
+        EXPECT_NE(message_of([&] { read_sel(in, "bar.sel", 3); }).find(c.what), std::string::npos);
+    }
+}
+
+TEST(SelectVertices, IdsFilesAreReadByTheirExtension)
+{
+    const Mesh grid = make_grid(2, 2);  // 9 vertices
+    const auto dir = std::filesystem::temp_directory_path() /
+                     ("lapdeform_ids_by_extension_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "h.DMAT") << "1 3\n4\n7\n8\n";
+    std::ofstream(dir / "h.txt") << "1 3\n";
+    std::ofstream(dir / "h.sel") << "0\n0\n0\n0\n2\n1\n1\n1\n1\n";
+    // The .dmat header is not read as two ids.
+    EXPECT_EQ(select_vertices("ids:" + (dir / "h.DMAT").string(), grid), (VertexIndices{4, 7, 8}));
+    EXPECT_EQ(select_vertices("ids:" + (dir / "h.txt").string(), grid), (VertexIndices{1, 3}));
+    EXPECT_NE(message_of([&] { select_vertices("ids:" + (dir / "h.sel").string(), grid); })
+                  .find("a .sel file gives the handle, fixed and region sets together"),
+              std::string::npos);
+    EXPECT_EQ(read_sel_file(dir / "h.sel", 9).handle, (VertexIndices{4}));
+    EXPECT_THROW(read_sel_file(dir / "absent.sel", 9), IoError);
+    std::filesystem::remove_all(dir);
 }
 
 TEST(SelectVertices, SphereBoxAll)

@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -45,6 +46,28 @@ std::vector<double> parse_numbers(std::string_view spec, std::string_view text, 
         fail(spec, "expected " + std::to_string(count) + " comma-separated numbers, got " +
                        std::to_string(values.size()));
     return values;
+}
+
+/// Removes a UTF-8 byte-order mark from the start of a file's first line.
+void drop_bom(std::string& line)
+{
+    if (line.compare(0, 3, "\xEF\xBB\xBF") == 0)
+        line.erase(0, 3);
+}
+
+/// Parses a whole token as a non-negative integer.
+bool whole_unsigned(const std::string& token, unsigned long long& value)
+{
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return error == std::errc() && end == token.data() + token.size();
+}
+
+std::string lowercase_extension(const std::filesystem::path& path)
+{
+    std::string extension = path.extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return extension;
 }
 
 constexpr std::string_view kSlabAxisNames[] = {"x", "y", "z", "longest"};
@@ -151,6 +174,8 @@ VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::si
     std::string line;
     for (std::size_t line_number = 1; std::getline(in, line); ++line_number)
     {
+        if (line_number == 1)
+            drop_bom(line);
         const std::size_t hash = line.find('#');
         if (hash != std::string::npos)
             line.resize(hash);
@@ -177,6 +202,114 @@ VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::si
     return sorted_unique(std::move(ids));
 }
 
+VertexIndices read_dmat_ids(std::istream& in, std::string_view source, std::size_t n_vertices)
+{
+    std::string line;
+    std::size_t line_number = 0;
+    // The next line that is not a comment or blank; false at the end of the file.
+    const auto next = [&]
+    {
+        while (std::getline(in, line))
+        {
+            if (++line_number == 1)
+                drop_bom(line);
+            const std::size_t start = line.find_first_not_of(" \t\r");
+            if (start != std::string::npos && line[start] != '#')
+                return true;
+        }
+        return false;
+    };
+    const auto where = [&] { return std::string(source) + ": line " + std::to_string(line_number); };
+    if (!next())
+        throw InvalidInput(std::string(source) + ": empty .dmat file (expected a header 'COLS ROWS')");
+    std::istringstream header(line);
+    std::string cols_token, rows_token, extra;
+    unsigned long long cols = 0, rows = 0;
+    if (!(header >> cols_token >> rows_token) || (header >> extra) ||
+        !whole_unsigned(cols_token, cols) || !whole_unsigned(rows_token, rows))
+        throw InvalidInput(where() + ": '" + line + "' is not a .dmat header 'COLS ROWS'");
+    if (cols == 0 && rows == 0)
+        throw InvalidInput(where() + ": binary .dmat files are not read (write it as ASCII)");
+    if (cols != 1)
+        throw InvalidInput(where() + ": the .dmat header gives " + std::to_string(cols) +
+                           " columns; vertex ids are one column ('1 ROWS')");
+    VertexIndices ids;
+    while (next())
+    {
+        std::istringstream tokens(line);
+        std::string token;
+        tokens >> token;
+        if (tokens >> extra)
+            throw InvalidInput(where() + ": one value per line expected, found '" + line + "'");
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (error != std::errc() || end != token.data() + token.size() || !(value >= 0.0) ||
+            value != std::floor(value))
+            throw InvalidInput(where() + ": '" + token + "' is not a vertex index");
+        if (value >= static_cast<double>(n_vertices))
+            throw InvalidInput(where() + ": vertex index " + token + " out of range (" +
+                               std::to_string(n_vertices) + " vertices)");
+        if (ids.size() == rows)
+            throw InvalidInput(where() + ": more values than the header's " +
+                               std::to_string(rows) + " rows");
+        ids.push_back(static_cast<int>(value));
+    }
+    if (in.bad())
+        throw IoError(std::string(source) + ": read error");
+    if (ids.size() != rows)
+        throw InvalidInput(std::string(source) + ": the header gives " + std::to_string(rows) +
+                           " rows, the file holds " + std::to_string(ids.size()));
+    return sorted_unique(std::move(ids));
+}
+
+SelRoles read_sel(std::istream& in, std::string_view source, std::size_t n_vertices)
+{
+    SelRoles roles;
+    std::size_t vertex = 0;
+    std::string line;
+    for (std::size_t line_number = 1; std::getline(in, line); ++line_number)
+    {
+        if (line_number == 1)
+            drop_bom(line);
+        const std::size_t start = line.find_first_not_of(" \t\r");
+        if (start == std::string::npos || line[start] == '#')
+            continue;
+        const std::size_t end = line.find_last_not_of(" \t\r");
+        const std::string value = line.substr(start, end + 1 - start);
+        const std::string where = std::string(source) + ": line " + std::to_string(line_number);
+        if (value != "0" && value != "1" && value != "2")
+            throw InvalidInput(where + ": '" + value +
+                               "' is not a role (0 fixed, 1 free, 2 handle)");
+        if (vertex == n_vertices)
+            throw InvalidInput(where + ": more values than the mesh's " +
+                               std::to_string(n_vertices) + " vertices");
+        const int v = static_cast<int>(vertex++);
+        if (value == "0")
+            roles.fixed.push_back(v);
+        else
+            roles.roi.push_back(v);
+        if (value == "2")
+            roles.handle.push_back(v);
+    }
+    if (in.bad())
+        throw IoError(std::string(source) + ": read error");
+    if (vertex != n_vertices)
+        throw InvalidInput(std::string(source) + ": " + std::to_string(vertex) +
+                           " values for the mesh's " + std::to_string(n_vertices) +
+                           " vertices (a .sel file gives one per vertex)");
+    if (roles.handle.empty())
+        throw InvalidInput(std::string(source) + ": no vertex is marked 2 (handle)");
+    return roles;
+}
+
+SelRoles read_sel_file(const std::filesystem::path& path, std::size_t n_vertices)
+{
+    std::ifstream in(path);
+    if (!in)
+        throw IoError(path.string() + ": cannot open the selection file");
+    return read_sel(in, path.string(), n_vertices);
+}
+
 VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, const FaceGroups& groups)
 {
     VertexIndices result;
@@ -194,10 +327,16 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
     }
     else if (const auto* s = std::get_if<IdsSelection>(&selection))
     {
+        const std::string extension = lowercase_extension(s->file);
+        if (extension == ".sel")
+            throw InvalidInput(s->file.string() +
+                               ": a .sel file gives the handle, fixed and region sets together, "
+                               "not one set of ids");
         std::ifstream in(s->file);
         if (!in)
             throw IoError(s->file.string() + ": cannot open the vertex id file");
-        result = read_vertex_ids(in, s->file.string(), mesh.n_vertices());
+        result = extension == ".dmat" ? read_dmat_ids(in, s->file.string(), mesh.n_vertices())
+                                      : read_vertex_ids(in, s->file.string(), mesh.n_vertices());
     }
     else if (const auto* s = std::get_if<SphereSelection>(&selection))
         pick([&](const Vec3& p) { return (p - s->center).squaredNorm() <= s->radius * s->radius; });

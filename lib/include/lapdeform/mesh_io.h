@@ -2,10 +2,11 @@
 /// \file mesh_io.h
 /// Reading and writing triangle meshes with exact double-precision coordinates.
 ///
-/// OBJ, OFF and PLY (ASCII and binary) are parsed by lapdeform itself, because OpenMesh 9's
-/// readers pass coordinates through `float`; the half-edge mesh is still built with OpenMesh's
-/// `add_face`. STL goes through OpenMesh's reader and writer (the format stores floats anyway).
-/// The file's vertex order is kept exactly: vertex *k* of the file is `VertexHandle(k)`.
+/// OBJ, OFF, PLY (ASCII and binary) and STL (binary and ASCII) are parsed and written by
+/// lapdeform itself, because OpenMesh 9's readers pass coordinates through `float` and its STL
+/// writer does not check its writes; the half-edge mesh is still built with OpenMesh's
+/// `add_face`. The file's vertex order is kept exactly: vertex *k* of the file is
+/// `VertexHandle(k)`. A UTF-8 byte-order mark at the start of a text file is skipped.
 
 #include <lapdeform/types.h>
 
@@ -80,28 +81,36 @@ bool has_mesh_extension(const std::filesystem::path& path);
 /// binary_big_endian: x, y, z of a `vertex` element (any scalar type) and the
 /// `vertex_indices` (or `vertex_index`) list of a `face` element, and a scalar vertex property
 /// `quality` when there is one (into `MeshFile::quality`, unchecked); other properties and
-/// elements are skipped. STL goes through OpenMesh's reader, which merges equal corner points
-/// into shared vertices and skips faces whose corners merge.
+/// elements are skipped. STL binary (80-byte header, triangle count, 50 bytes a triangle) or
+/// ASCII (`solid`/`facet`/`outer loop`/`vertex`, told apart by the size matching the count and
+/// by the absence of zero bytes): corners with equal coordinates (−0 equal to +0) become one
+/// vertex, in order of first appearance; a face whose corners merge is dropped with a notice;
+/// the stored normals are ignored.
 ///
 /// Messages start with the path, then say where: `line N` in a text file, `face K` or `vertex K`
 /// in a binary one, counting as the format counts vertices (from 1 in OBJ, from 0 otherwise).
 /// \throw IoError naming the file when it cannot be opened, is not of its format, is truncated,
 ///        has a face index out of range, a face with fewer than 3 vertices, a coordinate that
-///        does not parse or is not finite, or has no face at all.
+///        does not parse or is not finite, or has no face at all; for STL the message says
+///        which: truncated (the count against the triangles the file holds), a wrong triangle
+///        count, or the triangle and corner with a non-finite coordinate.
 /// \throw InvalidInput when `options.non_manifold` is Refuse and the mesh is not manifold.
 /// \note OpenMesh's process-wide `omerr()` stream is disabled while faces are added (it would
 ///       print one line per non-manifold face); do not read meshes from several threads at once.
 MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options = {});
 
 /// Writes `mesh` by the extension of `path` (.obj, .off, .ply — binary little-endian with double
-/// coordinates — or .stl, binary, through OpenMesh), coordinates in shortest round-trip form, so
-/// reading the file back gives the same doubles and the same vertex order. OBJ output carries
+/// coordinates — or .stl, binary, coordinates rounded to float, each face's unit normal),
+/// coordinates in shortest round-trip form, so reading the file back gives the same doubles
+/// (floats for STL) and the same vertex order. OBJ output carries
 /// `groups` as `g NAME` statements (a bare `g` before ungrouped faces) when `groups.of_face` is
 /// not empty; the other formats ignore `groups`.
-/// The file is written to a temporary file in the same directory and renamed over `path`,
-/// so a failed write never leaves a partial file or replaces an existing one.
+/// The file is written through `write_atomically`: every write, the fsync and the close are
+/// checked, so a failed write (a full disk, a file-size limit) never leaves a partial file or
+/// replaces an existing one.
 /// \throw IoError naming the file on an unknown extension, a non-finite coordinate (it could
-///        not be read back) or any write failure.
+///        not be read back), for STL a coordinate beyond float's range or more than 2^32 − 1
+///        faces, or any write failure.
 /// \throw InvalidInput when writing OBJ and `groups.of_face` is neither empty nor one valid
 ///        entry per face, or a group name would not read back the same (empty, or with '#',
 ///        a line break or white space at either end).
@@ -122,11 +131,35 @@ void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,
                            const VertexField& field);
 
 /// Writes a file by calling `write` on a binary stream into a temporary file in the directory of
-/// `path`, then renaming it over `path`: `path` holds the old file or the whole new one, never a
-/// part of either.
-/// \throw IoError naming `path` when the temporary file cannot be created, written or renamed
-///        (it is then removed); what `write` throws passes through, also after removing it.
+/// `path`, then flushing, fsyncing, closing and renaming it over `path`: `path` holds the old
+/// file or the whole new one, never a part of either. `write_mesh` and
+/// `write_mesh_with_field` write through it.
+///
+/// Temporaries: the temporary of `DIR/NAME` is `DIR/.NAME.lapdeform-PID-N.tmp`, PID the writing
+/// process's id and N a counter of that process (NAME is cut to its first 200 bytes). Before
+/// writing, every such file in DIR whose PID is not a running process (as `kill(PID, 0)` sees
+/// it) is removed: what a killed run left behind goes with the next write into that directory.
+/// A file whose PID has been reused by a live process is left alone, as are temporaries of
+/// processes that this one cannot see (another PID namespace sharing the directory would lose
+/// its temporaries: do not share output directories across PID namespaces while writing).
+/// With `install_temporary_cleanup`, a SIGINT, SIGTERM or SIGHUP also removes the temporaries
+/// being written.
+/// \throw IoError naming `path` (never the temporary) when the temporary file cannot be
+///        created, a write, the fsync, the close or the rename fails, with the system's reason
+///        ("File too large", "No space left on device"); the temporary is then removed. What
+///        `write` throws passes through, also after removing it.
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(std::ostream&)>& write);
+
+/// Makes this process fit for writing under limits and interruptions; for a program's `main`.
+/// - SIGXFSZ is ignored, so that a write beyond `ulimit -f` fails with EFBIG and an IoError
+///   instead of ending the process with a temporary left behind.
+/// - SIGINT, SIGTERM and SIGHUP get a handler that removes the temporaries of
+///   `write_atomically` being written (from a fixed registry of up to 32 at once; paths longer
+///   than PATH_MAX are not registered), then re-raises the signal with its default action, so
+///   that the process ends with the usual status. A signal the process ignores at the call
+///   (`nohup`, a background job's SIGINT) stays ignored.
+/// Call it once, before any thread starts; it replaces the handlers of those signals.
+void install_temporary_cleanup();
 
 }  // namespace lapdeform

@@ -20,7 +20,9 @@ struct GroupSelection
     std::string name;
 };
 
-/// Vertex indices listed in a file (see `read_vertex_ids`).
+/// Vertex indices listed in a file: by its extension (any case), a libigl `.dmat` column
+/// (`read_dmat_ids`), or otherwise a plain list (`read_vertex_ids`). A `.sel` file is refused
+/// here: it gives three sets at once (`read_sel_file`).
 struct IdsSelection
 {
     std::filesystem::path file;
@@ -85,10 +87,48 @@ Selection parse_selection(std::string_view spec);
 ///        integer or an index out of range.
 VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::size_t n_vertices);
 
+/// Reads a libigl ASCII `.dmat` matrix of vertex ids: a header line `COLS ROWS`, then the
+/// ROWS values one per line (column-major, so one column is one id a line). Lines starting
+/// with `#` are skipped; each value is a non-negative integer (written `12` or `12.0`).
+/// \param source     name used in messages (the file name)
+/// \param n_vertices indices must be below this
+/// \return the indices, sorted and without repeats
+/// \throw InvalidInput naming `source` and the line when the header is not two non-negative
+///        integers, has other than one column (`0 0`, libigl's binary header, included), when a
+///        value is not a vertex index or out of range, or when there are more or fewer values
+///        than the header's ROWS.
+VertexIndices read_dmat_ids(std::istream& in, std::string_view source, std::size_t n_vertices);
+
+/// The three sets of a `.sel` file.
+struct SelRoles
+{
+    VertexIndices handle;  ///< the vertices marked 2: moved by the edit
+    VertexIndices fixed;   ///< the vertices marked 0: stay at rest
+    VertexIndices roi;     ///< the vertices marked 1 or 2: the region that may move
+};
+
+/// Reads a `.sel` file, the selection format of the deformation benchmark of Botsch and
+/// Sorkine ("On linear variational surface deformation methods", 2008) that CGAL's
+/// Surface_mesh_deformation example `deform_mesh_for_botsch08_format_sre_arap` reads: one
+/// value per vertex, in the mesh's vertex order, each alone on its line: 0 for a fixed vertex
+/// (outside the region of interest), 1 for a free vertex of the region, 2 for a handle
+/// (control) vertex, which CGAL also puts in the region. Lines starting with `#` are comments;
+/// blank lines are skipped.
+/// \param source     name used in messages (the file name)
+/// \param n_vertices the mesh's vertex count: the file must give exactly this many values
+/// \return the sets, each sorted
+/// \throw InvalidInput naming `source` and the line when a line holds anything but one of 0,
+///        1, 2, when the file has more or fewer values than `n_vertices`, or when no vertex
+///        is marked 2.
+SelRoles read_sel(std::istream& in, std::string_view source, std::size_t n_vertices);
+
+/// `read_sel` of the file `path`. \throw IoError when it cannot be opened; as `read_sel`.
+SelRoles read_sel_file(const std::filesystem::path& path, std::size_t n_vertices);
+
 /// The sorted vertices a selection picks in `mesh`.
 /// \throw InvalidInput when the selection matches no vertex, the group does not exist (the
-///        message lists the groups), or as `read_vertex_ids`; IoError when an ids file cannot
-///        be opened.
+///        message lists the groups), an ids file is a `.sel`, or as `read_vertex_ids` and
+///        `read_dmat_ids`; IoError when an ids file cannot be opened.
 VertexIndices select_vertices(const Selection& selection, const Mesh& mesh,
                               const FaceGroups& groups = {});
 

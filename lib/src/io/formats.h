@@ -1,0 +1,47 @@
+#pragma once
+// The parsers and writers of each format, called by mesh_io.cpp by the file's extension.
+
+#include "output.h"
+#include "text.h"
+
+#include <lapdeform/mesh_io.h>
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lapdeform::io {
+
+/// Parses an OBJ file: its vertices go into `mesh`, its faces and groups into the result;
+/// statements it skips are reported in `notices`.
+RawFaces parse_obj(const std::string& name, std::string_view text, Mesh& mesh,
+                   std::vector<std::string>& notices);
+
+/// Parses an OFF file: its vertices go into `mesh`.
+RawFaces parse_off(const std::string& name, std::string_view text, Mesh& mesh);
+
+/// Parses a PLY file: its vertices go into `mesh`, a `quality` vertex property into `quality`.
+RawFaces parse_ply(const std::string& name, std::string_view text, Mesh& mesh,
+                   std::vector<double>& quality);
+
+/// Parses a binary or ASCII STL file: corners with equal coordinates become one vertex of `mesh`.
+RawFaces parse_stl(const std::string& name, std::string_view text, Mesh& mesh);
+
+/// Adds the faces to `result.mesh`, which holds the file's vertices, and reports what it did.
+void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& options,
+               MeshFile& result);
+
+/// \throw InvalidInput when `groups` cannot be written with `mesh` as OBJ (see write_mesh).
+void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string& name);
+
+void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const std::string& name);
+
+void write_off(Output& out, const Mesh& mesh, const std::string& name);
+
+void write_ply(Output& out, const Mesh& mesh, const std::string& name, const VertexField& field = {});
+
+/// Binary STL: coordinates rounded to float, each face's unit normal (zero when degenerate).
+void write_stl(Output& out, const Mesh& mesh, const std::string& name);
+
+}  // namespace lapdeform::io

@@ -1,0 +1,575 @@
+// PLY: the reader (ascii, binary_little_endian, binary_big_endian) and the binary writer.
+
+#include "formats.h"
+
+#include <climits>
+#include <cmath>
+#include <optional>
+
+namespace lapdeform::io {
+namespace {
+
+enum class Scalar
+{
+    Int8,
+    UInt8,
+    Int16,
+    UInt16,
+    Int32,
+    UInt32,
+    Float32,
+    Float64,
+};
+
+std::optional<Scalar> scalar_named(std::string_view s)
+{
+    if (s == "char" || s == "int8")
+        return Scalar::Int8;
+    if (s == "uchar" || s == "uint8")
+        return Scalar::UInt8;
+    if (s == "short" || s == "int16")
+        return Scalar::Int16;
+    if (s == "ushort" || s == "uint16")
+        return Scalar::UInt16;
+    if (s == "int" || s == "int32")
+        return Scalar::Int32;
+    if (s == "uint" || s == "uint32")
+        return Scalar::UInt32;
+    if (s == "float" || s == "float32")
+        return Scalar::Float32;
+    if (s == "double" || s == "float64")
+        return Scalar::Float64;
+    return std::nullopt;
+}
+
+std::size_t size_of(Scalar s)
+{
+    switch (s)
+    {
+    case Scalar::Int8:
+    case Scalar::UInt8:
+        return 1;
+    case Scalar::Int16:
+    case Scalar::UInt16:
+        return 2;
+    case Scalar::Int32:
+    case Scalar::UInt32:
+    case Scalar::Float32:
+        return 4;
+    case Scalar::Float64:
+        return 8;
+    }
+    return 0;
+}
+
+bool is_integer(Scalar s)
+{
+    return s != Scalar::Float32 && s != Scalar::Float64;
+}
+
+struct PlyProperty
+{
+    std::string name;
+    Scalar type = Scalar::Float32;    // of the value, or of a list's items
+    std::optional<Scalar> count_type; // set for a list
+};
+
+struct PlyElement
+{
+    std::string name;
+    std::uint64_t count = 0;
+    std::vector<PlyProperty> properties;
+
+    /// The fewest bytes a record can take: in binary the size of each value (of a list, its
+    /// count alone); in ASCII a digit and a separator per property.
+    std::size_t min_record_size(bool binary) const
+    {
+        std::size_t size = 0;
+        for (const auto& p : properties)
+            size += binary ? size_of(p.count_type.value_or(p.type)) : 2;
+        return size;
+    }
+};
+
+enum class PlyFormat
+{
+    Ascii,
+    BinaryLittleEndian,
+    BinaryBigEndian,
+};
+
+/// Reads binary PLY scalars. A read past the end yields 0 and clears ok(): the callers check
+/// once per record and then say which record was cut off.
+class ByteCursor
+{
+  public:
+    ByteCursor(const char* begin, const char* end, bool swap) : p_(begin), end_(end), swap_(swap) {}
+
+    bool ok() const { return ok_; }
+    std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
+
+    double real(Scalar s)
+    {
+        switch (s)
+        {
+        case Scalar::Float32:
+            return load<float>();
+        case Scalar::Float64:
+            return load<double>();
+        default:
+            return static_cast<double>(integer(s));
+        }
+    }
+
+    std::int64_t integer(Scalar s)
+    {
+        switch (s)
+        {
+        case Scalar::Int8:
+            return load<std::int8_t>();
+        case Scalar::UInt8:
+            return load<std::uint8_t>();
+        case Scalar::Int16:
+            return load<std::int16_t>();
+        case Scalar::UInt16:
+            return load<std::uint16_t>();
+        case Scalar::Int32:
+            return load<std::int32_t>();
+        case Scalar::UInt32:
+            return load<std::uint32_t>();
+        default:
+            return 0; // the header check admits only integer types here
+        }
+    }
+
+    void skip(const PlyProperty& p)
+    {
+        if (!p.count_type)
+            skip(size_of(p.type));
+        else
+        {
+            const std::int64_t n = integer(*p.count_type);
+            if (n < 0 || static_cast<std::uint64_t>(n) > remaining() / size_of(p.type))
+                exhaust();
+            else
+                skip(static_cast<std::size_t>(n) * size_of(p.type));
+        }
+    }
+
+  private:
+    void exhaust()
+    {
+        ok_ = false;
+        p_ = end_;
+    }
+
+    void skip(std::size_t bytes)
+    {
+        if (bytes > remaining())
+            exhaust();
+        else
+            p_ += bytes;
+    }
+
+    template <typename T> T load()
+    {
+        if (sizeof(T) > remaining())
+        {
+            exhaust();
+            return T(0);
+        }
+        unsigned char bytes[sizeof(T)];
+        std::memcpy(bytes, p_, sizeof(T));
+        p_ += sizeof(T);
+        if (swap_)
+            std::reverse(bytes, bytes + sizeof(T));
+        T value;
+        std::memcpy(&value, bytes, sizeof(T));
+        return value;
+    }
+
+    const char* p_;
+    const char* end_;
+    bool swap_;
+    bool ok_ = true;
+};
+
+bool host_is_little_endian()
+{
+    const std::uint16_t one = 1;
+    unsigned char first = 0;
+    std::memcpy(&first, &one, 1);
+    return first == 1;
+}
+
+struct PlyHeader
+{
+    PlyFormat format = PlyFormat::Ascii;
+    std::vector<PlyElement> elements;
+};
+
+PlyHeader parse_ply_header(const std::string& name, TextCursor& in)
+{
+    if (in.token_in_line() != "ply" || !in.token_in_line().empty())
+        fail(name, "not a PLY file (no 'ply' magic)");
+    in.next_line();
+
+    PlyHeader header;
+    bool have_format = false;
+    for (in.skip_blank(); !in.at_end(); in.next_line(), in.skip_blank())
+    {
+        const std::size_t line = in.line();
+        const std::string_view key = in.token_in_line();
+        if (key == "format")
+        {
+            const std::string_view format = in.token_in_line();
+            if (format == "ascii")
+                header.format = PlyFormat::Ascii;
+            else if (format == "binary_little_endian")
+                header.format = PlyFormat::BinaryLittleEndian;
+            else if (format == "binary_big_endian")
+                header.format = PlyFormat::BinaryBigEndian;
+            else
+                fail_at(name, line, "unknown PLY format '" + std::string(format) + "'");
+            have_format = true;
+        }
+        else if (key == "element")
+        {
+            PlyElement element;
+            element.name = std::string(in.token_in_line());
+            const std::string_view count = in.token_in_line();
+            std::int64_t n = 0;
+            if (element.name.empty() || !parse_integer(count, n) || n < 0)
+                fail_at(name, line, "bad element line");
+            element.count = static_cast<std::uint64_t>(n);
+            header.elements.push_back(std::move(element));
+        }
+        else if (key == "property")
+        {
+            if (header.elements.empty())
+                fail_at(name, line, "property before any element");
+            PlyProperty property;
+            std::string_view type = in.token_in_line();
+            if (type == "list")
+            {
+                const std::string_view count_type = in.token_in_line();
+                property.count_type = scalar_named(count_type);
+                if (!property.count_type || !is_integer(*property.count_type))
+                    fail_at(name, line,
+                            "list count type '" + std::string(count_type) +
+                                "' is not an integer type");
+                type = in.token_in_line();
+            }
+            const auto scalar = scalar_named(type);
+            if (!scalar)
+                fail_at(name, line, "unknown property type '" + std::string(type) + "'");
+            property.type = *scalar;
+            property.name = std::string(in.token_in_line());
+            if (property.name.empty())
+                fail_at(name, line, "property without a name");
+            header.elements.back().properties.push_back(std::move(property));
+        }
+        else if (key == "end_header")
+        {
+            if (!have_format)
+                fail(name, "PLY header has no format line");
+            in.next_line();
+            return header;
+        }
+        else if (key != "comment" && key != "obj_info")
+            fail_at(name, line, "unexpected '" + std::string(key) + "' in PLY header");
+    }
+    fail(name, "PLY header has no end_header");
+}
+
+/// Where the vertex and face data sit in their elements' records.
+struct PlyLayout
+{
+    const PlyElement* vertex = nullptr;
+    const PlyElement* face = nullptr;
+    std::vector<int> axis;   // per vertex property: 0, 1, 2 for x, y, z, 3 for quality, −1 for
+                             // the others
+    std::size_t indices = 0; // position of the vertex index list among the face properties
+
+    bool has_quality() const { return std::find(axis.begin(), axis.end(), 3) != axis.end(); }
+};
+
+PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
+{
+    PlyLayout layout;
+    for (const auto& e : header.elements)
+    {
+        if (e.name == "vertex" && !layout.vertex)
+            layout.vertex = &e;
+        else if (e.name == "face" && !layout.face)
+            layout.face = &e;
+    }
+    if (!layout.vertex)
+        fail(name, "PLY file has no vertex element");
+    if (!layout.face)
+        fail(name, "no face (PLY file has no face element)");
+    if (layout.vertex->count > static_cast<std::uint64_t>(INT_MAX))
+        fail(name, "too many vertices (" + std::to_string(layout.vertex->count) + ")");
+
+    const auto& vertex_props = layout.vertex->properties;
+    layout.axis.assign(vertex_props.size(), -1);
+    const char* axes[3] = {"x", "y", "z"};
+    for (int c = 0; c < 3; ++c)
+    {
+        const auto it =
+            std::find_if(vertex_props.begin(), vertex_props.end(),
+                         [&](const PlyProperty& p) { return p.name == axes[c] && !p.count_type; });
+        if (it == vertex_props.end())
+            fail(name, std::string("vertex element has no scalar property '") + axes[c] + "'");
+        layout.axis[static_cast<std::size_t>(it - vertex_props.begin())] = c;
+    }
+    const auto quality = std::find_if(vertex_props.begin(), vertex_props.end(), [](const PlyProperty& p)
+                                      { return p.name == "quality" && !p.count_type; });
+    if (quality != vertex_props.end())
+        layout.axis[static_cast<std::size_t>(quality - vertex_props.begin())] = 3;
+
+    const auto& props = layout.face->properties;
+    const auto it = std::find_if(
+        props.begin(), props.end(),
+        [](const PlyProperty& p)
+        { return p.count_type && (p.name == "vertex_indices" || p.name == "vertex_index"); });
+    if (it == props.end())
+        fail(name, "face element has no list property 'vertex_indices' or 'vertex_index'");
+    if (!is_integer(it->type))
+        fail(name, "face vertex indices are not of an integer type");
+    layout.indices = static_cast<std::size_t>(it - props.begin());
+    return layout;
+}
+
+[[noreturn]] void fail_truncated(const std::string& name, const PlyElement& e, std::uint64_t k)
+{
+    fail(name, "truncated: only " + std::to_string(k) + " of " + std::to_string(e.count) + " '" +
+                   e.name + "' elements");
+}
+
+void read_ply_binary(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
+                     ByteCursor in, Mesh& mesh, RawFaces& raw, std::vector<double>& quality)
+{
+    for (const auto& e : header.elements)
+    {
+        // An element without properties takes no bytes however large its count.
+        if (e.properties.empty())
+            continue;
+        const std::size_t plausible_count =
+            plausible(e.count, in.remaining(), e.min_record_size(true));
+        if (&e == layout.vertex)
+        {
+            mesh.reserve(plausible_count, 0, 0);
+            for (std::uint64_t k = 0; k < e.count; ++k)
+            {
+                double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
+                for (std::size_t j = 0; j < e.properties.size(); ++j)
+                {
+                    if (layout.axis[j] >= 0)
+                        xyzq[layout.axis[j]] = in.real(e.properties[j].type);
+                    else
+                        in.skip(e.properties[j]);
+                }
+                if (!in.ok())
+                    fail_truncated(name, e, k);
+                if (!std::isfinite(xyzq[0]) || !std::isfinite(xyzq[1]) || !std::isfinite(xyzq[2]))
+                    fail(name, "vertex " + std::to_string(k) + ": non-finite coordinate");
+                mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
+                if (layout.has_quality())
+                    quality.push_back(xyzq[3]);
+            }
+        }
+        else if (&e == layout.face)
+        {
+            raw.stream.reserve(4 * plausible_count);
+            for (std::uint64_t k = 0; k < e.count; ++k)
+            {
+                raw.begin_face();
+                for (std::size_t j = 0; j < e.properties.size(); ++j)
+                {
+                    const auto& p = e.properties[j];
+                    if (j != layout.indices)
+                    {
+                        in.skip(p);
+                        continue;
+                    }
+                    const std::int64_t n = in.integer(*p.count_type);
+                    if (n < 0)
+                        fail(name, "face " + std::to_string(k) + ": negative vertex count");
+                    if (static_cast<std::uint64_t>(n) > in.remaining() / size_of(p.type))
+                        fail_truncated(name, e, k);
+                    for (std::int64_t i = 0; i < n; ++i)
+                        raw.add_index(in.integer(p.type));
+                }
+                if (!in.ok())
+                    fail_truncated(name, e, k);
+                raw.end_face();
+            }
+        }
+        else
+        {
+            for (std::uint64_t k = 0; k < e.count && in.ok(); ++k)
+                for (const auto& p : e.properties)
+                    in.skip(p);
+            if (!in.ok())
+                fail(name, "truncated: the file ends in the '" + e.name + "' elements");
+        }
+    }
+}
+
+/// The next ASCII PLY value as a double; `k` and `e` name the record for a truncation error.
+double ascii_real(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k)
+{
+    const std::string_view token = in.token();
+    if (token.empty())
+        fail_truncated(name, e, k);
+    double value = 0.0;
+    if (parse_double(token, value) != std::errc())
+        fail_at(name, in.line(), "cannot parse number '" + std::string(token) + "'");
+    return value;
+}
+
+std::int64_t ascii_integer(const std::string& name, TextCursor& in, const PlyElement& e,
+                           std::uint64_t k)
+{
+    const std::string_view token = in.token();
+    if (token.empty())
+        fail_truncated(name, e, k);
+    std::int64_t value = 0;
+    if (!parse_integer(token, value))
+        fail_at(name, in.line(), "cannot parse integer '" + std::string(token) + "'");
+    return value;
+}
+
+void skip_ascii(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
+                const PlyProperty& p)
+{
+    const std::int64_t n = p.count_type ? ascii_integer(name, in, e, k) : 1;
+    for (std::int64_t i = 0; i < n; ++i)
+        if (in.token().empty())
+            fail_truncated(name, e, k);
+}
+
+void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
+                    TextCursor& in, Mesh& mesh, RawFaces& raw, std::vector<double>& quality)
+{
+    for (const auto& e : header.elements)
+    {
+        if (e.properties.empty())
+            continue;
+        const std::size_t plausible_count =
+            plausible(e.count, in.remaining(), e.min_record_size(false));
+        if (&e == layout.vertex)
+        {
+            mesh.reserve(plausible_count, 0, 0);
+            for (std::uint64_t k = 0; k < e.count; ++k)
+            {
+                double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
+                for (std::size_t j = 0; j < e.properties.size(); ++j)
+                {
+                    if (layout.axis[j] < 0)
+                    {
+                        skip_ascii(name, in, e, k, e.properties[j]);
+                        continue;
+                    }
+                    xyzq[layout.axis[j]] = ascii_real(name, in, e, k);
+                    if (layout.axis[j] < 3 && !std::isfinite(xyzq[layout.axis[j]]))
+                        fail_at(name, in.line(), "non-finite coordinate");
+                }
+                mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
+                if (layout.has_quality())
+                    quality.push_back(xyzq[3]);
+            }
+        }
+        else if (&e == layout.face)
+        {
+            raw.stream.reserve(4 * plausible_count);
+            raw.face_line.reserve(plausible_count);
+            for (std::uint64_t k = 0; k < e.count; ++k)
+            {
+                in.skip_blank();
+                raw.face_line.push_back(in.line());
+                raw.begin_face();
+                for (std::size_t j = 0; j < e.properties.size(); ++j)
+                {
+                    const auto& p = e.properties[j];
+                    if (j != layout.indices)
+                    {
+                        skip_ascii(name, in, e, k, p);
+                        continue;
+                    }
+                    const std::int64_t n = ascii_integer(name, in, e, k);
+                    if (n < 0)
+                        fail_at(name, in.line(), "negative face vertex count");
+                    for (std::int64_t i = 0; i < n; ++i)
+                        raw.add_index(ascii_integer(name, in, e, k));
+                }
+                raw.end_face();
+            }
+        }
+        else
+        {
+            for (std::uint64_t k = 0; k < e.count; ++k)
+                for (const auto& p : e.properties)
+                    skip_ascii(name, in, e, k, p);
+        }
+    }
+}
+
+}  // namespace
+
+RawFaces parse_ply(const std::string& name, std::string_view text, Mesh& mesh,
+                   std::vector<double>& quality)
+{
+    TextCursor in(text, false);
+    const PlyHeader header = parse_ply_header(name, in);
+    const PlyLayout layout = ply_layout(name, header);
+    RawFaces raw;
+    if (header.format == PlyFormat::Ascii)
+        read_ply_ascii(name, header, layout, in, mesh, raw, quality);
+    else
+    {
+        const bool file_little = header.format == PlyFormat::BinaryLittleEndian;
+        read_ply_binary(name, header, layout,
+                        ByteCursor(in.position(), text.data() + text.size(),
+                                   file_little != host_is_little_endian()),
+                        mesh, raw, quality);
+    }
+    return raw;
+}
+
+void write_ply(Output& out, const Mesh& mesh, const std::string& name, const VertexField& field)
+{
+    const bool quality = !field.quality.empty();
+    const bool color = !field.color.empty();
+    out.text("ply\nformat binary_little_endian 1.0\nelement vertex ");
+    out.number(mesh.n_vertices());
+    out.text("\nproperty double x\nproperty double y\nproperty double z\n");
+    if (quality)
+        out.text("property double quality\n");
+    if (color)
+        out.text("property uchar red\nproperty uchar green\nproperty uchar blue\n");
+    out.text("element face ");
+    out.number(count_faces(mesh));
+    out.text("\nproperty list uchar int vertex_indices\nend_header\n");
+    for (std::size_t k = 0; k < mesh.n_vertices(); ++k)
+    {
+        const Mesh::Point p = finite_point(mesh, k, name);
+        out.little_endian(p[0]);
+        out.little_endian(p[1]);
+        out.little_endian(p[2]);
+        if (quality)
+            out.little_endian(field.quality[k]);
+        if (color)
+            for (std::uint8_t c : field.color[k])
+                out.little_endian(c);
+    }
+    for (const auto f : mesh.faces())
+    {
+        out.little_endian(std::uint8_t{3});
+        for (const auto v : mesh.fv_range(f))
+            out.little_endian(static_cast<std::int32_t>(v.idx()));
+    }
+}
+
+}  // namespace lapdeform::io
