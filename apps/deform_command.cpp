@@ -131,7 +131,7 @@ void run(const DeformArguments& a, const CLI::App& command)
         pose_ms.push_back(milliseconds_since(start));
         start = Clock::now();
         set_positions(result, x);
-        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
+        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file); });
         write_ms += milliseconds_since(start);
         if (a.frames <= 10)
             log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(a.frames) +

@@ -335,7 +335,7 @@ TEST(MeshIo, ObjGroupsAndFaceSyntax)
     EXPECT_EQ(file.notices,
               std::vector<std::string>{(dir / "groups.obj").string() +
                                        ": skipped statements the mesh does not keep: 1 'l', "
-                                       "1 'mtllib', 1 's', 1 'usemtl', 1 'vn', 3 'vt'"});
+                                       "1 's', 1 'vn'"});
 }
 
 TEST(MeshIo, ObjGroupsAreWrittenBack)
@@ -999,12 +999,12 @@ TEST(MeshIo, UnknownObjKeywordsAreReportedOncePerKeyword)
 {
     TempDir dir;
     const MeshFile file = lapdeform::read_mesh(write_file(
-        dir / "odd.obj", "v 0 0 0\nvx 1 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvx 2 0 0\n"
+        dir / "odd.obj", "v 0 0 0\nvx 1 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 1 0 0\nvx 2 0 0\n"
                          "mtllib a.mtl\nusemtl m\nf 1 2 3\nbogus\n"));
     ASSERT_EQ(file.mesh.n_vertices(), 3u);
     const std::vector<std::string> expected = {
         (dir / "odd.obj").string() +
-            ": skipped statements the mesh does not keep: 1 'mtllib', 1 'usemtl', 2 'vt'",
+            ": skipped statements the mesh does not keep: 1 'vn'",
         (dir / "odd.obj").string() + ": line 2: unknown statement 'vx' skipped (2 lines in all)",
         (dir / "odd.obj").string() + ": line 11: unknown statement 'bogus' skipped",
     };
@@ -1098,4 +1098,90 @@ TEST(MeshIo, StlCornersMergeAndBothFormatsAgree)
     EXPECT_EQ(triangles(ascii.mesh), triangles(binary.mesh));
     for (int k = 0; k < 4; ++k)
         EXPECT_EQ(at(ascii.mesh, k), at(binary.mesh, k));
+}
+
+TEST(MeshIo, ObjTexturesAndMaterialsSurviveADeformation)
+{
+    TempDir dir;
+    const std::string text = "mtllib scene.mtl\n"
+                             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
+                             "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.125\nvn 0 0 1\n"
+                             "g body\nusemtl red\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+                             "usemtl blue\nf 1/-1 5 2/2\n";
+    const MeshFile file = lapdeform::read_mesh(write_file(dir / "in.obj", text));
+    ASSERT_EQ(file.mesh.n_faces(), 3u);  // the quad as two triangles
+    EXPECT_EQ(file.obj.texture_coordinates,
+              (std::vector<std::string>{"0 0", "1 0", "1 1", "0 1", "0.5 0.125"}));
+    EXPECT_EQ(file.obj.material_libraries, std::vector<std::string>{"scene.mtl"});
+    EXPECT_EQ(file.obj.materials, (std::vector<std::string>{"red", "blue"}));
+    EXPECT_EQ(file.obj.face_material, (std::vector<int>{0, 0, 1}));
+    EXPECT_NE(std::find(file.notices.begin(), file.notices.end(),
+                        (dir / "in.obj").string() +
+                            ": skipped statements the mesh does not keep: 1 'vn'"),
+              file.notices.end());
+    // Each corner keeps its vt: in the quad vertex k has vt k; in the last face vertex 1 has
+    // the last vt (−1), vertex 5 none, vertex 2 the second.
+    const auto expected_texture = [](std::size_t f, int v)
+    {
+        if (f < 2)
+            return v;
+        return v == 0 ? 4 : v == 4 ? -1 : 1;
+    };
+    const auto check = [&](const MeshFile& m)
+    {
+        ASSERT_EQ(m.obj.face_texture.size(), 3u);
+        for (const auto f : m.mesh.faces())
+        {
+            std::size_t c = 0;
+            for (const auto v : m.mesh.fv_range(f))
+                EXPECT_EQ(m.obj.face_texture[static_cast<std::size_t>(f.idx())][c++],
+                          expected_texture(static_cast<std::size_t>(f.idx()), v.idx()))
+                    << "face " << f.idx() << " vertex " << v.idx();
+        }
+    };
+    check(file);
+
+    // A deformation moves the vertices only: written with the file it came from, everything
+    // but the positions reads back the same.
+    Mesh moved = file.mesh;
+    for (const auto v : moved.vertices())
+        moved.set_point(v, moved.point(v) + Mesh::Point(0.25, -1.0, 2.0));
+    lapdeform::write_mesh(dir / "out.obj", moved, file);
+    const MeshFile back = lapdeform::read_mesh(dir / "out.obj");
+    expect_bit_identical_points(moved, back.mesh);
+    EXPECT_EQ(triangles(back.mesh), triangles(file.mesh));
+    EXPECT_EQ(back.obj.texture_coordinates, file.obj.texture_coordinates);
+    EXPECT_EQ(back.obj.material_libraries, file.obj.material_libraries);
+    EXPECT_EQ(back.obj.materials, file.obj.materials);
+    EXPECT_EQ(back.obj.face_material, file.obj.face_material);
+    EXPECT_EQ(back.groups.names, file.groups.names);
+    EXPECT_EQ(back.groups.of_face, file.groups.of_face);
+    check(back);
+    EXPECT_TRUE(back.notices.empty()) << back.notices.front();
+}
+
+TEST(MeshIo, ObjAttributesThatDoNotFitAreRefused)
+{
+    TempDir dir;
+    const MeshFile file = lapdeform::read_mesh(
+        write_file(dir / "in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n"));
+    MeshFile bad = file;
+    bad.obj.face_texture.push_back({0, 0, 0});
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    bad = file;
+    bad.obj.face_texture[0][1] = 1;
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    bad = file;
+    bad.obj.texture_coordinates[0] = "0 0\nv 9 9 9";
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"in.obj"});
+    // Other formats write the geometry alone.
+    lapdeform::write_mesh(dir / "out.ply", file.mesh, file);
+    EXPECT_TRUE(lapdeform::read_mesh(dir / "out.ply").obj.empty());
+
+    expect_read_error(write_file(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                                                    "f 1/1 2/2 3/1\n"),
+                      "line 5: texture index 2 out of range (1 'vt' line)");
+    expect_read_error(write_file(dir / "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/0 2 3\n"),
+                      "line 4: texture index 0");
 }

@@ -39,6 +39,32 @@ struct FaceGroups
     VertexIndices vertices(const Mesh& mesh, std::string_view name) const;
 };
 
+/// What an OBJ file carries beside positions and groups that stays valid when the vertices move
+/// and the faces stay: texture coordinates, the faces' references to them, and materials. A
+/// deformation changes positions only, so the `MeshFile` it started from gives them for its
+/// result (`write_mesh(path, result, file)`).
+struct ObjAttributes
+{
+    std::vector<std::string> texture_coordinates;  ///< each `vt` line's values as written
+                                                   ///< (e.g. "0.5 0.25"), in file order
+    std::vector<std::array<int, 3>> face_texture;  ///< #F: per mesh face, the index into
+                                                   ///< `texture_coordinates` (from 0) of each
+                                                   ///< corner in the order of `mesh.fv_range(f)`,
+                                                   ///< −1 where the file gave none; empty when
+                                                   ///< no face refers to a `vt`
+    std::vector<std::string> material_libraries;   ///< each `mtllib` line's argument, in order
+    std::vector<std::string> materials;            ///< material names in order of first `usemtl`
+    std::vector<int> face_material;                ///< #F index into `materials` per mesh face,
+                                                   ///< −1 before any `usemtl`; empty without one
+
+    /// \return true when there is nothing to write.
+    bool empty() const
+    {
+        return texture_coordinates.empty() && face_texture.empty() &&
+               material_libraries.empty() && face_material.empty();
+    }
+};
+
 /// What `read_mesh` does at a face that would make an edge or vertex non-manifold.
 enum class NonManifoldPolicy
 {
@@ -58,6 +84,7 @@ struct MeshFile
 {
     Mesh mesh;
     FaceGroups groups;             ///< OBJ groups (empty for the other formats)
+    ObjAttributes obj;             ///< OBJ texture coordinates and materials (empty otherwise)
     std::size_t file_vertices = 0; ///< vertices in the file; `mesh` may have more (see split_from)
     std::vector<int> split_from;   ///< for mesh vertex `file_vertices + k`, the file vertex it copies
     std::vector<std::string> notices;  ///< one line each: polygons triangulated, faces split or
@@ -74,8 +101,11 @@ bool has_mesh_extension(const std::filesystem::path& path);
 /// Polygons are triangulated as fans (with a notice); faces that repeat a vertex are dropped
 /// (with a notice). Vertices referenced by no face are kept.
 ///
-/// What is read: OBJ `v` (a 4th value is ignored), `f` with `i`, `i/t`, `i//n` or `i/t/n` entries
-/// and negative (relative) indices, `g`/`o`; every other statement is skipped. OFF with any of
+/// What is read: OBJ `v` (a 4th value is ignored), `vt`, `f` with `i`, `i/t`, `i//n` or `i/t/n`
+/// entries and negative (relative) indices (the `t` into `MeshFile::obj`), `g`/`o`, `mtllib` and
+/// `usemtl`; normals (`vn`, and a face's `n`) are dropped with a notice, since a deformation
+/// invalidates them; every other statement is skipped with a notice, an unknown keyword with
+/// the line of its first use (once per keyword). OFF with any of
 /// the ST, C, N prefixes; each vertex is read from its own line, whatever follows x y z on it
 /// is ignored, and so is a face's colour. PLY ascii, binary_little_endian and
 /// binary_big_endian: x, y, z of a `vertex` element (any scalar type) and the
@@ -115,6 +145,15 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
 ///        entry per face, or a group name would not read back the same (empty, or with '#',
 ///        a line break or white space at either end).
 void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups = {});
+
+/// `write_mesh` of `mesh` with the groups and, for OBJ, the texture coordinates and materials
+/// of `source`, the file `mesh` was computed from (it has the same faces): `mtllib` lines first,
+/// then the `v` and `vt` lines, then the faces as `f v/t ...` with `usemtl` and `g` statements
+/// where the material or group changes.
+/// \throw as `write_mesh`; InvalidInput also when `source.obj` does not fit `mesh` (a per-face
+///        list without one entry per face, an index out of range) or a name or `vt` text would
+///        not read back the same (empty, or with a line break or '#').
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const MeshFile& source);
 
 /// Per-vertex values written with a mesh as PLY vertex properties, for viewers such as MeshLab.
 struct VertexField

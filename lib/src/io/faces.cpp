@@ -79,6 +79,12 @@ void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& 
     const bool grouped = !raw.group_names.empty();
     if (grouped)
         result.groups.of_face.reserve(n_triangles);
+    const bool textured = !raw.corner_texture.empty();
+    if (textured)
+        result.obj.face_texture.reserve(n_triangles);
+    const bool with_materials = !raw.face_material.empty();
+    if (with_materials)
+        result.obj.face_material.reserve(n_triangles);
     std::size_t polygons = 0, polygon_triangles = 0, dropped = 0, split = 0;
     std::vector<int> scratch;
     {
@@ -102,7 +108,8 @@ void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& 
                     Mesh::VertexHandle triangle[3] = {Mesh::VertexHandle(begin[0]),
                                                       Mesh::VertexHandle(begin[i]),
                                                       Mesh::VertexHandle(begin[i + 1])};
-                    if (!mesh.add_face(triangle[0], triangle[1], triangle[2]).is_valid())
+                    Mesh::FaceHandle face = mesh.add_face(triangle[0], triangle[1], triangle[2]);
+                    if (!face.is_valid())
                     {
                         if (options.non_manifold == NonManifoldPolicy::Refuse)
                             throw InvalidInput(
@@ -119,10 +126,30 @@ void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& 
                                 mesh.point(v); // a copy: add_vertex may reallocate
                             v = mesh.add_vertex(p);
                         }
-                        mesh.add_face(triangle[0], triangle[1], triangle[2]);
+                        face = mesh.add_face(triangle[0], triangle[1], triangle[2]);
                     }
                     if (grouped)
                         result.groups.of_face.push_back(raw.face_group[f]);
+                    if (with_materials)
+                        result.obj.face_material.push_back(raw.face_material[f]);
+                    if (textured)
+                    {
+                        // The fan's corners 0, i, i + 1, in the order the face lists them.
+                        const int* texture =
+                            raw.corner_texture.data() + (begin - raw.stream.data());
+                        const int fan[3] = {texture[0], texture[i], texture[i + 1]};
+                        std::array<int, 3> corners = {-1, -1, -1};
+                        std::size_t c = 0;
+                        for (const auto v : mesh.fv_range(face))
+                        {
+                            for (int j = 0; j < 3; ++j)
+                                if (triangle[j] == v)
+                                    corners[c] = fan[j];
+                            if (++c == corners.size())
+                                break;
+                        }
+                        result.obj.face_texture.push_back(corners);
+                    }
                 }
             });
     }

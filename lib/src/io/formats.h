@@ -13,10 +13,10 @@
 
 namespace lapdeform::io {
 
-/// Parses an OBJ file: its vertices go into `mesh`, its faces and groups into the result;
-/// statements it skips are reported in `notices`.
-RawFaces parse_obj(const std::string& name, std::string_view text, Mesh& mesh,
-                   std::vector<std::string>& notices);
+/// Parses an OBJ file: its vertices go into `file.mesh`, its texture coordinates and material
+/// names into `file.obj`, its faces and groups into the result; statements it skips are
+/// reported in `file.notices`.
+RawFaces parse_obj(const std::string& name, std::string_view text, MeshFile& file);
 
 /// Parses an OFF file: its vertices go into `mesh`.
 RawFaces parse_off(const std::string& name, std::string_view text, Mesh& mesh);
@@ -35,7 +35,11 @@ void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& 
 /// \throw InvalidInput when `groups` cannot be written with `mesh` as OBJ (see write_mesh).
 void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string& name);
 
-void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const std::string& name);
+/// \throw InvalidInput when `obj` cannot be written with `mesh` (see write_mesh).
+void check_obj_attributes(const Mesh& mesh, const ObjAttributes& obj, const std::string& name);
+
+void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const ObjAttributes& obj,
+               const std::string& name);
 
 void write_off(Output& out, const Mesh& mesh, const std::string& name);
 

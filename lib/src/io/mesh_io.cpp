@@ -67,7 +67,7 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
     MeshFile result;
     io::RawFaces faces;
     if (extension == ".obj")
-        faces = io::parse_obj(name, io::FileText(path, name).view(), result.mesh, result.notices);
+        faces = io::parse_obj(name, io::FileText(path, name).view(), result);
     else if (extension == ".off")
         faces = io::parse_off(name, io::FileText(path, name).view(), result.mesh);
     else if (extension == ".ply")
@@ -84,7 +84,10 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
     return result;
 }
 
-void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups)
+namespace {
+
+void write_mesh_as(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups,
+                   const ObjAttributes& obj)
 {
     const std::string name = path.string();
     const std::string extension = lower(path.extension().string());
@@ -92,13 +95,16 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceG
         fail(name, "cannot write: unknown extension '" + path.extension().string() +
                        "' (expected .obj, .off, .ply or .stl)");
     if (extension == ".obj")
+    {
         io::check_groups(mesh, groups, name);
+        io::check_obj_attributes(mesh, obj, name);
+    }
     io::write_file_atomically(path, name,
                               [&](std::ostream& stream)
                               {
                                   io::Output out(stream, name);
                                   if (extension == ".obj")
-                                      io::write_obj(out, mesh, groups, name);
+                                      io::write_obj(out, mesh, groups, obj, name);
                                   else if (extension == ".off")
                                       io::write_off(out, mesh, name);
                                   else if (extension == ".ply")
@@ -107,6 +113,18 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceG
                                       io::write_stl(out, mesh, name);
                                   out.drain();
                               });
+}
+
+}  // namespace
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups)
+{
+    write_mesh_as(path, mesh, groups, {});
+}
+
+void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const MeshFile& source)
+{
+    write_mesh_as(path, mesh, source.groups, source.obj);
 }
 
 void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,

@@ -30,6 +30,9 @@ struct RawFaces
     std::vector<std::size_t> face_line; // line of each face in a text file; empty if binary
     std::vector<int> face_group;        // OBJ group of each face, −1 for none
     std::vector<std::string> group_names;
+    std::vector<int> corner_texture;    // OBJ: beside `stream`, each corner's vt index from 0
+                                        // (−1 none, and at the counts); empty while none has one
+    std::vector<int> face_material;     // OBJ material of each face, −1 for none
     int first_number = 0;        // how the format counts vertices and faces
     std::int64_t huge_index = 0; // the first index beyond int, stored as INT_MIN
 
@@ -37,10 +40,16 @@ struct RawFaces
     {
         count_at_ = stream.size();
         stream.push_back(0);
+        if (!corner_texture.empty())
+            corner_texture.push_back(-1);
     }
 
-    void add_index(std::int64_t index)
+    void add_index(std::int64_t index, int texture = -1)
     {
+        if (texture >= 0 && corner_texture.empty())
+            corner_texture.assign(stream.size(), -1);
+        if (!corner_texture.empty())
+            corner_texture.push_back(texture);
         if (index <= INT_MIN || index > INT_MAX)
         {
             if (huge_index == 0) // a huge index is never 0, so 0 means none yet
