@@ -171,7 +171,10 @@ TEST_F(Check, SharedMeshesMatchTheirKnownDefects)
     EXPECT_EQ(s["file_vertices"], 762);
     EXPECT_EQ(s["vertices"], 780);
     EXPECT_EQ(s["file_components"], 19);
-    EXPECT_EQ(s["notices"].size(), 1u);
+    // The normals and smoothing groups the reader skips, and the non-manifold split.
+    ASSERT_EQ(s["notices"].size(), 2u);
+    EXPECT_NE(s["notices"][0].get<std::string>().find("747 'vn'"), std::string::npos);
+    EXPECT_NE(s["notices"][1].get<std::string>().find("non-manifold"), std::string::npos);
 }
 
 }  // namespace
