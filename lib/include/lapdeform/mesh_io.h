@@ -88,7 +88,7 @@ struct MeshFile
     std::size_t file_vertices = 0; ///< vertices in the file; `mesh` may have more (see split_from)
     std::vector<int> split_from;   ///< for mesh vertex `file_vertices + k`, the file vertex it copies
     std::vector<std::string> notices;  ///< one line each: polygons triangulated, faces split or
-                                       ///< dropped, and how many
+                                       ///< dropped, OBJ statements skipped, and how many
     std::vector<double> quality;       ///< a PLY file's scalar vertex property `quality` (what
                                        ///< `write_mesh_with_field` writes), one value per mesh
                                        ///< vertex (split copies repeat theirs); empty otherwise

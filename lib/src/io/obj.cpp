@@ -14,10 +14,10 @@
 namespace lapdeform::io {
 namespace {
 
-// The statements of the OBJ specification (and the MTL-free extensions common tools write)
-// that carry nothing a triangle mesh keeps: they are skipped with one notice that counts them.
-// Any other keyword at the start of a line is reported by its first line: it may be a
-// mangled vertex or face.
+// The statements of the OBJ specification that carry nothing a deformed triangle mesh keeps
+// (normals, lines, points, smoothing groups, free-form geometry): they are skipped with one
+// notice that counts them. Any other keyword at the start of a line is reported with its first
+// line: it may be a mangled vertex or face.
 constexpr std::array<std::string_view, 31> skipped_keywords = {
     "vn",     "vp",     "l",        "p",        "s",    "maplib",     "usemap",
     "cstype", "deg",    "bmat",     "step",     "curv", "curv2",      "surf",

@@ -19,7 +19,6 @@
 
 namespace lapdeform::io {
 
-
 /// A file's faces as the parsers find them, before any is added to the mesh (the parsers add
 /// the vertices straight away). One flat int array, as compact as the file itself: memory that
 /// is touched for the first time is a large part of the time of reading a big mesh.
