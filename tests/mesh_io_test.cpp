@@ -332,7 +332,10 @@ TEST(MeshIo, ObjGroupsAndFaceSyntax)
     EXPECT_EQ(file.groups.of_face, (std::vector<int>{-1, 0, 1, 1, 0}));
     EXPECT_EQ(file.groups.vertices(file.mesh, "head"), (lapdeform::VertexIndices{0, 1, 2, 4}));
     EXPECT_EQ(file.groups.vertices(file.mesh, "body part"), (lapdeform::VertexIndices{0, 2, 3, 4}));
-    EXPECT_TRUE(file.notices.empty());
+    EXPECT_EQ(file.notices,
+              std::vector<std::string>{(dir / "groups.obj").string() +
+                                       ": skipped statements the mesh does not keep: 1 'l', "
+                                       "1 's', 1 'vn'"});
 }
 
 TEST(MeshIo, ObjGroupsAreWrittenBack)
@@ -963,4 +966,222 @@ TEST(MeshIo, PlyQualityIsReadBack)
     EXPECT_EQ(lapdeform::read_mesh(dir / "ascii.ply").quality, (std::vector<double>{0.25, 0.5, 1.0}));
     write_file(dir / "plain.ply", header + face + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     EXPECT_TRUE(lapdeform::read_mesh(dir / "plain.ply").quality.empty());
+}
+
+TEST(MeshIo, ByteOrderMarkIsSkippedInEveryTextFormat)
+{
+    TempDir dir;
+    const std::string bom = "\xEF\xBB\xBF";
+    const std::string cases[][2] = {
+        {"bom.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 2 3\nf 1 3 4\n"},
+        {"bom.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n"},
+        {"bom.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                    "property float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 2 3\n"},
+        {"bom.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                    "vertex 0 1 0\nendloop\nendfacet\nfacet normal 0 0 1\nouter loop\n"
+                    "vertex 0 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid s\n"},
+    };
+    for (const auto& [file, text] : cases)
+    {
+        SCOPED_TRACE(file);
+        const MeshFile plain = lapdeform::read_mesh(write_file(dir / ("plain_" + file), text));
+        const MeshFile marked = lapdeform::read_mesh(write_file(dir / file, bom + text));
+        ASSERT_EQ(marked.mesh.n_vertices(), 4u);  // the first vertex is not lost
+        EXPECT_EQ(triangles(marked.mesh), triangles(plain.mesh));
+        for (int k = 0; k < 4; ++k)
+            EXPECT_EQ(at(marked.mesh, k), at(plain.mesh, k));
+        EXPECT_EQ(marked.notices, plain.notices);
+    }
+}
+
+TEST(MeshIo, UnknownObjKeywordsAreReportedOncePerKeyword)
+{
+    TempDir dir;
+    const MeshFile file = lapdeform::read_mesh(write_file(
+        dir / "odd.obj", "v 0 0 0\nvx 1 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 1 0 0\nvx 2 0 0\n"
+                         "mtllib a.mtl\nusemtl m\nf 1 2 3\nbogus\n"));
+    ASSERT_EQ(file.mesh.n_vertices(), 3u);
+    const std::vector<std::string> expected = {
+        (dir / "odd.obj").string() +
+            ": skipped statements the mesh does not keep: 1 'vn'",
+        (dir / "odd.obj").string() + ": line 2: unknown statement 'vx' skipped (2 lines in all)",
+        (dir / "odd.obj").string() + ": line 11: unknown statement 'bogus' skipped",
+    };
+    EXPECT_EQ(file.notices, expected);
+
+    // A file of garbage keywords gets a bounded number of notices.
+    std::string garbage = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    for (int k = 0; k < 50; ++k)
+        garbage += "k" + std::to_string(k) + "\n";
+    const MeshFile noisy = lapdeform::read_mesh(write_file(dir / "noisy.obj", garbage));
+    ASSERT_EQ(noisy.notices.size(), 11u);
+    EXPECT_EQ(noisy.notices.back(), (dir / "noisy.obj").string() + ": 40 more unknown keywords skipped");
+}
+
+namespace {
+
+/// A binary STL of `triangles` (9 floats each), its header counting `declared` triangles.
+std::string binary_stl(const std::vector<std::array<float, 9>>& triangles, std::uint32_t declared)
+{
+    std::string s(80, ' ');
+    const auto put = [&](const void* p, std::size_t n)
+    { s.append(static_cast<const char*>(p), n); };  // the tests run on little-endian hosts
+    put(&declared, 4);
+    for (const auto& t : triangles)
+    {
+        const float normal[3] = {0.0f, 0.0f, 0.0f};
+        put(normal, sizeof normal);
+        put(t.data(), sizeof(float) * 9);
+        s.append(2, '\0');
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST(MeshIo, StlErrorsSayWhatIsWrong)
+{
+    TempDir dir;
+    const std::array<float, 9> t0 = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const std::array<float, 9> t1 = {0, 0, 0, 0, 1, 0, 0, 0, 1};
+    std::array<float, 9> bad = t1;
+    bad[4] = std::numeric_limits<float>::quiet_NaN();
+    const std::string two = binary_stl({t0, t1}, 2);
+    const struct
+    {
+        const char* file;
+        std::string content;
+        const char* what;
+    } cases[] = {
+        {"truncated.stl", two.substr(0, two.size() - 7),
+         "truncated: the header counts 2 triangles, the file holds 1 whole one"},
+        {"count_low.stl", binary_stl({t0, t1}, 1),
+         "wrong triangle count: the header counts 1 triangles (50 bytes), but 100 bytes follow"},
+        {"count_zero.stl", binary_stl({}, 0), "no face (the header counts 0 triangles)"},
+        {"nan.stl", binary_stl({t0, bad}, 2),
+         "triangle 1: corner 1 has a non-finite coordinate"},
+        {"short.stl", std::string(20, '\x01'), "not an STL file (20 bytes"},
+        {"ascii_cut.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n",
+         "truncated: the file ends in facet 0"},
+        {"ascii_nan.stl",
+         "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex nan 0 0\n",
+         "line 5: non-finite coordinate"},
+        {"ascii_empty.stl", "solid s\nendsolid s\n", "no face (the solid has no facet)"},
+        {"ascii_word.stl", "solid s\nfacet normal 0 0 1\nouter lop\n",
+         "line 3: expected 'loop', found 'lop'"},
+    };
+    for (const auto& c : cases)
+    {
+        SCOPED_TRACE(c.file);
+        expect_read_error(write_file(dir / c.file, c.content), c.what);
+    }
+}
+
+TEST(MeshIo, StlCornersMergeAndBothFormatsAgree)
+{
+    TempDir dir;
+    // Two triangles sharing an edge, one corner written as −0: four vertices, not six.
+    const MeshFile binary = lapdeform::read_mesh(write_file(
+        dir / "b.stl", binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}, {-0.0f, 0, 0, 0, 1, 0, 0, 0, 1}}, 2)));
+    EXPECT_EQ(binary.mesh.n_vertices(), 4u);
+    EXPECT_EQ(triangles(binary.mesh), (std::vector<Triangle>{{0, 1, 2}, {0, 2, 3}}));
+    // A binary file whose header starts with "solid" is still binary.
+    std::string solid_header = binary_stl({{0, 0, 0, 1, 0, 0, 0, 1, 0}}, 1);
+    solid_header.replace(0, 5, "solid");
+    EXPECT_EQ(lapdeform::read_mesh(write_file(dir / "s.stl", solid_header)).mesh.n_faces(), 1u);
+
+    const MeshFile ascii = lapdeform::read_mesh(write_file(
+        dir / "a.stl", "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                       "vertex 0 1 0\nendloop\nendfacet\nfacet normal 1 0 0\nouter loop\n"
+                       "vertex -0 0 0\nvertex 0 1 0\nvertex 0 0 1\nendloop\nendfacet\nendsolid s\n"));
+    EXPECT_EQ(triangles(ascii.mesh), triangles(binary.mesh));
+    for (int k = 0; k < 4; ++k)
+        EXPECT_EQ(at(ascii.mesh, k), at(binary.mesh, k));
+}
+
+TEST(MeshIo, ObjTexturesAndMaterialsSurviveADeformation)
+{
+    TempDir dir;
+    const std::string text = "mtllib scene.mtl\n"
+                             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\n"
+                             "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0.125\nvn 0 0 1\n"
+                             "g body\nusemtl red\nf 1/1/1 2/2/1 3/3/1 4/4/1\n"
+                             "usemtl blue\nf 1/-1 5 2/2\n";
+    const MeshFile file = lapdeform::read_mesh(write_file(dir / "in.obj", text));
+    ASSERT_EQ(file.mesh.n_faces(), 3u);  // the quad as two triangles
+    EXPECT_EQ(file.obj.texture_coordinates,
+              (std::vector<std::string>{"0 0", "1 0", "1 1", "0 1", "0.5 0.125"}));
+    EXPECT_EQ(file.obj.material_libraries, std::vector<std::string>{"scene.mtl"});
+    EXPECT_EQ(file.obj.materials, (std::vector<std::string>{"red", "blue"}));
+    EXPECT_EQ(file.obj.face_material, (std::vector<int>{0, 0, 1}));
+    EXPECT_NE(std::find(file.notices.begin(), file.notices.end(),
+                        (dir / "in.obj").string() +
+                            ": skipped statements the mesh does not keep: 1 'vn'"),
+              file.notices.end());
+    // Each corner keeps its vt: in the quad vertex k has vt k; in the last face vertex 1 has
+    // the last vt (−1), vertex 5 none, vertex 2 the second.
+    const auto expected_texture = [](std::size_t f, int v)
+    {
+        if (f < 2)
+            return v;
+        return v == 0 ? 4 : v == 4 ? -1 : 1;
+    };
+    const auto check = [&](const MeshFile& m)
+    {
+        ASSERT_EQ(m.obj.face_texture.size(), 3u);
+        for (const auto f : m.mesh.faces())
+        {
+            std::size_t c = 0;
+            for (const auto v : m.mesh.fv_range(f))
+                EXPECT_EQ(m.obj.face_texture[static_cast<std::size_t>(f.idx())][c++],
+                          expected_texture(static_cast<std::size_t>(f.idx()), v.idx()))
+                    << "face " << f.idx() << " vertex " << v.idx();
+        }
+    };
+    check(file);
+
+    // A deformation moves the vertices only: written with the file it came from, everything
+    // but the positions reads back the same.
+    Mesh moved = file.mesh;
+    for (const auto v : moved.vertices())
+        moved.set_point(v, moved.point(v) + Mesh::Point(0.25, -1.0, 2.0));
+    lapdeform::write_mesh(dir / "out.obj", moved, file);
+    const MeshFile back = lapdeform::read_mesh(dir / "out.obj");
+    expect_bit_identical_points(moved, back.mesh);
+    EXPECT_EQ(triangles(back.mesh), triangles(file.mesh));
+    EXPECT_EQ(back.obj.texture_coordinates, file.obj.texture_coordinates);
+    EXPECT_EQ(back.obj.material_libraries, file.obj.material_libraries);
+    EXPECT_EQ(back.obj.materials, file.obj.materials);
+    EXPECT_EQ(back.obj.face_material, file.obj.face_material);
+    EXPECT_EQ(back.groups.names, file.groups.names);
+    EXPECT_EQ(back.groups.of_face, file.groups.of_face);
+    check(back);
+    EXPECT_TRUE(back.notices.empty()) << back.notices.front();
+}
+
+TEST(MeshIo, ObjAttributesThatDoNotFitAreRefused)
+{
+    TempDir dir;
+    const MeshFile file = lapdeform::read_mesh(
+        write_file(dir / "in.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n"));
+    MeshFile bad = file;
+    bad.obj.face_texture.push_back({0, 0, 0});
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    bad = file;
+    bad.obj.face_texture[0][1] = 1;
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    bad = file;
+    bad.obj.texture_coordinates[0] = "0 0\nv 9 9 9";
+    EXPECT_THROW(lapdeform::write_mesh(dir / "out.obj", file.mesh, bad), lapdeform::InvalidInput);
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"in.obj"});
+    // Other formats write the geometry alone.
+    lapdeform::write_mesh(dir / "out.ply", file.mesh, file);
+    EXPECT_TRUE(lapdeform::read_mesh(dir / "out.ply").obj.empty());
+
+    expect_read_error(write_file(dir / "range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\n"
+                                                    "f 1/1 2/2 3/1\n"),
+                      "line 5: texture index 2 out of range (1 'vt' line)");
+    expect_read_error(write_file(dir / "zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/0 2 3\n"),
+                      "line 4: texture index 0");
 }
