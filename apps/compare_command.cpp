@@ -189,7 +189,7 @@ void run(const CompareArguments& a, const CLI::App& command)
         for (std::size_t r = 0; r < table.rows.size(); ++r)
         {
             set_positions(result, table.rows[r].positions);
-            outputs.write(mesh_path(r), [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
+            outputs.write(mesh_path(r), [&](const auto& to) { write_mesh(to, result, edit.file); });
         }
     }
     if (!a.picture.empty())

@@ -168,7 +168,7 @@ void run(const CurveArguments& a, const CLI::App& command)
         }
         pose_ms.push_back(milliseconds_since(start));
         set_positions(result, pose.positions);
-        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file.groups); });
+        outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file); });
         records.push_back({{"target", files[k].string()}, {"output", frames[k].string()},
                            {"pose_ms", pose_ms.back()}, {"max_error", pose.max_error},
                            {"rms_error", pose.rms_error}});

@@ -133,7 +133,7 @@ void Model::save(const std::string& path) const
     outputs.add(path, "save", true);
     Mesh result = file_.mesh;
     set_positions(result, current_);
-    outputs.write(path, [&](const auto& to) { write_mesh(to, result, file_.groups); });
+    outputs.write(path, [&](const auto& to) { write_mesh(to, result, file_); });
     outputs.commit();
 }
 
