@@ -1,5 +1,4 @@
 #include <lapdeform/errors.h>
-#include <lapdeform/names.h>
 #include <lapdeform/solver.h>
 
 #include "detail/address_space.h"
@@ -315,11 +314,11 @@ LinearSolver::LinearSolver(SolverKind kind, Ordering ordering)
       impl_(std::make_unique<Impl>())
 {
     if (!solver_available(kind))
-        throw InvalidInput("LinearSolver: the " + std::string(to_string(kind)) +
-                           " solver needs a lapdeform built with SuiteSparse (libsuitesparse-dev)");
+        throw InvalidInput("LinearSolver: the CHOLMOD solvers need a lapdeform built with SuiteSparse "
+                           "(libsuitesparse-dev)");
     if (ordering == Ordering::METIS && (kind == SolverKind::Cholesky || kind == SolverKind::LU))
-        throw InvalidInput("LinearSolver: the metis ordering needs a CHOLMOD solver (" +
-                           std::string(to_string(kind)) + " orders by AMD)");
+        throw InvalidInput("LinearSolver: the metis ordering needs a CHOLMOD solver (Eigen's "
+                           "LDLT and the LU order by AMD)");
 }
 
 LinearSolver::~LinearSolver() = default;
