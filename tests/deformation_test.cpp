@@ -381,10 +381,13 @@ TEST(Deformer, OutOfRangeValuesAreNamedAsGiven)
     };
     DeformationOptions light;
     light.handle_weight = 1e-9;
-    EXPECT_NE(message(light).find("weight 1e-09 is outside"), std::string::npos) << message(light);
+    EXPECT_NE(message(light).find("handle_weight: must be in [1e-8, 1e8], not 1e-09"), std::string::npos)
+        << message(light);
     DeformationOptions negative = refined(2);
     negative.rotation_tolerance = -1e-9;
-    EXPECT_NE(message(negative).find("rotation_tolerance is -1e-09"), std::string::npos) << message(negative);
+    EXPECT_NE(message(negative).find("rotation_tolerance: must be finite and at least 0, not -1e-09"),
+              std::string::npos)
+        << message(negative);
 }
 
 TEST(RotationIterations, TheIdentityConvergesAtOnce)

@@ -106,13 +106,9 @@ std::string shown(double value)
     return text;
 }
 
-// Outside [1e-8, 1e8] the constraint term swamps or vanishes under the Laplacian term in double
-// precision (and 1e308 overflows the matrix).
-void check_weight(double w, const char* which)
+void refuse(const char* field, const std::string& reason)
 {
-    if (!(w >= 1e-8 && w <= 1e8))
-        throw InvalidInput(std::string("Deformer: the ") + which + " weight " + shown(w) +
-                           " is outside [1e-8, 1e8]");
+    throw InvalidOption("DeformationOptions", field, reason);
 }
 
 // The scale validate_mesh accepts (validation.h): beyond it the solve's squared areas and
@@ -145,11 +141,9 @@ void check_coordinates(const Mesh& mesh)
 void check_refinement(int iterations, double tolerance)
 {
     if (iterations < 0)
-        throw InvalidInput("Deformer: rotation_iterations is " + std::to_string(iterations) +
-                           ", must be at least 0");
+        refuse("rotation_iterations", "must be at least 0, not " + std::to_string(iterations));
     if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
-        throw InvalidInput("Deformer: rotation_tolerance is " + shown(tolerance) +
-                           ", must be finite and at least 0");
+        refuse("rotation_tolerance", "must be finite and at least 0, not " + shown(tolerance));
 }
 
 // Where a point's position comes from in a solve.
@@ -414,16 +408,10 @@ struct Deformer::Impl
                     unweighted[static_cast<std::size_t>(p)] = 0;
     }
 
-    // The volume constraint's parts, their centres and their rest volumes.
-    // \throw InvalidInput when the mesh has a boundary (its volume would depend on the origin)
+    // The volume constraint's parts, their centres and their rest volumes (of a closed mesh:
+    // `validate` refuses one with a boundary).
     void prepare_volume()
     {
-        std::size_t boundary = 0;
-        for (const auto e : mesh.edges())
-            boundary += mesh.is_boundary(e);
-        if (boundary > 0)
-            throw InvalidInput("Deformer: preserve_volume needs a closed mesh; this one has " +
-                               std::to_string(boundary) + " boundary edges");
         const int points = static_cast<int>(KtK.rows());
         DisjointSets parts(static_cast<std::size_t>(points));
         for (int j = 0; j < KtK.outerSize(); ++j)
@@ -776,6 +764,45 @@ struct Deformer::Impl
     }
 };
 
+void validate(const DeformationOptions& options)
+{
+    // Outside [1e-8, 1e8] a weighted term swamps or vanishes under the Laplacian term in double
+    // precision (and 1e308 overflows the matrix).
+    for (const auto& [field, w] : {std::pair{"handle_weight", options.handle_weight},
+                                   std::pair{"fixed_weight", options.fixed_weight},
+                                   std::pair{"graph_weight", options.graph_weight}})
+        if (!(w >= 1e-8 && w <= 1e8))
+            refuse(field, "must be in [1e-8, 1e8], not " + shown(w));
+    check_refinement(options.rotation_iterations, options.rotation_tolerance);
+    if (!solver_available(options.solver))
+        refuse("solver", "this lapdeform was built without SuiteSparse (CHOLMOD)");
+    const double tolerance = options.laplacian.degenerate_tolerance;
+    if (!(tolerance >= 0.0 && tolerance <= 1.0))
+        refuse("laplacian.degenerate_tolerance", "must be in [0, 1], not " + shown(tolerance));
+    const double far = options.strength.far_region;
+    if (!(far > 0.0 && far <= 1.0))
+        refuse("strength.far_region", "must be in (0, 1], not " + shown(far));
+    const Falloff& falloff = options.strength.falloff;
+    if (falloff.kind == FalloffKind::Sigmoid && (!(falloff.sigmoid_slope > 0.0) || !std::isfinite(falloff.sigmoid_offset)))
+        refuse("strength.falloff", "the sigmoid's slope A must be positive (the strength falls away from the "
+                                   "handle) and its offset finite");
+}
+
+void validate(const DeformationOptions& options, const Mesh& mesh)
+{
+    validate(options);
+    if (options.preserve_volume)
+    {
+        // An open surface bounds no volume: its signed volume would depend on the origin.
+        std::size_t boundary = 0;
+        for (const auto e : mesh.edges())
+            boundary += mesh.is_boundary(e);
+        if (boundary > 0)
+            refuse("preserve_volume", "the mesh has " + std::to_string(boundary) +
+                                          " boundary edges; only a closed mesh has a volume to hold");
+    }
+}
+
 Deformer::Deformer(const Mesh& mesh, const DeformationOptions& options)
     : Deformer(mesh,
                options.method == Method::Volumetric
@@ -797,13 +824,10 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     if (mesh.n_vertices() == 0)
         throw InvalidInput("Deformer: the mesh has no vertex");
     check_coordinates(mesh);
-    check_weight(options.handle_weight, "handle");
-    check_weight(options.fixed_weight, "fixed");
-    check_weight(options.graph_weight, "graph");
+    validate(options, mesh);
     Impl& d = *impl_;
     d.laplacian = laplacian_matrix(mesh, options.laplacian);
     d.n = static_cast<Eigen::Index>(mesh.n_vertices());
-    check_refinement(options.rotation_iterations, options.rotation_tolerance);
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
         d.row_points[v] = {v, v};

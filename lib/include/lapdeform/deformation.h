@@ -122,6 +122,19 @@ struct DeformationOptions
     static DeformationOptions report();
 };
 
+/// Checks every field of `options` against its documented domain: the three weights in
+/// [1e-8, 1e8], `rotation_iterations` ≥ 0, `rotation_tolerance` finite and ≥ 0,
+/// `laplacian.degenerate_tolerance` in [0, 1], `strength.far_region` in (0, 1], a sigmoid
+/// falloff's slope positive and its offset finite, `solver` one this build has. (The volumetric graph's options are
+/// `volumetric_graph`'s to check.)
+/// \throw InvalidOption naming the first field out of its domain ("handle_weight",
+///        "laplacian.degenerate_tolerance", …) and why.
+void validate(const DeformationOptions& options);
+
+/// `validate(options)`, and what the options ask of `mesh`: `preserve_volume` a closed mesh.
+/// \throw InvalidOption as above, or with field "preserve_volume" when the mesh has a boundary.
+void validate(const DeformationOptions& options, const Mesh& mesh);
+
 /// What one pose ran beyond its solve: the local/global refinement's iterations and the volume
 /// constraint's back-substitutions (see `Deformer::deform`).
 struct PoseStatistics
@@ -148,12 +161,9 @@ class Deformer
     /// Copies the mesh (its connectivity and rest positions serve every later strength field);
     /// builds the volumetric graph for `Method::Volumetric`.
     /// \throw InvalidInput when the mesh has no vertex, a coordinate is not finite or outside
-    ///        the scale `validate_mesh` accepts (`kMaxCoordinate`, `kMinDiagonal`), a weight is
-    ///        out of range,
-    ///        `preserve_volume` is asked of a mesh with a boundary,
-    ///        `rotation_iterations` is negative, `rotation_tolerance` negative or not
-    ///        finite, or as
+    ///        the scale `validate_mesh` accepts (`kMaxCoordinate`, `kMinDiagonal`), or as
     ///        `laplacian_matrix` and (for the volumetric method) `volumetric_graph` do.
+    /// \throw InvalidOption when `validate(options, mesh)` refuses the options.
     explicit Deformer(const Mesh& mesh, const DeformationOptions& options = {});
 
     /// The volumetric method on a graph built beforehand (shared by several sessions, or
@@ -184,7 +194,7 @@ class Deformer
     /// Sets `options().rotation_iterations` and `rotation_tolerance` without refactoring or
     /// solving: the refinement's weights are built when first needed (the matrix blend's basis
     /// already holds every graph point that the volumetric method's refinement starts from).
-    /// \throw InvalidInput as the constructor does for these two options.
+    /// \throw InvalidOption as `validate` does for these two options.
     void set_refinement(int iterations, double tolerance = 0.0);
 
     /// The deformed positions for a handle transform: T_i from the strength field and

@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace lapdeform {
 
@@ -20,6 +21,29 @@ class InvalidInput : public Error
 {
   public:
     using Error::Error;
+};
+
+/// An options struct with a field outside its domain, e.g. `DeformationOptions::handle_weight`
+/// out of [1e-8, 1e8]: what() is "STRUCT::FIELD: REASON", `field()` names the field as a path
+/// ("handle_weight", "laplacian.degenerate_tolerance"), so a front end can name its own
+/// spelling of the option.
+class InvalidOption : public InvalidInput
+{
+  public:
+    InvalidOption(const std::string& structure, std::string field, std::string reason)
+        : InvalidInput(structure + "::" + field + ": " + reason), field_(std::move(field)),
+          reason_(std::move(reason))
+    {
+    }
+
+    /// \return the field's path inside the struct the check was made on.
+    const std::string& field() const { return field_; }
+    /// \return what is wrong with its value, without the field's name.
+    const std::string& reason() const { return reason_; }
+
+  private:
+    std::string field_;
+    std::string reason_;
 };
 
 /// A file that cannot be read, parsed or written.
