@@ -1,6 +1,8 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+add_subdirectory(options)
+
 add_executable(lapdeform_driver
   main.cpp
   arguments.cpp
@@ -39,7 +41,7 @@ if(TARGET lapdeform_render)
   add_library(lapdeform_view_model STATIC view/view_model.cpp view/view_script.cpp)
   target_include_directories(lapdeform_view_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(lapdeform_view_model
-    PUBLIC lapdeform::lapdeform lapdeform::render CLI11::CLI11 nlohmann_json::nlohmann_json
+    PUBLIC lapdeform::lapdeform lapdeform::options lapdeform::render CLI11::CLI11 nlohmann_json::nlohmann_json
     PRIVATE lapdeform_warnings)
 endif()
 if(TARGET lapdeform_render AND glfw3_FOUND AND IMGUI_FOUND)
@@ -54,5 +56,5 @@ else()
 endif()
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE
-  lapdeform::lapdeform CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)
+  lapdeform::lapdeform lapdeform::options CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)
 install(TARGETS lapdeform_driver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -8,7 +8,7 @@
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
-#include <lapdeform/names.h>
+#include "options/names.h"
 
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
@@ -106,9 +106,6 @@ void run(const BenchArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit, command);
-    for (const auto& [name, value] : {std::pair{"--weights", a.edit.weights}, std::pair{"--interp", a.edit.interp}})
-        if (value.find(',') != std::string::npos)
-            throw InvalidInput(std::string(name) + " '" + value + "': bench takes one value");
     if (a.poses < 1 || a.poses > kMaxPoses)
         throw InvalidInput("--poses: must be between 1 and " + std::to_string(kMaxPoses));
     if (a.repetitions < 1 || a.repetitions > kMaxRepetitions)

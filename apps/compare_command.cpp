@@ -70,11 +70,11 @@ Rows plan_rows(const EditArguments& a, const DeformationOptions& options)
 {
     // A list not given is the options' one value, so that `--preset report` runs the report's
     // system exactly; but for the weights, which are three unless a preset names one.
-    const std::string weights = !a.weights.empty() ? a.weights
-                                : a.preset.empty() ? std::string(kDefaultSchemes)
+    const std::string weights = !a.text("weights").empty() ? a.text("weights")
+                                : a.text("preset").empty() ? std::string(kDefaultSchemes)
                                                    : std::string(to_string(options.laplacian.weighting));
-    const auto interps = parse_list("--interp", a.interp, options.interpolation);
-    const auto methods = parse_list("--method", a.method, options.method);
+    const auto interps = parse_list("--interp", a.text("interp"), options.interpolation);
+    const auto methods = parse_list("--method", a.text("method"), options.method);
     Rows rows;
     for (const std::string& name : split(weights))
     {

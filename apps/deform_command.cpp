@@ -41,7 +41,7 @@ nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, 
     const Vec3 axis = t.rotation.axis();
     nlohmann::json j = options_json(o);
     j.update({
-        {"preset", a.edit.preset.empty() ? "none" : a.edit.preset},
+        {"preset", a.edit.text("preset").empty() ? "none" : a.edit.text("preset")},
         {"roi", a.edit.region},
         {"handle", a.edit.handle},
         {"fixed", a.edit.fixed},
@@ -59,11 +59,6 @@ void run(const DeformArguments& a, const CLI::App& command)
 {
     const Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit, command);
-    for (const auto& [name, value] : {std::pair{"--weights", a.edit.weights}, std::pair{"--interp", a.edit.interp},
-                                      std::pair{"--method", a.edit.method}})
-        if (value.find(',') != std::string::npos)
-            throw InvalidInput(std::string(name) + " '" + value + "': deform takes one value "
-                               "(compare takes several)");
     if (a.frames < 1 || a.frames > kMaxFrames)
         throw InvalidInput("--frames: must be between 1 and " + std::to_string(kMaxFrames));
 

@@ -1,7 +1,7 @@
 #include "edit.h"
 
 #include "arguments.h"
-#include "graph_options.h"
+#include "options/option_table.h"
 #include "output.h"
 
 #include <lapdeform/errors.h>
@@ -9,14 +9,79 @@
 #include <lapdeform/validation.h>
 
 #include <algorithm>
-#include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <iterator>
 
 namespace lapdeform::cli {
 
-void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
+namespace {
+
+using options::OptionSpec;
+
+// Help: the table's help, its choices or range; CLI11 adds the value's name and the default.
+std::string description(const OptionSpec& s)
 {
+    std::string text(s.help);
+    if (!s.choices.empty())
+    {
+        text += ": ";
+        for (std::size_t k = 0; k < s.choices.size(); ++k)
+            text += (k == 0 ? "" : "|") + std::string(s.choices[k].name);
+    }
+    else if (!s.range_text().empty())
+        text += ", in " + s.range_text();
+    return text;
+}
+
+// The options as `a` gives them to subcommand `name`.
+DeformationOptions options_of(const EditArguments& a, const std::string& name)
+{
+    const unsigned command = options::command_bit(name);
+    DeformationOptions o;
+    for (const OptionSpec& s : options::option_table())  // --preset first: the others override it
+    {
+        const auto given = a.given.find(s.key);
+        if (given == a.given.end())
+            continue;
+        const std::string& text = given->second;
+        if (s.lists != 0 && text.find(',') != std::string::npos)
+        {
+            if ((s.lists & command) != 0)
+                continue;  // a list: the command reads it
+            throw InvalidInput(std::string(s.flag) + " '" + text + "': " + name +
+                               " takes one value (compare takes several)");
+        }
+        s.set(o, text);
+    }
+    // Only the viewer can start a refinement later; elsewhere the tolerance would be ignored.
+    if (o.rotation_tolerance > 0.0 && o.rotation_iterations == 0 && command != options::kView)
+        throw InvalidInput("--rotation-tolerance: needs --rotation-iterations N > 0 (without a "
+                           "refinement there is nothing to stop)");
+    try
+    {
+        validate(o);
+    }
+    catch (const InvalidOption& e)
+    {
+        throw option_error(e);
+    }
+    return o;
+}
+
+}  // namespace
+
+std::string EditArguments::text(std::string_view key) const
+{
+    const auto given_text = given.find(key);
+    return given_text == given.end() ? std::string() : given_text->second;
+}
+
+void add_edit_options(CLI::App& cmd, EditArguments& a)
+{
+    a.command = cmd.get_name();
+    const unsigned command = options::command_bit(a.command);
+    const bool editing = command != options::kField;
     cmd.add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl)")->required();
     // One value per occurrence, every occurrence kept: `--handle A --handle B` is the union, and
     // a positional INPUT after `--handle A` stays the input.
@@ -29,73 +94,36 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
         ->expected(1)
         ->allow_extra_args(false)
         ->take_all();
-    if (set.transform)
+    if (editing)
     {
         cmd.add_option("--rotate", a.rotate, "Handle rotation AXIS:DEG, AXIS x, y, z or AX,AY,AZ");
         cmd.add_option("--pivot", a.pivot,
                        "Rotation centre: origin (as in the report), centroid (of the handle) or X,Y,Z")
             ->capture_default_str();
         cmd.add_option("--translate", a.translate, "Handle translation DX,DY,DZ after the rotation");
-    }
-    if (set.solve)
-        cmd.add_option("--preset", a.preset, "report: exactly the report's choices")
-            ->check(CLI::IsMember({"report"}));
-    if (set.weights)
-    {
-        cmd.add_option("--weights", a.weights, names_of<Weighting>() + " (default cotan)");
-        cmd.add_option("--normalization", a.normalization,
-                       names_of<Normalization>() + ": divide each Laplacian row by its weight sum "
-                                                   "(default row)");
-        cmd.add_flag("--clamp", a.clamp, "Clamp negative cotangent weights to zero");
-        cmd.add_option("--degenerate", a.degenerate,
-                       names_of<DegenerateTriangles>() + ": what degenerate triangles do (default skip)");
-    }
-    cmd.add_option("--distance", a.distance, names_of<DistanceKind>() + " (default geodesic)");
-    cmd.add_option("--falloff", a.falloff,
-                   "linear|sigmoid[:A,B]|smoothstep|none (default smoothstep; sigmoid 56,12)");
-    if (set.solve)
-    {
-        cmd.add_option("--interp", a.interp, names_of<Interpolation>() + " (default slerp)");
-        cmd.add_option("--solver", a.solver,
-                       names_of<SolverKind>() + " (default auto: CHOLMOD when built with it)");
-        cmd.add_option("--ordering", a.ordering,
-                       names_of<Ordering>() + ": fill-reducing ordering of CHOLMOD (default auto: "
-                                              "amd, metis where it pays)");
-        cmd.add_option("--constraints", a.constraints,
-                       names_of<ConstraintMode>() + ": weighted terms, or the handle and fixed set "
-                                                    "held exactly (default soft)");
-        cmd.add_option("--method", a.method,
-                       names_of<Method>() + ": the surface Laplacian alone, or with the volumetric "
-                                            "graph's term (default surface)");
-        cmd.add_option("--graph-weight", a.graph_weight,
-                       "vgl: weight a0 of the graph term, alpha = a0 |M|/|G|, in [1e-8, 1e8]")
-            ->capture_default_str();
-        cmd.add_option("--graph-energy", a.graph_energy,
-                       names_of<GraphEnergy>() + ": vgl's graph term, the graph Laplacian's "
-                                                 "coordinates or its edge vectors (default laplacian)");
-        add_graph_options(cmd, a.graph);
         cmd.add_option("--roi", a.region,
                        "Region of interest SEL: only it (and the handle) moves; repeatable")
             ->expected(1)
             ->allow_extra_args(false)
             ->take_all();
-        cmd.add_option("--handle-weight", a.handle_weight,
-                       "Soft-constraint weight of the handle, in [1e-8, 1e8]")
-            ->capture_default_str();
-        cmd.add_option("--fixed-weight", a.fixed_weight,
-                       "Soft-constraint weight of the fixed set, in [1e-8, 1e8]")
-            ->capture_default_str();
-        cmd.add_option("--rotation-iterations", a.rotation_iterations,
-                       "Local/global refinements: refit every point's rotation to the solution's "
-                       "one-ring and solve again, this many times (0: the explicit transforms)")
-            ->capture_default_str();
-        cmd.add_option("--rotation-tolerance", a.rotation_tolerance,
-                       "Stop the refinement early once an iteration moves no point farther than "
-                       "this fraction of the bounding-box diagonal (0: every iteration runs)")
-            ->capture_default_str();
-        cmd.add_flag("--preserve-volume", a.preserve_volume,
-                     "Hold every connected part's volume at its rest value: the energy's minimiser "
-                     "under that constraint (closed meshes; a few back-substitutions per pose)");
+    }
+    for (const OptionSpec& s : options::option_table())
+    {
+        if ((s.commands & command) == 0)
+            continue;
+        const std::string key(s.key);
+        CLI::Option* option = nullptr;
+        if (s.kind == options::ValueKind::Switch)
+            option = cmd.add_flag_function(
+                std::string(s.flag), [&a, key](std::int64_t) { a.given[key] = "true"; }, description(s));
+        else
+            option = cmd.add_option_function<std::string>(
+                            std::string(s.flag), [&a, key](const std::string& text) { a.given[key] = text; },
+                            description(s))
+                         ->type_name(std::string(s.value_name))
+                         ->default_str(s.default_text());
+        if (!s.group.empty())
+            option->group(std::string(s.group));
     }
     cmd.add_option("--non-manifold", a.non_manifold,
                    "split|refuse: faces at non-manifold edges or vertices get their own vertex "
@@ -107,69 +135,13 @@ void add_edit_options(CLI::App& cmd, EditArguments& a, const EditOptionSet& set)
 
 DeformationOptions deformation_options(const EditArguments& a, const CLI::App& command)
 {
-    DeformationOptions o = a.preset == "report" ? DeformationOptions::report() : DeformationOptions{};
-    const auto given = [&](const char* name) {
-        const CLI::Option* option = command.get_option_no_throw(name);
-        return option != nullptr && option->count() > 0;
-    };
-    if (given("--weights") && a.weights.find(',') == std::string::npos)
-        o.laplacian.weighting = parse_enum<Weighting>("--weights", a.weights);
-    if (given("--normalization"))
-        o.laplacian.normalization = parse_enum<Normalization>("--normalization", a.normalization);
-    if (given("--clamp"))
-        o.laplacian.clamp_negative = a.clamp;
-    if (given("--degenerate"))
-        o.laplacian.degenerate = parse_enum<DegenerateTriangles>("--degenerate", a.degenerate);
-    if (given("--distance"))
-        o.strength.distance = parse_enum<DistanceKind>("--distance", a.distance);
-    if (given("--falloff"))
-        o.strength.falloff = parse_falloff("--falloff", a.falloff);
-    if (given("--interp") && a.interp.find(',') == std::string::npos)
-        o.interpolation = parse_enum<Interpolation>("--interp", a.interp);
-    if (given("--solver"))
-        o.solver = parse_enum<SolverKind>("--solver", a.solver);
-    if (given("--ordering"))
-        o.ordering = parse_enum<Ordering>("--ordering", a.ordering);
-    if (given("--method") && a.method.find(',') == std::string::npos)
-        o.method = parse_enum<Method>("--method", a.method);
-    o.graph = a.graph;
-    if (given("--graph-weight"))
-        o.graph_weight = a.graph_weight;
-    if (given("--graph-energy"))
-        o.graph_energy = parse_enum<GraphEnergy>("--graph-energy", a.graph_energy);
-    if (given("--constraints"))
-        o.constraints = parse_enum<ConstraintMode>("--constraints", a.constraints);
-    if (!solver_available(o.solver))
-        throw InvalidInput("--solver " + std::string(to_string(o.solver)) +
-                           ": this lapdeform was built without SuiteSparse (CHOLMOD)");
-    if (given("--handle-weight"))
-        o.handle_weight = a.handle_weight;
-    if (given("--fixed-weight"))
-        o.fixed_weight = a.fixed_weight;
-    if (given("--rotation-iterations"))
-    {
-        if (a.rotation_iterations < 0)
-            throw InvalidInput("--rotation-iterations: must be at least 0");
-        o.rotation_iterations = a.rotation_iterations;
-    }
-    if (given("--rotation-tolerance"))
-    {
-        if (!(a.rotation_tolerance >= 0.0) || !std::isfinite(a.rotation_tolerance))
-            throw InvalidInput("--rotation-tolerance: must be finite and at least 0");
-        o.rotation_tolerance = a.rotation_tolerance;
-    }
-    if (given("--preserve-volume"))
-        o.preserve_volume = a.preserve_volume;
-    // Only the viewer can start a refinement later; elsewhere the tolerance would be ignored.
-    if (o.rotation_tolerance > 0.0 && o.rotation_iterations == 0 && command.get_name() != "view")
-        throw InvalidInput("--rotation-tolerance: needs --rotation-iterations N > 0 (without a "
-                           "refinement there is nothing to stop)");
-    for (const auto& [name, w] : {std::pair{"--handle-weight", o.handle_weight},
-                                  std::pair{"--fixed-weight", o.fixed_weight},
-                                  std::pair{"--graph-weight", o.graph_weight}})
-        if (!(w >= 1e-8 && w <= 1e8))
-            throw InvalidInput(std::string(name) + ": must be in [1e-8, 1e8]");
-    return o;
+    return options_of(a, command.get_name());
+}
+
+InvalidInput option_error(const InvalidOption& e, const std::string& context)
+{
+    const OptionSpec* s = options::find_field(e.field());
+    return InvalidInput((s != nullptr ? std::string(s->flag) : e.field()) + ": " + context + e.reason());
 }
 
 void Log::line(const std::string& text) const
@@ -211,6 +183,10 @@ Deformer new_session(const EditArguments& a, const Edit& edit, const Deformation
     {
         return Deformer(edit.file.mesh, options);
     }
+    catch (const InvalidOption& e)
+    {
+        throw option_error(e, a.input + ": ");
+    }
     catch (const InvalidInput& e)
     {
         if (options.method != Method::Volumetric)
@@ -238,22 +214,21 @@ Edit load_edit(const EditArguments& a, const Log& log)
     edit.load_ms = milliseconds_since(start);
     // What `lapdeform check` would say, before anything is solved: errors refuse the mesh,
     // warnings (each handled by a documented policy) are printed once everything is checked.
+    const DeformationOptions options = options_of(a, a.command);
     ValidationOptions validation;
-    validation.degenerate = a.degenerate == "error" ? DegenerateTriangles::Error : DegenerateTriangles::Skip;
+    validation.degenerate = options.laplacian.degenerate;
     const MeshReport report = validate_mesh(edit.file, validation);
     for (const Finding& f : report.findings)
         if (f.severity == Severity::Error)
             throw InvalidInput(a.input + ": " + f.message);
-
-    if (a.preserve_volume)
+    // What the options ask of the mesh, before the selections: the Deformer's own check, early.
+    try
     {
-        std::size_t boundary = 0;
-        for (const auto e : edit.file.mesh.edges())
-            boundary += edit.file.mesh.is_boundary(e);
-        if (boundary > 0)
-            throw InvalidInput("--preserve-volume: " + a.input + ": the mesh has " +
-                               std::to_string(boundary) +
-                               " boundary edges; only a closed mesh has a volume to hold");
+        validate(options, edit.file.mesh);
+    }
+    catch (const InvalidOption& e)
+    {
+        throw option_error(e, a.input + ": ");
     }
 
     edit.handle = union_of(a.handle, edit.file, "--handle");

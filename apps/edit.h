@@ -3,16 +3,21 @@
 // transform and the deformation options, as options on the command line and as a loaded edit.
 
 #include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace lapdeform::cli {
 
-/// The command-line words of an edit, before they are checked.
+/// The command-line words of an edit, before they are checked: the edit's own (input,
+/// selections, transform) and the option table's, as given.
 struct EditArguments
 {
     std::string input;
@@ -22,41 +27,28 @@ struct EditArguments
     std::string rotate;
     std::string pivot = "origin";
     std::string translate;
-    std::string preset;
-    std::string weights, normalization, degenerate, distance, falloff, interp, solver, ordering;
-    std::string constraints;
-    std::string method, graph_energy;
-    VolumetricGraphOptions graph;
-    double graph_weight = 3.0;
     std::string non_manifold = "split";
-    bool clamp = false;
-    double handle_weight = 1.0;
-    double fixed_weight = 1.0;
-    int rotation_iterations = 0;
-    double rotation_tolerance = 0.0;
-    bool preserve_volume = false;
     bool quiet = false;
+    std::string command;  ///< the subcommand's name ("deform"), set by `add_edit_options`
+    std::map<std::string, std::string, std::less<>> given;  ///< the table's options given on the
+                                                            ///< command line: key → text
+
+    /// The text given for the table's option `key` ("weights", "preset"), or "".
+    std::string text(std::string_view key) const;
 };
 
-/// Which option groups a command takes.
-struct EditOptionSet
-{
-    bool transform = true;  ///< --rotate, --pivot, --translate
-    bool weights = true;    ///< --weights, --normalization, --clamp, --degenerate
-    bool solve = true;      ///< --interp, --solver, --ordering, --constraints, --roi,
-                            ///< --handle-weight, --fixed-weight, --rotation-iterations,
-                            ///< --rotation-tolerance, --preserve-volume, --preset, --method and
-                            ///< the volumetric graph's options
-};
-
-/// Adds the input positional and the edit options to `command`.
-void add_edit_options(CLI::App& command, EditArguments& arguments, const EditOptionSet& set = {});
+/// Adds the input positional, the edit's selections (and, but for `field`, its transform and
+/// `--roi`), and the option table's options that `command` takes.
+void add_edit_options(CLI::App& command, EditArguments& arguments);
 
 /// The deformation options an edit asks for: the defaults or `--preset report`, then every option
-/// given explicitly. `--weights`, `--interp` and `--method` are read only when they name one
-/// value (compare takes lists of them).
+/// given explicitly, checked by `lapdeform::validate`. `--weights`, `--interp` and `--method` are
+/// read only when they name one value, and only compare takes lists of them (and reads them).
 /// \throw InvalidInput naming the option on a bad value.
 DeformationOptions deformation_options(const EditArguments& arguments, const CLI::App& command);
+
+/// The message of a refused option, with the driver's flag for the field: "FLAG: CONTEXTREASON".
+InvalidInput option_error(const InvalidOption& error, const std::string& context = "");
 
 /// Progress lines on stderr, one per phase; `--quiet` silences all but warnings.
 class Log
@@ -82,8 +74,9 @@ struct Edit
     double load_ms = 0.0;
 };
 
-/// Parses the transform, loads the mesh, resolves the selections (each the union of its
-/// `--handle` / `--fixed` words) and checks they do not overlap. Prints the load line and the
+/// Parses the transform, loads the mesh, checks what the options ask of it (`--preserve-volume`
+/// a closed mesh), resolves the selections (each the union of its `--handle` / `--fixed` words)
+/// and checks they do not overlap. Prints the load line and the
 /// reader's notes only once everything is checked, so that a refused edit prints one line.
 /// \throw InvalidInput or IoError naming the option or file.
 Edit load_edit(const EditArguments& arguments, const Log& log);

@@ -7,7 +7,7 @@
 #include <lapdeform/colormap.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
-#include <lapdeform/names.h>
+#include "options/names.h"
 #include <lapdeform/strength_field.h>
 
 #include <memory>
@@ -58,11 +58,7 @@ void add_field_command(CLI::App& app)
     auto args = std::make_shared<FieldArguments>();
     CLI::App* cmd = app.add_subcommand(
         "field", "Write a handle's strength field as PLY vertex colours and quality (for MeshLab).");
-    EditOptionSet set;
-    set.transform = false;
-    set.weights = false;
-    set.solve = false;
-    add_edit_options(*cmd, args->edit, set);
+    add_edit_options(*cmd, args->edit);
     cmd->add_option("-o,--output", args->output, "Output PLY file")->required();
     cmd->callback([args, cmd] { run(*args, *cmd); });
 }

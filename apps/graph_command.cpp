@@ -7,7 +7,7 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
-#include <lapdeform/names.h>
+#include "options/names.h"
 #include <lapdeform/volumetric_graph.h>
 
 #include <charconv>

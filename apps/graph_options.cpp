@@ -2,100 +2,41 @@
 
 #include "output.h"
 
-#include <lapdeform/names.h>
+#include "options/option_table.h"
 
 #include <string>
-#include <vector>
 
 namespace lapdeform::cli {
 
-namespace {
-
-// The graph's numeric options, one table for the parser and for `graph_flags`.
-struct RealOption
-{
-    const char* name;
-    double VolumetricGraphOptions::*member;
-    const char* help;
-    bool zero_allowed;
-};
-
-struct WholeOption
-{
-    const char* name;
-    int VolumetricGraphOptions::*member;
-    const char* help;
-    int min;
-    int max;
-};
-
-constexpr RealOption kRealOptions[] = {
-    {"--inner-fraction", &VolumetricGraphOptions::inner_thickness_fraction,
-     "Inner shell target offset, as a fraction of the local thickness", false},
-    {"--inner-max-offset", &VolumetricGraphOptions::inner_max_offset,
-     "Cap of the inner offset, as a fraction of the bounding-box diagonal", false},
-    {"--outer-fraction", &VolumetricGraphOptions::outer_thickness_fraction,
-     "Outer shell target offset, as a fraction of the free space outside", false},
-    {"--outer-max-offset", &VolumetricGraphOptions::outer_max_offset,
-     "Cap of the outer offset, as a fraction of the bounding-box diagonal (0: no outer shell)", true},
-    {"--offset-slope", &VolumetricGraphOptions::offset_slope,
-     "Target offsets grow by at most this much per unit of distance along the edges", true},
-    {"--lattice-spacing", &VolumetricGraphOptions::lattice_spacing,
-     "BCC lattice spacing, relative to the inner shell's mean edge length", false},
-    {"--lattice-budget", &VolumetricGraphOptions::lattice_budget,
-     "At most about this many lattice nodes per surface vertex (0: no limit)", true},
-    {"--lattice-clearance", &VolumetricGraphOptions::lattice_clearance,
-     "Lattice nodes closer than this x spacing to the inner shell are dropped", true},
-    {"--shell-radius", &VolumetricGraphOptions::shell_connection_radius,
-     "Lattice nodes join the inner-shell vertices within this x spacing", false},
-};
-
-constexpr WholeOption kWholeOptions[] = {
-    {"--offset-steps", &VolumetricGraphOptions::offset_steps, "Steps from the surface to the target offset", 1, 1000},
-    {"--step-refinements", &VolumetricGraphOptions::step_refinements,
-     "Halvings of a vertex's step after an undone step, before it stops", 0, 10},
-};
-
-}  // namespace
-
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options)
 {
-    const std::string group = "Volumetric graph";
-    for (const RealOption& o : kRealOptions)
-        cmd.add_option(o.name, options.*o.member, o.help)
-            ->group(group)
-            ->check(o.zero_allowed ? CLI::NonNegativeNumber : CLI::PositiveNumber)
-            ->capture_default_str();
-    for (const WholeOption& o : kWholeOptions)
-        cmd.add_option(o.name, options.*o.member, o.help)
-            ->group(group)
-            ->check(CLI::Range(o.min, o.max))
-            ->capture_default_str();
-    std::vector<std::string> weightings;
-    for (GraphWeighting w : {GraphWeighting::InverseLength, GraphWeighting::Uniform})
-        weightings.emplace_back(to_string(w));
-    cmd.add_option_function<std::string>(
-           "--graph-weights",
-           [&options](const std::string& name) { options.weighting = *from_string<GraphWeighting>(name); },
-           names_of<GraphWeighting>() + ": graph Laplacian weights")
-        ->group(group)
-        ->check(CLI::IsMember(weightings))
-        ->default_str(std::string(to_string(options.weighting)));
-}
-
-std::string graph_flags(const VolumetricGraphOptions& options)
-{
-    const VolumetricGraphOptions defaults;
-    std::string flags;
-    for (const RealOption& o : kRealOptions)
-        if (options.*o.member != defaults.*o.member)
-            flags += std::string(" ") + o.name + " " + format_exact(options.*o.member);
-    for (const WholeOption& o : kWholeOptions)
-        if (options.*o.member != defaults.*o.member)
-            flags += std::string(" ") + o.name + " " + std::to_string(options.*o.member);
-    if (options.weighting != defaults.weighting)
-        flags += " --graph-weights " + std::string(to_string(options.weighting));
-    return flags;
+    for (const options::OptionSpec& s : options::option_table())
+    {
+        if ((s.commands & options::kGraph) == 0)
+            continue;
+        // A value is set as it is parsed, and a bad one is a parse error like an unknown flag.
+        const auto set = [&options, &s](const std::string& text) {
+            DeformationOptions o;
+            o.graph = options;
+            try
+            {
+                s.set(o, text);
+            }
+            catch (const InvalidInput& e)
+            {
+                throw CLI::ValidationError(e.what());
+            }
+            options = o.graph;
+        };
+        DeformationOptions shown;
+        shown.graph = options;
+        std::string help(s.help);
+        help += s.choices.empty() ? ", in " + s.range_text() : ": " + names_of<GraphWeighting>();
+        cmd.add_option_function<std::string>(std::string(s.flag), set, help)
+            ->group(std::string(s.group))
+            ->type_name(std::string(s.value_name))
+            ->default_str(s.print(shown));
+    }
 }
 
 std::string graph_summary(const GraphStatistics& s)

@@ -1,5 +1,5 @@
 #pragma once
-// The volumetric graph's command-line options, shared by every command that builds a graph.
+// The volumetric graph's command-line options for `lapdeform graph`, and its statistics as text.
 
 #include <lapdeform/volumetric_graph.h>
 
@@ -10,14 +10,10 @@
 
 namespace lapdeform::cli {
 
-/// Adds the options of `VolumetricGraphOptions` to `cmd` (group "Volumetric graph"), bound to
-/// `options`, whose values are the defaults shown in the help. Values out of range are parse
-/// errors naming the option.
+/// Adds the option table's `VolumetricGraphOptions` options to `cmd` (group "Volumetric
+/// graph"), setting `options`, whose values are the defaults shown in the help. Values that do
+/// not parse or are out of range are parse errors naming the option.
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options);
-
-/// The options that differ from the defaults, as the flags `add_graph_options` parses
-/// (" --lattice-spacing 0.5 …", each with a leading space; empty for the defaults).
-std::string graph_flags(const VolumetricGraphOptions& options);
 
 /// "N surface, N inner-shell, N lattice, N outer-shell points; E edges; C components; built in T".
 std::string graph_summary(const GraphStatistics& statistics);

@@ -37,13 +37,6 @@ std::string format_number(double value)
     return text;
 }
 
-std::string format_exact(double value)
-{
-    char text[32];
-    const auto end = std::to_chars(text, text + sizeof text, value).ptr;
-    return std::string(text, end);
-}
-
 std::string format_json(const nlohmann::json& json)
 {
     return json.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';

@@ -2,6 +2,8 @@
 // What the driver's commands share for their output: paths, all-or-nothing writes, timing and
 // formatting.
 
+#include "options/option_table.h"
+
 #include <nlohmann/json_fwd.hpp>
 
 #include <chrono>
@@ -25,8 +27,7 @@ std::string format_ms(double ms);
 /// `value` with six significant digits ("%.6g").
 std::string format_number(double value);
 
-/// The shortest text that reads back as exactly `value` ("0.1", "1e-08").
-std::string format_exact(double value);
+using options::format_exact;  ///< the shortest text that reads back as exactly the value
 
 /// `json` as the driver writes it: indented by two spaces, with a final newline; bytes that are
 /// not UTF-8 (a file name in Latin-1) become U+FFFD, so that a record never fails on a name.

@@ -10,7 +10,7 @@ endif()
 if(CGAL_FOUND AND TARGET CGAL::Eigen3_support)
   add_executable(lapdeform_cgal_compare cgal_compare.cpp)
   target_link_libraries(lapdeform_cgal_compare PRIVATE
-    lapdeform::lapdeform CGAL::CGAL CGAL::Eigen3_support lapdeform_warnings)
+    lapdeform::lapdeform lapdeform::options CGAL::CGAL CGAL::Eigen3_support lapdeform_warnings)
 else()
   message(STATUS "CGAL not found: bench/cgal_compare.cpp is skipped")
 endif()

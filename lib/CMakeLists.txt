@@ -11,7 +11,6 @@ add_library(lapdeform
   src/metrics.cpp
   src/compare.cpp
   src/selection.cpp
-  src/names.cpp
   src/colormap.cpp
   src/validation.cpp
   src/predicates.cpp

@@ -1,6 +1,10 @@
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
+# The driver's option table and enum names: built with the driver, or here for a build without it.
+if(NOT TARGET lapdeform_options)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/apps/options ${CMAKE_CURRENT_BINARY_DIR}/options)
+endif()
 
 add_executable(lapdeform_tests
   laplacian_test.cpp
@@ -17,6 +21,7 @@ add_executable(lapdeform_tests
   bench_driver_test.cpp
   meshes_test.cpp
   names_test.cpp
+  option_table_test.cpp
   readme_test.cpp
   colormap_test.cpp
   validation_test.cpp
@@ -32,7 +37,7 @@ add_executable(lapdeform_tests
   multifrontal_lu_test.cpp
   cubic_test.cpp
 )
-target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
+target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 # Some units below the public headers (lib/src/detail) have tests of their own.
 target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(lapdeform_tests PRIVATE

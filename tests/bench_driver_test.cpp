@@ -5,7 +5,7 @@
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/mesh_io.h>
-#include <lapdeform/names.h>
+#include <options/names.h>
 #include <lapdeform/selection.h>
 #include <lapdeform/shapes.h>
 

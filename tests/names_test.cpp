@@ -1,4 +1,4 @@
-#include <lapdeform/names.h>
+#include <options/names.h>
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,11 @@ void expect_round_trip(std::initializer_list<Enum> values, const std::string& al
     for (Enum v : values)
         EXPECT_EQ(from_string<Enum>(to_string(v)), v) << to_string(v);
     EXPECT_EQ(names_of<Enum>(), all);
+    const std::vector<EnumName> names = enum_names<Enum>();
+    ASSERT_EQ(names.size(), values.size());
+    std::size_t k = 0;
+    for (Enum v : values)
+        EXPECT_EQ(names[k++].name, to_string(v)) << "enum_names lists the values in declaration order";
     EXPECT_FALSE(from_string<Enum>("bogus").has_value());
 }
 

@@ -7,7 +7,7 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
-#include <lapdeform/names.h>
+#include <options/names.h>
 
 #include <gtest/gtest.h>
 

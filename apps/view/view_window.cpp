@@ -6,9 +6,9 @@
 #include "view_window.h"
 
 #include "../output.h"
+#include "options/names.h"
 
 #include <lapdeform/errors.h>
-#include <lapdeform/names.h>
 #include <lapdeform/render.h>
 
 #define GL_GLEXT_PROTOTYPES 1

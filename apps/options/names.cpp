@@ -1,46 +1,67 @@
-#include <lapdeform/names.h>
+#include "names.h"
 
 #include <array>
-#include <utility>
 
 namespace lapdeform {
 
 namespace {
 
-template <class Enum, std::size_t N>
-using Table = std::array<std::pair<Enum, std::string_view>, N>;
+template <class Enum>
+struct Entry
+{
+    Enum value;
+    std::string_view name;
+    std::string_view description;
+};
 
-constexpr Table<Weighting, 4> weighting_names{{{Weighting::Uniform, "uniform"},
-                                               {Weighting::Cotangent, "cotan"},
-                                               {Weighting::MeanValue, "mean-value"},
-                                               {Weighting::IntrinsicDelaunay, "intrinsic"}}};
+template <class Enum, std::size_t N>
+using Table = std::array<Entry<Enum>, N>;
+
+constexpr Table<Weighting, 4> weighting_names{
+    {{Weighting::Uniform, "uniform", "w = 1, the report's"},
+     {Weighting::Cotangent, "cotan", "cotangent weights, the paper's"},
+     {Weighting::MeanValue, "mean-value", "Floater's mean-value weights, not symmetric"},
+     {Weighting::IntrinsicDelaunay, "intrinsic",
+      "cotangent weights of the intrinsic Delaunay triangulation, Bobenko & Springborn 2007: "
+      "non-negative, sound on slivers"}}};
 constexpr Table<Normalization, 2> normalization_names{
-    {{Normalization::None, "none"}, {Normalization::Row, "row"}}};
+    {{Normalization::None, "none", "raw weights"}, {Normalization::Row, "row", "diagonal 1"}}};
 constexpr Table<DegenerateTriangles, 2> degenerate_names{
-    {{DegenerateTriangles::Skip, "skip"}, {DegenerateTriangles::Error, "error"}}};
-constexpr Table<DistanceKind, 3> distance_names{{{DistanceKind::Hops, "hops"},
-                                                 {DistanceKind::Geodesic, "geodesic"},
-                                                 {DistanceKind::Harmonic, "harmonic"}}};
-constexpr Table<FalloffKind, 4> falloff_names{{{FalloffKind::Linear, "linear"},
-                                               {FalloffKind::Sigmoid, "sigmoid"},
-                                               {FalloffKind::Smoothstep, "smoothstep"},
-                                               {FalloffKind::None, "none"}}};
+    {{DegenerateTriangles::Skip, "skip", "no weight from degenerate triangles"},
+     {DegenerateTriangles::Error, "error", "refuse the mesh"}}};
+constexpr Table<DistanceKind, 3> distance_names{
+    {{DistanceKind::Hops, "hops", "BFS, the report's"},
+     {DistanceKind::Geodesic, "geodesic", "Dijkstra over edge lengths"},
+     {DistanceKind::Harmonic, "harmonic", "Laplace solve, 1 on the handle, 0 on the fixed set or the far region"}}};
+constexpr Table<FalloffKind, 4> falloff_names{
+    {{FalloffKind::Linear, "linear", "1 − t"},
+     {FalloffKind::Sigmoid, "sigmoid", "sigmoid:A,B, the report's 56,12 by default"},
+     {FalloffKind::Smoothstep, "smoothstep", "C¹, flat at both ends"},
+     {FalloffKind::None, "none", "the full transform everywhere"}}};
 constexpr Table<Interpolation, 2> interpolation_names{
-    {{Interpolation::MatrixBlend, "blend"}, {Interpolation::Slerp, "slerp"}}};
-constexpr Table<SolverKind, 5> solver_names{{{SolverKind::Auto, "auto"},
-                                             {SolverKind::Cholesky, "cholesky"},
-                                             {SolverKind::LU, "lu"},
-                                             {SolverKind::Cholmod, "cholmod"},
-                                             {SolverKind::CholmodSimplicial, "cholmod-simplicial"}}};
-constexpr Table<Method, 2> method_names{{{Method::Surface, "surface"}, {Method::Volumetric, "vgl"}}};
+    {{Interpolation::MatrixBlend, "blend", "s·A + (1−s)·I, the report's"},
+     {Interpolation::Slerp, "slerp", "rotation by quaternion slerp, stretch linearly"}}};
+constexpr Table<SolverKind, 5> solver_names{
+    {{SolverKind::Auto, "auto", "the fastest Cholesky this build has: CHOLMOD with SuiteSparse"},
+     {SolverKind::Cholesky, "cholesky", "Eigen SimplicialLDLT"},
+     {SolverKind::LU, "lu", "sparse LU"},
+     {SolverKind::Cholmod, "cholmod", "CHOLMOD supernodal LLᵀ"},
+     {SolverKind::CholmodSimplicial, "cholmod-simplicial", "CHOLMOD LDLᵀ"}}};
+constexpr Table<Method, 2> method_names{
+    {{Method::Surface, "surface", "the surface Laplacian alone"},
+     {Method::Volumetric, "vgl", "the Volumetric Graph Laplacian: a graph term inside a closed mesh keeps its volume"}}};
 constexpr Table<ConstraintMode, 2> constraint_names{
-    {{ConstraintMode::Soft, "soft"}, {ConstraintMode::Hard, "hard"}}};
+    {{ConstraintMode::Soft, "soft", "weighted terms, as in the report"},
+     {ConstraintMode::Hard, "hard", "handle and fixed set held exactly, eliminated"}}};
 constexpr Table<Ordering, 3> ordering_names{
-    {{Ordering::Auto, "auto"}, {Ordering::AMD, "amd"}, {Ordering::METIS, "metis"}}};
+    {{Ordering::Auto, "auto", "AMD, and METIS too where it pays: volumetric graphs of some size"},
+     {Ordering::AMD, "amd", ""},
+     {Ordering::METIS, "metis", "nested dissection; CHOLMOD back ends only"}}};
 constexpr Table<GraphWeighting, 2> graph_weighting_names{
-    {{GraphWeighting::InverseLength, "inverse-length"}, {GraphWeighting::Uniform, "uniform"}}};
+    {{GraphWeighting::InverseLength, "inverse-length", "1/length"}, {GraphWeighting::Uniform, "uniform", ""}}};
 constexpr Table<GraphEnergy, 2> graph_energy_names{
-    {{GraphEnergy::Laplacian, "laplacian"}, {GraphEnergy::Edges, "edges"}}};
+    {{GraphEnergy::Laplacian, "laplacian", "the paper's: graph Laplacian coordinates"},
+     {GraphEnergy::Edges, "edges", "graph edge vectors: stiffer, a sparser factor"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -72,9 +93,9 @@ constexpr auto& table<GraphEnergy>() { return graph_energy_names; }
 template <class Enum>
 std::string_view name_in_table(Enum value)
 {
-    for (const auto& [v, name] : table<Enum>())
-        if (v == value)
-            return name;
+    for (const auto& entry : table<Enum>())
+        if (entry.value == value)
+            return entry.name;
     return "?";
 }
 
@@ -96,9 +117,9 @@ std::string_view to_string(GraphEnergy value) { return name_in_table(value); }
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
 {
-    for (const auto& [v, n] : table<Enum>())
-        if (n == name)
-            return v;
+    for (const auto& entry : table<Enum>())
+        if (entry.name == name)
+            return entry.value;
     return std::nullopt;
 }
 
@@ -107,7 +128,16 @@ std::string names_of()
 {
     std::string names;
     for (const auto& entry : table<Enum>())
-        names += (names.empty() ? "" : "|") + std::string(entry.second);
+        names += (names.empty() ? "" : "|") + std::string(entry.name);
+    return names;
+}
+
+template <class Enum>
+std::vector<EnumName> enum_names()
+{
+    std::vector<EnumName> names;
+    for (const auto& entry : table<Enum>())
+        names.push_back({entry.name, entry.description});
     return names;
 }
 
@@ -135,5 +165,17 @@ template std::string names_of<ConstraintMode>();
 template std::string names_of<Method>();
 template std::string names_of<GraphWeighting>();
 template std::string names_of<GraphEnergy>();
+template std::vector<EnumName> enum_names<Weighting>();
+template std::vector<EnumName> enum_names<Normalization>();
+template std::vector<EnumName> enum_names<DegenerateTriangles>();
+template std::vector<EnumName> enum_names<DistanceKind>();
+template std::vector<EnumName> enum_names<FalloffKind>();
+template std::vector<EnumName> enum_names<Interpolation>();
+template std::vector<EnumName> enum_names<SolverKind>();
+template std::vector<EnumName> enum_names<Ordering>();
+template std::vector<EnumName> enum_names<ConstraintMode>();
+template std::vector<EnumName> enum_names<Method>();
+template std::vector<EnumName> enum_names<GraphWeighting>();
+template std::vector<EnumName> enum_names<GraphEnergy>();
 
 }  // namespace lapdeform

@@ -1,10 +1,9 @@
 #pragma once
 /// \file names.h
-/// The names of lapdeform's option enums, as the driver spells them and reports record them:
-/// `uniform|cotan|mean-value|intrinsic`, `hops|geodesic|harmonic`,
-/// `linear|sigmoid|smoothstep|none`, `blend|slerp`, `auto|cholesky|lu|cholmod|cholmod-simplicial`,
-/// `auto|amd|metis`, `soft|hard`, `surface|vgl`, `none|row`, `skip|error`, `inverse-length|uniform`,
-/// `laplacian|edges`.
+/// The names of lapdeform's option enums, as the driver spells them and its reports record them
+/// (`uniform|cotan|mean-value|intrinsic`, `hops|geodesic|harmonic`, `surface|vgl`, …), each with
+/// a one-line description for help texts and the README's option table. The library itself
+/// knows no spellings: these are the driver's (and a binding's) words for its enums.
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/laplacian.h>
@@ -16,6 +15,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lapdeform {
 
@@ -32,6 +32,13 @@ std::string_view to_string(Method value);
 std::string_view to_string(GraphWeighting value);
 std::string_view to_string(GraphEnergy value);
 
+/// One value of an option enum as the driver spells it.
+struct EnumName
+{
+    std::string_view name;         ///< "mean-value"
+    std::string_view description;  ///< a few words for help texts; may be empty
+};
+
 /// The enum value called `name`, or nothing.
 /// \tparam Enum one of the enums above
 template <class Enum>
@@ -40,5 +47,9 @@ std::optional<Enum> from_string(std::string_view name);
 /// The names of every value of `Enum`, joined by '|' (for messages and help).
 template <class Enum>
 std::string names_of();
+
+/// Every value of `Enum`, in declaration order.
+template <class Enum>
+std::vector<EnumName> enum_names();
 
 }  // namespace lapdeform

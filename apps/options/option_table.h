@@ -1,0 +1,132 @@
+#pragma once
+/// \file option_table.h
+/// The driver's options that set `DeformationOptions` (its `LaplacianOptions`,
+/// `StrengthOptions` and `VolumetricGraphOptions` included), declared once. Each `OptionSpec`
+/// gives an option's flag, its key (the JSON report's, and the keyword a binding or a batch
+/// manifest takes), its help, its values, the subcommands that take it, how a textual value
+/// sets it and how its current value is spelled. The command-line parser, the JSON report's
+/// `options`, the command line that reproduces a session, `--help` and the README's option table
+/// are all made from this table; adding an option is one entry here and the code that uses it.
+///
+/// Values are only parsed here; whether they are in range is for the library to say
+/// (`lapdeform::validate`), except the volumetric graph's, which the table's ranges check.
+
+#include "names.h"
+
+#include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
+
+#include <functional>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace lapdeform::options {
+
+/// The driver's subcommands, as bits: `OptionSpec::commands` says which take an option.
+enum Command : unsigned
+{
+    kDeform = 1u << 0,
+    kCompare = 1u << 1,
+    kBench = 1u << 2,
+    kView = 1u << 3,
+    kField = 1u << 4,
+    kGraph = 1u << 5,
+};
+
+/// The bit of the subcommand called `name` ("deform", …); 0 for any other.
+unsigned command_bit(std::string_view name);
+
+/// What an option's value is.
+enum class ValueKind
+{
+    Switch,   ///< a flag without a value: given means on
+    Choice,   ///< one of `OptionSpec::choices`
+    Falloff,  ///< a falloff kind, the sigmoid optionally with its constants (`sigmoid:56,12`)
+    Real,     ///< a finite number
+    Integer,  ///< a whole number
+};
+
+/// One option of the table.
+struct OptionSpec
+{
+    std::string_view flag;        ///< "--handle-weight"
+    std::string_view key;         ///< "handle_weight": JSON key and keyword
+    std::string_view field;       ///< the member of `DeformationOptions` it sets, as
+                                  ///< `InvalidOption::field()` names it ("handle_weight",
+                                  ///< "laplacian.weighting", "graph.lattice_spacing"); empty
+                                  ///< for `--preset`, which sets them all
+    std::string_view value_name;  ///< "W" in `--handle-weight W`; empty for a switch
+    std::string_view help;        ///< one line, for `--help` and the README
+    ValueKind kind = ValueKind::Real;
+    std::vector<EnumName> choices;  ///< the values of a `Choice` or `Falloff`
+    double min = 0.0;               ///< numeric range [min, max] (open at min when
+    double max = 0.0;               ///< `min_open`); min = max = 0: no range
+    bool min_open = false;
+    bool range_checked_here = false;  ///< the table's range is checked on parsing (the graph's
+                                      ///< options, which `volumetric_graph` refuses without
+                                      ///< naming the field)
+    unsigned commands = 0;          ///< `Command` bits of the subcommands that take it
+    unsigned lists = 0;             ///< subcommands that take a comma-separated list of values
+                                    ///< (and read them themselves: `deformation_options` skips it)
+    std::string_view group;         ///< `--help` group; empty for the command's own options
+    /// Sets the option from `text`, `flag` naming it in errors.
+    /// \throw InvalidInput "FLAG 'TEXT': …" when `text` does not parse
+    std::function<void(DeformationOptions&, std::string_view flag, std::string_view text)> apply;
+    /// The option's current value as `apply` takes it back; empty for `--preset`.
+    std::function<std::string(const DeformationOptions&)> print;
+    /// Whether the command line that reproduces a session spells the option.
+    std::function<bool(const DeformationOptions&)> spelled;
+
+    /// Sets the option from `text` (`apply`, then the range where `range_checked_here`).
+    /// \throw InvalidInput naming the flag and the value
+    void set(DeformationOptions& options, std::string_view text) const;
+    /// `print` of a default-constructed `DeformationOptions` ("" for `--preset`).
+    std::string default_text() const;
+    /// "[1e-08, 1e+08]", "(0, ∞)", or "" without a range.
+    std::string range_text() const;
+};
+
+/// Every option, in the order the help, the report and `option_flags` list them; `--preset`
+/// first (it is applied before every other option).
+const std::vector<OptionSpec>& option_table();
+
+/// The entry with this flag ("--weights"), key ("weights") or field ("laplacian.weighting");
+/// nullptr when none has it.
+const OptionSpec* find_flag(std::string_view flag);
+const OptionSpec* find_key(std::string_view key);
+const OptionSpec* find_field(std::string_view field);
+
+/// The options as the flags that reproduce them, "--weights cotan --normalization row …": every
+/// entry whose `spelled` says so, in the table's order.
+std::string option_flags(const DeformationOptions& options);
+
+/// The table as the README's Markdown option table: a header and one row per entry.
+std::string markdown_table();
+
+/// A finite number spelled by the whole of `text`.
+/// \throw InvalidInput "OPTION 'TEXT': …"
+double parse_number(std::string_view option, std::string_view text);
+
+/// The enum value named `text` (see names.h).
+/// \throw InvalidInput "OPTION 'TEXT': expected a|b|c"
+template <class Enum>
+Enum parse_enum(std::string_view option, std::string_view text)
+{
+    if (const auto value = from_string<Enum>(text))
+        return *value;
+    throw InvalidInput(std::string(option) + " '" + std::string(text) + "': expected " + names_of<Enum>());
+}
+
+/// "linear", "sigmoid", "sigmoid:A,B", "smoothstep", "none".
+/// \throw InvalidInput naming `option` for another text
+Falloff parse_falloff(std::string_view option, std::string_view text);
+
+/// "sigmoid:56,12" for the sigmoid, the kind's name otherwise.
+std::string falloff_name(const Falloff& falloff);
+
+/// A double as the shortest text that reads back to it ("0.1", "1e-08").
+std::string format_exact(double value);
+
+}  // namespace lapdeform::options
