@@ -214,7 +214,7 @@ void add_curve_command(CLI::App& app)
         "folder of them in name order, are frames: OUTPUT_000.ext, ... on one factorisation.\n"
         "Example: lapdeform curve creature.obj -o curled.obj --curve path:170,2724 --view side "
         "--target curl.txt --fixed group:body");
-    add_edit_options(*cmd, args->edit, EditOptionSet{false, true, true});
+    add_edit_options(*cmd, args->edit);
     cmd->remove_option(cmd->get_option("--handle"));  // the curve takes the handle's place
     cmd->add_option("-o,--output", args->output, "Output mesh (frames: numbered)")
         ->required();

@@ -39,7 +39,10 @@ class ViewModel : public ::testing::Test
         s.handle = {"group:right_end"};
         s.fixed = {"group:left_end"};
         s.options = options;
-        return Model(MeshFile{bar_.mesh, bar_.groups, 0, {}, {}, {}}, s);
+        MeshFile file;
+        file.mesh = bar_.mesh;
+        file.groups = bar_.groups;
+        return Model(file, s);
     }
 
     // What a session of `options` gives for `transform`, computed apart from the model.
