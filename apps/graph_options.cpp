@@ -4,6 +4,7 @@
 
 #include <lapdeform/names.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -71,6 +72,12 @@ void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options)
             ->group(group)
             ->check(CLI::Range(o.min, o.max))
             ->capture_default_str();
+    cmd.add_option("--shell-fraction", options.shell_fraction,
+                   "Shell vertices per surface vertex: the shells offset the surface simplified to this fraction "
+                   "of its vertices (1: the surface itself)")
+        ->group(group)
+        ->check(CLI::Range(std::nextafter(0.0, 1.0), 1.0))
+        ->capture_default_str();
     std::vector<std::string> weightings;
     for (GraphWeighting w : {GraphWeighting::InverseLength, GraphWeighting::Uniform})
         weightings.emplace_back(to_string(w));
@@ -93,6 +100,8 @@ std::string graph_flags(const VolumetricGraphOptions& options)
     for (const WholeOption& o : kWholeOptions)
         if (options.*o.member != defaults.*o.member)
             flags += std::string(" ") + o.name + " " + std::to_string(options.*o.member);
+    if (options.shell_fraction != defaults.shell_fraction)
+        flags += " --shell-fraction " + format_exact(options.shell_fraction);
     if (options.weighting != defaults.weighting)
         flags += " --graph-weights " + std::string(to_string(options.weighting));
     return flags;

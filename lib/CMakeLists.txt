@@ -15,6 +15,7 @@ add_library(lapdeform
   src/validation.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
+  src/volumetric_graph_shell.cpp
   src/detail/cubic.cpp
   src/detail/signed_volume.cpp
   src/detail/multifrontal_lu.cpp
@@ -28,7 +29,7 @@ target_include_directories(lapdeform PUBLIC
 find_package(Threads REQUIRED)
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)
+  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads OpenMeshTools)
 # CHOLMOD (SuiteSparse) back ends of the solver module: optional. Its supernodal module is GPL:
 # a lapdeform built with it is distributed under the GPL's terms (see solver.h).
 find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h)

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 namespace lapdeform {
 namespace {
 
@@ -47,12 +49,14 @@ struct BarCase
 };
 
 DeformationOptions volumetric(Interpolation interpolation = Interpolation::Slerp,
-                              GraphEnergy energy = GraphEnergy::Laplacian)
+                              GraphEnergy energy = GraphEnergy::Laplacian,
+                              double shell_fraction = 1.0)
 {
     DeformationOptions o;
     o.method = Method::Volumetric;
     o.interpolation = interpolation;
     o.graph_energy = energy;
+    o.graph.shell_fraction = shell_fraction;
     return o;
 }
 
@@ -65,9 +69,15 @@ double rigid_motion_error(const Deformer& deformer, const BarCase& bar)
            diagonal(r.expected);
 }
 
-// The invariants hold for either graph term.
-class VolumetricEnergy : public ::testing::TestWithParam<GraphEnergy>
+// The invariants hold for either graph term, on the unsimplified graph and on one whose shells
+// have a quarter of the surface's vertices.
+class VolumetricEnergy : public ::testing::TestWithParam<std::tuple<GraphEnergy, double>>
 {
+  protected:
+    static DeformationOptions volumetric(Interpolation interpolation)
+    {
+        return lapdeform::volumetric(interpolation, std::get<0>(GetParam()), std::get<1>(GetParam()));
+    }
 };
 
 TEST_P(VolumetricEnergy, IdentityReturnsTheInput)
@@ -75,7 +85,7 @@ TEST_P(VolumetricEnergy, IdentityReturnsTheInput)
     const BarCase bar;
     for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
     {
-        const Positions x = deform(bar.mesh, bar.handle, bar.fixed, HandleTransform{}, volumetric(i, GetParam()));
+        const Positions x = deform(bar.mesh, bar.handle, bar.fixed, HandleTransform{}, volumetric(i));
         EXPECT_LT(max_distance(x, positions(bar.mesh)), kExact * diagonal(x)) << to_string(i);
     }
 }
@@ -86,7 +96,7 @@ TEST_P(VolumetricEnergy, RigidMotionOfEveryConstraintIsReproducedExactly)
     const BarCase bar;
     for (ConstraintMode mode : {ConstraintMode::Soft, ConstraintMode::Hard})
     {
-        DeformationOptions o = volumetric(Interpolation::Slerp, GetParam());
+        DeformationOptions o = volumetric(Interpolation::Slerp);
         o.constraints = mode;
         Deformer deformer(bar.mesh, o);
         deformer.set_constraints(bar.handle, bar.fixed);
@@ -101,7 +111,7 @@ TEST_P(VolumetricEnergy, RefinementKeepsTheIdentityAndRigidMotionsExact)
     const BarCase bar;
     for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
     {
-        DeformationOptions o = volumetric(i, GetParam());
+        DeformationOptions o = volumetric(i);
         o.rotation_iterations = 2;
         Deformer deformer(bar.mesh, o);
         deformer.set_constraints(bar.handle, bar.fixed);
@@ -119,7 +129,7 @@ TEST_P(VolumetricEnergy, SetRefinementEqualsConstructingWithIt)
     const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
     for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
     {
-        DeformationOptions o = volumetric(i, GetParam());
+        DeformationOptions o = volumetric(i);
         Deformer session(bar.mesh, o);
         session.set_constraints(bar.handle, bar.fixed);
         const Positions explicit_x = session.deform(bend);
@@ -142,7 +152,7 @@ TEST_P(VolumetricEnergy, EveryBackEndAndPosePathAgree)
     const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
     for (Interpolation i : {Interpolation::MatrixBlend, Interpolation::Slerp})
     {
-        DeformationOptions o = volumetric(i, GetParam());
+        DeformationOptions o = volumetric(i);
         o.solver = SolverKind::LU;
         const Positions reference = deform(bar.mesh, bar.handle, bar.fixed, bend, o);
         for (SolverKind s : available_solvers())
@@ -172,7 +182,7 @@ TEST_P(VolumetricEnergy, KeepsMoreVolumeThanTheSurfaceOnABend)
     const auto bend = HandleTransform::rotation_about({0, 0, 1}, 90, bar.handle_centroid());
     DeformationOptions surface;
     const Positions xs = deform(bar.mesh, bar.handle, bar.fixed, bend, surface);
-    const Positions xv = deform(bar.mesh, bar.handle, bar.fixed, bend, volumetric(Interpolation::Slerp, GetParam()));
+    const Positions xv = deform(bar.mesh, bar.handle, bar.fixed, bend, volumetric(Interpolation::Slerp));
     const auto volume = [&](const Positions& x) {
         return *measure_deformation(bar.mesh, x, {}, Positions(0, 3)).volume_ratio;
     };
@@ -184,7 +194,8 @@ TEST_P(VolumetricEnergy, KeepsMoreVolumeThanTheSurfaceOnABend)
 }
 
 INSTANTIATE_TEST_SUITE_P(Volumetric, VolumetricEnergy,
-                         ::testing::Values(GraphEnergy::Laplacian, GraphEnergy::Edges));
+                         ::testing::Combine(::testing::Values(GraphEnergy::Laplacian, GraphEnergy::Edges),
+                                            ::testing::Values(1.0, 0.25)));
 
 TEST(Volumetric, RotationRefinementKeepsMoreVolumeOnATwist)
 {

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numeric>
 #include <set>
 
@@ -20,6 +21,17 @@ namespace {
 
 constexpr double winding_tol = 1e-6;  // a point inside has winding number 1 up to rounding
 constexpr double tight = 1e-12;
+
+// The graphs every invariant is checked on: the unsimplified shells (the default), shells on a
+// copy simplified to a quarter of the vertices and a coarse one.
+const double kShellFractions[] = {1.0, 0.25, 0.1};
+
+VolumetricGraphOptions with_fraction(double fraction)
+{
+    VolumetricGraphOptions options;
+    options.shell_fraction = fraction;
+    return options;
+}
 
 // The connected part of each point, as its smallest point (by union–find with path halving).
 std::vector<int> parts_of(Eigen::Index size, const std::vector<std::array<int, 2>>& edges)
@@ -81,6 +93,23 @@ Mesh two_spheres()
     return test::make_mesh(points, faces);
 }
 
+// The shell base S the shells offset: its vertex v is where shell vertex v was offset from, the
+// surface vertex anchor[n + v].
+Positions shell_base(const Mesh& mesh, const VolumetricGraph& graph)
+{
+    const Positions surface = positions(mesh);
+    const int n = static_cast<int>(surface.rows()), k = graph.statistics.inner_points;
+    Positions base(k, 3);
+    for (int v = 0; v < k; ++v)
+        base.row(v) = surface.row(graph.anchor[n + v]);
+    return base;
+}
+
+std::vector<Triangle> shell_triangles(const VolumetricGraph& graph)
+{
+    return {graph.shell_faces.begin(), graph.shell_faces.end()};
+}
+
 // What every graph must satisfy, whatever the mesh.
 void expect_well_formed(const Mesh& mesh, const VolumetricGraph& graph, int components)
 {
@@ -91,21 +120,30 @@ void expect_well_formed(const Mesh& mesh, const VolumetricGraph& graph, int comp
     EXPECT_TRUE(graph.points.allFinite());
     EXPECT_EQ(graph.points.topRows(n), positions(mesh));
     const GraphStatistics& s = graph.statistics;
+    const int k = s.inner_points;
     EXPECT_EQ(s.surface_points + s.inner_points + s.lattice_points + s.outer_points, total);
+    EXPECT_TRUE(s.outer_points == 0 || s.outer_points == k) << "the outer shell has the inner one's vertices";
     EXPECT_EQ(s.edges, static_cast<int>(graph.edges.size()));
     EXPECT_EQ(s.components, components);
     for (Eigen::Index i = 0; i < total; ++i)
     {
-        const GraphPointKind expected = i < n         ? GraphPointKind::Surface
-                                        : i < 2 * n   ? GraphPointKind::InnerShell
-                                        : i < 2 * n + s.outer_points ? GraphPointKind::OuterShell
-                                                                     : GraphPointKind::Lattice;
+        const GraphPointKind expected = i < n                            ? GraphPointKind::Surface
+                                        : i < n + k                      ? GraphPointKind::InnerShell
+                                        : i < n + k + s.outer_points ? GraphPointKind::OuterShell
+                                                                         : GraphPointKind::Lattice;
         EXPECT_EQ(graph.kinds[i], expected) << i;
-        if (i < n + s.inner_points + s.outer_points)
+        if (i < n)
         {
-            EXPECT_EQ(graph.anchor[i], i % n) << "a surface point or a twin: its own vertex";
+            EXPECT_EQ(graph.anchor[i], i) << "a surface point: its own vertex";
+        }
+        else if (i < n + k + s.outer_points && k == n)
+        {
+            EXPECT_EQ(graph.anchor[i], (i - n) % n) << "an unsimplified shell's twin: its own vertex";
         }
     }
+    // The outer shell's vertices were offset from the inner one's.
+    for (int v = 0; v < s.outer_points; ++v)
+        EXPECT_EQ(graph.anchor[n + k + v], graph.anchor[n + v]) << v;
     // Edges: i < j, unique, sorted.
     EXPECT_TRUE(std::is_sorted(graph.edges.begin(), graph.edges.end()));
     EXPECT_EQ(std::adjacent_find(graph.edges.begin(), graph.edges.end()), graph.edges.end());
@@ -119,38 +157,63 @@ void expect_well_formed(const Mesh& mesh, const VolumetricGraph& graph, int comp
     const std::vector<int> part = parts_of(total, graph.edges);
     const std::set<int> roots(part.begin(), part.end());
     EXPECT_EQ(static_cast<int>(roots.size()), components);
-    // Every mesh edge, every twin edge.
+    // Every mesh edge, every shell face's edges on both shells, every shell vertex to the
+    // surface vertex it was offset from.
     std::set<std::array<int, 2>> edges(graph.edges.begin(), graph.edges.end());
     for (const auto e : mesh.edges())
     {
         const auto h = mesh.halfedge_handle(e, 0);
         const int a = mesh.from_vertex_handle(h).idx(), b = mesh.to_vertex_handle(h).idx();
         EXPECT_TRUE(edges.count({std::min(a, b), std::max(a, b)}));
-        EXPECT_TRUE(edges.count({static_cast<int>(n) + std::min(a, b), static_cast<int>(n) + std::max(a, b)}));
     }
-    for (int v = 0; v < n; ++v)
-        EXPECT_TRUE(edges.count({v, static_cast<int>(n) + v}));
-    // Lattice anchors: the nearest surface vertex of the node's part.
-    for (Eigen::Index i = 0; i < total; ++i)
-        if (graph.kinds[i] == GraphPointKind::Lattice)
+    ASSERT_FALSE(graph.shell_faces.empty());
+    for (const auto& t : graph.shell_faces)
+        for (int c = 0; c < 3; ++c)
+            for (const int shell : {static_cast<int>(n), static_cast<int>(n) + k})
+            {
+                if (shell > n && s.outer_points == 0)
+                    continue;
+                const int a = shell + t[c], b = shell + t[(c + 1) % 3];
+                EXPECT_TRUE(edges.count({std::min(a, b), std::max(a, b)})) << a << ' ' << b;
+            }
+    for (int i = static_cast<int>(n); i < n + k + s.outer_points; ++i)
+        EXPECT_TRUE(edges.count({graph.anchor[i], i})) << i;
+    // Every surface vertex has a neighbour on each shell.
+    std::vector<char> on_inner(n, 0), on_outer(n, 0);
+    for (const auto& [i, j] : graph.edges)
+        if (i < n && j >= n)
         {
-            const int a = graph.anchor[i];
-            ASSERT_GE(a, 0);
-            ASSERT_LT(a, n);
-            EXPECT_EQ(part[a], part[i]) << "anchored in its own component";
+            on_inner[i] = on_inner[i] || graph.kinds[j] == GraphPointKind::InnerShell;
+            on_outer[i] = on_outer[i] || graph.kinds[j] == GraphPointKind::OuterShell;
         }
+    for (Eigen::Index v = 0; v < n; ++v)
+    {
+        EXPECT_TRUE(on_inner[v]) << v;
+        EXPECT_TRUE(on_outer[v] || s.outer_points == 0) << v;
+    }
+    // Anchors: surface vertices of the point's own part.
+    for (Eigen::Index i = 0; i < total; ++i)
+    {
+        const int a = graph.anchor[i];
+        ASSERT_GE(a, 0);
+        ASSERT_LT(a, n);
+        EXPECT_EQ(part[a], part[i]) << "anchored in its own component";
+    }
 }
 
-// The inner shell lies inside the surface, does not intersect itself or the surface; the
-// lattice lies inside the inner shell; the outer shell outside the surface.
+// The inner shell's vertices lie inside the surface; the shell does not intersect itself or the
+// shell base it offsets (the surface, unless simplified); the lattice lies inside the inner shell
+// and the surface; the outer shell's vertices outside the surface.
 void expect_points_placed(const Mesh& mesh, const VolumetricGraph& graph)
 {
     const Positions surface = positions(mesh);
     const std::vector<Triangle> triangles = triangles_of(mesh);
+    const Positions base = shell_base(mesh, graph);
+    const std::vector<Triangle> faces = shell_triangles(graph);
     const Positions inner = points_of(graph, GraphPointKind::InnerShell);
     const double orientation = winding_number(mesh, inner.row(0).transpose()) > 0 ? 1.0 : -1.0;
     for (Eigen::Index v = 0; v < inner.rows(); ++v)
-        if (inner.row(v) != surface.row(v))  // a vertex that could not move stays on the surface
+        if (inner.row(v) != base.row(v))  // a vertex that could not move stays on the surface
         {
             EXPECT_NEAR(orientation * winding_number(surface, triangles, inner.row(v).transpose()), 1.0, winding_tol)
                 << "inner " << v;
@@ -158,40 +221,40 @@ void expect_points_placed(const Mesh& mesh, const VolumetricGraph& graph)
     const Positions lattice = points_of(graph, GraphPointKind::Lattice);
     for (Eigen::Index k = 0; k < lattice.rows(); ++k)
     {
-        EXPECT_NEAR(orientation * winding_number(inner, triangles, lattice.row(k).transpose()), 1.0, winding_tol);
+        EXPECT_NEAR(orientation * winding_number(inner, faces, lattice.row(k).transpose()), 1.0, winding_tol);
         EXPECT_NEAR(orientation * winding_number(surface, triangles, lattice.row(k).transpose()), 1.0, winding_tol);
     }
     const Positions outer = points_of(graph, GraphPointKind::OuterShell);
     for (Eigen::Index v = 0; v < outer.rows(); ++v)
-        if (outer.row(v) != surface.row(v))
+        if (outer.row(v) != base.row(v))
         {
             EXPECT_NEAR(winding_number(surface, triangles, outer.row(v).transpose()), 0.0, winding_tol) << "outer " << v;
         }
 
-    // No intersections, by all pairs: the shell with itself (shared indices), with the surface
-    // (a shell vertex still on the surface is that surface vertex).
-    const int n = static_cast<int>(surface.rows());
+    // No intersections, by all pairs: the shell with itself (shared indices), with the shell base
+    // (a shell vertex still on the base is that base vertex).
+    const int k = static_cast<int>(base.rows());
     for (const Positions* shell : {&inner, &outer})
     {
         if (shell->rows() == 0)
             continue;
-        const TriangleBvh s(*shell, triangles), m(surface, triangles);
-        auto id = [&](int v) { return shell->row(v) == surface.row(v) ? v : n + v; };
-        for (std::size_t f = 0; f < triangles.size(); ++f)
+        const TriangleBvh s(*shell, faces), m(base, faces);
+        auto id = [&](int v) { return shell->row(v) == base.row(v) ? v : k + v; };
+        for (std::size_t f = 0; f < faces.size(); ++f)
         {
-            const Triangle& t = triangles[f];
+            const Triangle& t = faces[f];
             const Triangle ids{id(t[0]), id(t[1]), id(t[2])};
-            for (std::size_t g = 0; g < triangles.size(); ++g)
+            for (std::size_t g = 0; g < faces.size(); ++g)
             {
                 if (g > f)
                 {
-                    ASSERT_FALSE(triangles_intersect_apart_from_shared(t, s.corners(f), triangles[g], s.corners(g)))
+                    ASSERT_FALSE(triangles_intersect_apart_from_shared(t, s.corners(f), faces[g], s.corners(g)))
                         << "shell triangles " << f << ", " << g;
                 }
                 if (ids != t)
                 {
-                    ASSERT_FALSE(triangles_intersect_apart_from_shared(ids, s.corners(f), triangles[g], m.corners(g)))
-                        << "shell triangle " << f << " and surface triangle " << g;
+                    ASSERT_FALSE(triangles_intersect_apart_from_shared(ids, s.corners(f), faces[g], m.corners(g)))
+                        << "shell triangle " << f << " and base triangle " << g;
                 }
             }
         }
@@ -201,20 +264,25 @@ void expect_points_placed(const Mesh& mesh, const VolumetricGraph& graph)
 TEST(VolumetricGraph, SphereShellsLatticeAndEdges)
 {
     const Mesh sphere = make_icosphere(3);
-    const VolumetricGraph graph = volumetric_graph(sphere);
-    expect_well_formed(sphere, graph, 1);
-    expect_points_placed(sphere, graph);
-    const GraphStatistics& s = graph.statistics;
-    EXPECT_GT(s.lattice_points, 0);
-    EXPECT_EQ(s.outer_points, s.surface_points);
-    // A sphere is convex and thick: every vertex reaches its target, which is the cap (3 % of
-    // the diagonal 2√3) — the thickness (the diameter 2) and the curvature bound are larger.
-    const double cap = 0.03 * 2.0 * std::sqrt(3.0);
-    EXPECT_NEAR(s.inner.min, 1.0, tight);
-    EXPECT_NEAR(s.inner.target_mean, cap, 1e-2 * cap);
-    const Positions inner = points_of(graph, GraphPointKind::InnerShell);
-    for (Eigen::Index v = 0; v < inner.rows(); ++v)
-        EXPECT_NEAR(inner.row(v).norm(), 1.0 - cap, 2e-2 * cap);
+    for (const double fraction : kShellFractions)
+    {
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph graph = volumetric_graph(sphere, with_fraction(fraction));
+        expect_well_formed(sphere, graph, 1);
+        expect_points_placed(sphere, graph);
+        const GraphStatistics& s = graph.statistics;
+        EXPECT_GT(s.lattice_points, 0);
+        EXPECT_EQ(s.outer_points, s.inner_points);
+        // A sphere is convex and thick: every vertex reaches its target, which is the cap (3 % of
+        // the diagonal 2√3) — the thickness (the diameter 2) and the curvature bound are larger.
+        const double cap = 0.03 * 2.0 * std::sqrt(3.0);
+        EXPECT_NEAR(s.inner.min, 1.0, tight);
+        EXPECT_NEAR(s.inner.target_mean, cap, 1e-2 * cap);
+        const Positions inner = points_of(graph, GraphPointKind::InnerShell);
+        for (Eigen::Index v = 0; v < inner.rows(); ++v)
+            EXPECT_NEAR(inner.row(v).norm(), 1.0 - cap, 2e-2 * cap);
+    }
+    const VolumetricGraph graph = volumetric_graph(sphere, with_fraction(1.0));
     // The graph Laplacian of the volume has rows that sum to zero, a unit diagonal, constants
     // in its null space and one off-diagonal entry per edge direction.
     for (GraphWeighting w : {GraphWeighting::InverseLength, GraphWeighting::Uniform})
@@ -288,52 +356,102 @@ TEST(VolumetricGraph, EdgeDifferencesSquareToTheWeightedGraphLaplacian)
 TEST(VolumetricGraph, BarWithSharpEdgesAndLatticeInside)
 {
     const Shape bar = make_bar(6.0, 1.0, 25, 5);
-    const VolumetricGraph graph = volumetric_graph(bar.mesh);
-    expect_well_formed(bar.mesh, graph, 1);
-    expect_points_placed(bar.mesh, graph);
-    EXPECT_GT(graph.statistics.lattice_points, 0);
-    EXPECT_GT(graph.statistics.inner.mean, 0.5) << "most of the shell reaches its target";
-    // The lattice is connected to the shell and through it to the surface, in one part.
-    int lattice_to_shell = 0;
-    for (const auto& [i, j] : graph.edges)
-        lattice_to_shell += graph.kinds[i] == GraphPointKind::InnerShell && graph.kinds[j] == GraphPointKind::Lattice;
-    EXPECT_GT(lattice_to_shell, 0);
+    for (const double fraction : kShellFractions)
+    {
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph graph = volumetric_graph(bar.mesh, with_fraction(fraction));
+        expect_well_formed(bar.mesh, graph, 1);
+        expect_points_placed(bar.mesh, graph);
+        EXPECT_GT(graph.statistics.lattice_points, 0);
+        EXPECT_GT(graph.statistics.inner.mean, 0.5) << "most of the shell reaches its target";
+        // The lattice is connected to the shell and through it to the surface, in one part.
+        int lattice_to_shell = 0;
+        for (const auto& [i, j] : graph.edges)
+            lattice_to_shell +=
+                graph.kinds[i] == GraphPointKind::InnerShell && graph.kinds[j] == GraphPointKind::Lattice;
+        EXPECT_GT(lattice_to_shell, 0);
+    }
 }
 
 TEST(VolumetricGraph, FlippedMeshGivesTheSameGraph)
 {
     const Mesh sphere = make_icosphere(2);
     const Mesh inward = flipped(sphere);
-    const VolumetricGraph a = volumetric_graph(sphere), b = volumetric_graph(inward);
-    ASSERT_EQ(a.points.rows(), b.points.rows());
-    EXPECT_LT((a.points - b.points).cwiseAbs().maxCoeff(), tight);
-    EXPECT_EQ(a.kinds, b.kinds);
-    EXPECT_EQ(a.edges, b.edges);
-    EXPECT_EQ(a.anchor, b.anchor);
-    expect_points_placed(inward, b);
+    for (const double fraction : kShellFractions)
+    {
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph a = volumetric_graph(sphere, with_fraction(fraction));
+        const VolumetricGraph b = volumetric_graph(inward, with_fraction(fraction));
+        expect_well_formed(inward, b, 1);
+        expect_points_placed(inward, b);
+        EXPECT_EQ(a.statistics.inner_points, b.statistics.inner_points);
+        // The simplification breaks the icosphere's many ties between equal collapse errors in
+        // halfedge order, which flipping changes: only the unsimplified graph is the same.
+        if (fraction < 1.0)
+            continue;
+        ASSERT_EQ(a.points.rows(), b.points.rows());
+        EXPECT_LT((a.points - b.points).cwiseAbs().maxCoeff(), tight);
+        EXPECT_EQ(a.kinds, b.kinds);
+        EXPECT_EQ(a.edges, b.edges);
+        EXPECT_EQ(a.anchor, b.anchor);
+    }
 }
 
 TEST(VolumetricGraph, SeveralComponentsGetGraphsOfTheirOwn)
 {
     const Mesh mesh = two_spheres();
-    const VolumetricGraph graph = volumetric_graph(mesh);
-    expect_well_formed(mesh, graph, 2);
-    expect_points_placed(mesh, graph);
-    // No edge joins the two spheres (x < 1.5 and x > 1.5).
-    for (const auto& [i, j] : graph.edges)
-        EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(j, 0) < 1.5) << i << ' ' << j;
-    for (Eigen::Index i = 0; i < graph.points.rows(); ++i)
-        EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(graph.anchor[i], 0) < 1.5) << i;
+    for (const double fraction : kShellFractions)
+    {
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph graph = volumetric_graph(mesh, with_fraction(fraction));
+        expect_well_formed(mesh, graph, 2);
+        expect_points_placed(mesh, graph);
+        // No edge joins the two spheres (x < 1.5 and x > 1.5).
+        for (const auto& [i, j] : graph.edges)
+            EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(j, 0) < 1.5) << i << ' ' << j;
+        for (Eigen::Index i = 0; i < graph.points.rows(); ++i)
+            EXPECT_EQ(graph.points(i, 0) < 1.5, graph.points(graph.anchor[i], 0) < 1.5) << i;
+    }
+}
+
+// The shells have the simplified copy's vertices, the fraction asked for (the copy's vertices
+// are some of the surface's); the whole graph shrinks with them.
+TEST(VolumetricGraph, TheShellFractionSetsTheGraphsSize)
+{
+    const Mesh sphere = make_icosphere(4);
+    const int n = static_cast<int>(sphere.n_vertices());
+    const VolumetricGraph full = volumetric_graph(sphere, with_fraction(1.0));
+    EXPECT_EQ(full.statistics.inner_points, n);
+    EXPECT_EQ(full.shell_faces.size(), sphere.n_faces());
+    for (const double fraction : {0.5, 0.25, 0.1})
+    {
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph graph = volumetric_graph(sphere, with_fraction(fraction));
+        const GraphStatistics& s = graph.statistics;
+        EXPECT_EQ(s.inner_points, std::lround(fraction * n));
+        EXPECT_EQ(s.outer_points, s.inner_points);
+        // A closed genus-0 triangle mesh of k vertices has 2k − 4 faces.
+        EXPECT_EQ(static_cast<int>(graph.shell_faces.size()), 2 * s.inner_points - 4);
+        EXPECT_LT(graph.points.rows(), n + fraction * 4 * n) << "about (1 + 3f)·n points";
+        std::set<int> origins(graph.anchor.begin() + n, graph.anchor.begin() + n + s.inner_points);
+        EXPECT_EQ(static_cast<int>(origins.size()), s.inner_points) << "distinct surface vertices";
+        const Positions surface = positions(sphere);
+        for (int v = 0; v < s.inner_points; ++v)
+            EXPECT_NEAR(surface.row(graph.anchor[n + v]).norm(), 1.0, tight) << "a vertex of the sphere";
+    }
 }
 
 TEST(VolumetricGraph, WithoutOuterShell)
 {
     const Mesh sphere = make_icosphere(2);
-    VolumetricGraphOptions options;
-    options.outer_max_offset = 0.0;
-    const VolumetricGraph graph = volumetric_graph(sphere, options);
-    EXPECT_EQ(graph.statistics.outer_points, 0);
-    expect_well_formed(sphere, graph, 1);
+    for (const double fraction : kShellFractions)
+    {
+        VolumetricGraphOptions options = with_fraction(fraction);
+        options.outer_max_offset = 0.0;
+        const VolumetricGraph graph = volumetric_graph(sphere, options);
+        EXPECT_EQ(graph.statistics.outer_points, 0);
+        expect_well_formed(sphere, graph, 1);
+    }
 }
 
 TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
@@ -354,6 +472,8 @@ TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
     options = {};
     options.offset_steps = 0;
     EXPECT_THROW(volumetric_graph(make_icosphere(1), options), InvalidInput);
+    for (const double fraction : {0.0, -0.5, 1.5, std::nan("")})
+        EXPECT_THROW(volumetric_graph(make_icosphere(1), with_fraction(fraction)), InvalidInput) << fraction;
     Mesh with_isolated = make_icosphere(1);
     with_isolated.add_vertex(Mesh::Point(5, 5, 5));
     EXPECT_THROW(volumetric_graph(with_isolated), InvalidInput);
@@ -393,17 +513,21 @@ TEST(SharedMeshes, TigerVolumetricGraphIsConnectedAndInside)
     if (!path)
         GTEST_SKIP() << shared_meshes_hint;
     const MeshFile file = read_mesh(*path);
-    const VolumetricGraph graph = volumetric_graph(file.mesh);
-    expect_well_formed(file.mesh, graph, 1);
-    // A sample of the points (the whole check is quadratic): winding numbers.
     const Positions surface = positions(file.mesh);
     const std::vector<Triangle> triangles = triangles_of(file.mesh);
-    for (Eigen::Index i = 0; i < graph.points.rows(); i += 97)
+    for (const double fraction : {1.0, 0.25})
     {
-        if (graph.kinds[i] == GraphPointKind::Surface || graph.points.row(i) == surface.row(graph.anchor[i]))
-            continue;
-        const double w = winding_number(surface, triangles, graph.points.row(i).transpose());
-        EXPECT_NEAR(w, graph.kinds[i] == GraphPointKind::OuterShell ? 0.0 : 1.0, winding_tol) << i;
+        SCOPED_TRACE(fraction);
+        const VolumetricGraph graph = volumetric_graph(file.mesh, with_fraction(fraction));
+        expect_well_formed(file.mesh, graph, 1);
+        // A sample of the points (the whole check is quadratic): winding numbers.
+        for (Eigen::Index i = 0; i < graph.points.rows(); i += 97)
+        {
+            if (graph.kinds[i] == GraphPointKind::Surface || graph.points.row(i) == surface.row(graph.anchor[i]))
+                continue;
+            const double w = winding_number(surface, triangles, graph.points.row(i).transpose());
+            EXPECT_NEAR(w, graph.kinds[i] == GraphPointKind::OuterShell ? 0.0 : 1.0, winding_tol) << i;
+        }
     }
 }
 

@@ -1,6 +1,7 @@
 #include <lapdeform/volumetric_graph.h>
 
 #include "detail/disjoint_sets.h"
+#include "detail/graph_shell.h"
 #include "detail/signed_volume.h"
 
 #include <lapdeform/bvh.h>
@@ -10,9 +11,9 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
-#include <functional>
 #include <limits>
-#include <queue>
+#include <numeric>
+#include <optional>
 #include <string>
 
 namespace lapdeform {
@@ -21,15 +22,8 @@ namespace {
 
 constexpr double infinity = std::numeric_limits<double>::infinity();
 
-// A connected part of the mesh: its faces and vertices, its orientation (+1 outward, −1 when
-// its signed volume is negative) and the diagonal of its bounding box.
-struct Part
-{
-    std::vector<int> vertices;
-    std::vector<int> faces;
-    int orientation = 1;
-    double diagonal = 0.0;
-};
+using detail::Part;
+using detail::Shell;
 
 void check_options(const VolumetricGraphOptions& o)
 {
@@ -52,6 +46,9 @@ void check_options(const VolumetricGraphOptions& o)
     non_negative(o.lattice_budget, "lattice_budget");
     non_negative(o.lattice_clearance, "lattice_clearance");
     positive(o.shell_connection_radius, "shell_connection_radius");
+    if (!(o.shell_fraction > 0.0 && o.shell_fraction <= 1.0))
+        throw InvalidInput("volumetric_graph: option shell_fraction must be in (0, 1], not " +
+                           std::to_string(o.shell_fraction));
     if (o.offset_steps < 1 || o.offset_steps > 1000)
         throw InvalidInput("volumetric_graph: option offset_steps must be in [1, 1000], not " +
                            std::to_string(o.offset_steps));
@@ -126,323 +123,6 @@ std::vector<Part> closed_parts(const Mesh& mesh, const Positions& p, const std::
     return parts;
 }
 
-// Angle-weighted vertex normals (Thürmer & Wüthrich 1998), turned outward by each vertex's part
-// orientation. Unlike area weights they do not depend on how the surface is triangulated, and
-// at a crease they point between its sides, so stepping along −n moves a crease vertex inward
-// with respect to all of its triangles more often.
-void vertex_normals(const Positions& x, const std::vector<Triangle>& triangles, const std::vector<int>& orientation,
-                    Positions& normals)
-{
-    normals.setZero(x.rows(), 3);
-    for (const Triangle& t : triangles)
-    {
-        const std::array<Vec3, 3> c{x.row(t[0]).transpose(), x.row(t[1]).transpose(), x.row(t[2]).transpose()};
-        const Vec3 n = (c[1] - c[0]).cross(c[2] - c[0]);
-        const double area2 = n.norm();
-        if (area2 == 0.0)
-            continue;
-        for (int k = 0; k < 3; ++k)
-        {
-            const Vec3 u = c[(k + 1) % 3] - c[k], w = c[(k + 2) % 3] - c[k];
-            const double angle = std::atan2(u.cross(w).norm(), u.dot(w));
-            normals.row(t[k]) += (angle / area2) * n.transpose();
-        }
-    }
-    for (Eigen::Index v = 0; v < normals.rows(); ++v)
-    {
-        const double length = normals.row(v).norm();
-        if (length > 0.0)
-            normals.row(v) *= orientation[v] / length;
-    }
-}
-
-// The faces around each vertex, as compressed rows.
-struct VertexFaces
-{
-    std::vector<int> start;  // n + 1
-    std::vector<int> faces;
-    VertexFaces(int n, const std::vector<Triangle>& triangles) : start(n + 1, 0)
-    {
-        for (const Triangle& t : triangles)
-            for (int v : t)
-                ++start[v + 1];
-        for (int v = 0; v < n; ++v)
-            start[v + 1] += start[v];
-        faces.resize(start[n]);
-        std::vector<int> fill(start.begin(), start.end() - 1);
-        for (int f = 0; f < static_cast<int>(triangles.size()); ++f)
-            for (int v : triangles[f])
-                faces[fill[v]++] = f;
-    }
-};
-
-// One offset shell: where its vertices are and how far each got.
-struct Shell
-{
-    Positions points;
-    std::vector<double> target;
-    std::vector<double> reached;
-    int undone = 0;
-};
-
-// Offsets the surface along `direction` (−1 inward, +1 outward) times the outward normal, as
-// the file comment of the header describes.
-// The pairs of mesh triangles that already intersect (sorted, each as {f, g} with f < g).
-std::vector<std::array<int, 2>> surface_defects(const TriangleBvh& surface)
-{
-    std::vector<std::array<int, 2>> pairs, defects;
-    surface.overlapping_pairs(surface, {}, pairs);
-    const auto& triangles = surface.triangles();
-    for (const auto& [f, g] : pairs)
-        if (triangles_intersect_apart_from_shared(triangles[f], surface.corners(f), triangles[g], surface.corners(g)))
-            defects.push_back({f, g});
-    std::sort(defects.begin(), defects.end());
-    return defects;
-}
-
-// `defects`: the mesh's own intersecting triangle pairs, which the shell keeps rather than
-// counts (at the start the shell is the mesh, so they are not the steps' doing).
-Shell offset_shell(const Positions& p, const std::vector<Triangle>& triangles, const TriangleBvh& surface,
-                   const std::vector<int>& orientation, const VertexFaces& around, std::vector<double> target,
-                   int direction, const std::vector<std::array<int, 2>>& defects,
-                   const VolumetricGraphOptions& options)
-{
-    const int n = static_cast<int>(p.rows());
-    const int faces = static_cast<int>(triangles.size());
-    Shell shell;
-    shell.points = p;
-    shell.target = std::move(target);
-    shell.reached.assign(n, 0.0);
-
-    std::vector<Vec3> surface_normal(faces);
-    for (int f = 0; f < faces; ++f)
-    {
-        const auto c = surface.corners(f);
-        surface_normal[f] = (c[1] - c[0]).cross(c[2] - c[0]);
-    }
-    std::vector<double> step(n);
-    std::vector<int> halvings(n, 0);
-    std::vector<char> active(n), moving(n, 0);
-    for (int v = 0; v < n; ++v)
-    {
-        step[v] = shell.target[v] / options.offset_steps;
-        active[v] = shell.target[v] > 0.0;
-    }
-
-    TriangleBvh bvh(shell.points, triangles);
-    Positions normals;
-    std::vector<int> moved, restored;
-    std::vector<Vec3> before(n);
-    std::vector<double> delta(n, 0.0);
-    std::vector<char> wanted(faces), bad(faces);
-    std::vector<std::array<int, 2>> pairs;
-    // Each round moves every active vertex by its step; a vertex needs at most
-    // offset_steps · 2^halvings rounds.
-    const int max_rounds = (options.offset_steps << options.step_refinements) + options.step_refinements + 1;
-
-    auto is_defect = [&](int f, int g) {
-        return !defects.empty() && std::binary_search(defects.begin(), defects.end(),
-                                                      std::array<int, 2>{std::min(f, g), std::max(f, g)});
-    };
-    auto is_moving = [&](int f) {
-        const Triangle& t = triangles[f];
-        return moving[t[0]] || moving[t[1]] || moving[t[2]];
-    };
-    // A shell vertex still on the surface is the surface vertex itself for the shared-vertex rules.
-    auto surface_id = [&](int v) { return shell.reached[v] > 0.0 || moving[v] ? n + v : v; };
-    // Flags in `bad` the wanted triangles that turned over against their surface twin, and the
-    // moving triangles of every intersecting pair; returns whether there is any.
-    auto find_bad = [&]() {
-        std::fill(bad.begin(), bad.end(), 0);
-        bool any = false;
-        for (int f = 0; f < faces; ++f)
-            if (wanted[f] && surface_normal[f] != Vec3::Zero())
-            {
-                const auto c = bvh.corners(f);
-                if ((c[1] - c[0]).cross(c[2] - c[0]).dot(surface_normal[f]) <= 0.0)
-                    bad[f] = any = true;
-            }
-        bvh.overlapping_pairs(bvh, wanted, pairs);
-        for (const auto& [f, g] : pairs)
-            if ((!bad[f] || !bad[g]) &&
-                triangles_intersect_apart_from_shared(triangles[f], bvh.corners(f), triangles[g], bvh.corners(g)) &&
-                !is_defect(f, g))
-            {
-                bad[f] = is_moving(f);
-                bad[g] = is_moving(g);
-                any = true;
-            }
-        bvh.overlapping_pairs(surface, wanted, pairs);
-        for (const auto& [f, g] : pairs)
-        {
-            if (bad[f])
-                continue;
-            const Triangle& t = triangles[f];
-            const Triangle ids{surface_id(t[0]), surface_id(t[1]), surface_id(t[2])};
-            if (triangles_intersect_apart_from_shared(ids, bvh.corners(f), triangles[g], surface.corners(g)) &&
-                !is_defect(f, g))
-                bad[f] = any = true;
-        }
-        return any;
-    };
-
-    for (int round = 0; round < max_rounds; ++round)
-    {
-        vertex_normals(shell.points, triangles, orientation, normals);
-        moved.clear();
-        for (int v = 0; v < n; ++v)
-        {
-            if (!active[v] || normals.row(v).squaredNorm() == 0.0)
-                continue;
-            delta[v] = std::min(step[v], shell.target[v] - shell.reached[v]);
-            before[v] = shell.points.row(v).transpose();
-            shell.points.row(v) += direction * delta[v] * normals.row(v);
-            moving[v] = 1;
-            moved.push_back(v);
-        }
-        if (moved.empty())
-            break;
-        std::fill(wanted.begin(), wanted.end(), 0);
-        for (int v : moved)
-            for (int k = around.start[v]; k < around.start[v + 1]; ++k)
-                wanted[around.faces[k]] = 1;
-        // Undo the moves of offending triangles until none offends; the state before the
-        // round had none, so this ends. After an undo only the restored triangles and those
-        // their boxes overlap can have changed their verdict.
-        for (;;)
-        {
-            bvh.refit(shell.points);
-            if (!find_bad())
-                break;
-            restored.clear();
-            for (int f = 0; f < faces; ++f)
-                if (bad[f])
-                    for (int v : triangles[f])
-                        if (moving[v])
-                        {
-                            moving[v] = 0;
-                            shell.points.row(v) = before[v].transpose();
-                            ++shell.undone;
-                            step[v] *= 0.5;
-                            if (++halvings[v] > options.step_refinements)
-                                active[v] = 0;
-                            restored.push_back(v);
-                        }
-            bvh.refit(shell.points);
-            std::fill(wanted.begin(), wanted.end(), 0);
-            std::vector<char> changed(faces, 0);
-            for (int v : restored)
-                for (int k = around.start[v]; k < around.start[v + 1]; ++k)
-                    changed[around.faces[k]] = 1;
-            // The triangles a restored one overlaps, and the restored ones, if they still move.
-            bvh.overlapping_pairs(bvh, changed, pairs);
-            for (const auto& [f, g] : pairs)
-            {
-                wanted[f] = wanted[f] || is_moving(f);
-                wanted[g] = wanted[g] || is_moving(g);
-            }
-            bool any = false;
-            for (int f = 0; f < faces; ++f)
-            {
-                wanted[f] = wanted[f] || (changed[f] && is_moving(f));
-                any = any || wanted[f];
-            }
-            if (!any)
-                break;
-        }
-        for (int v : moved)
-            if (moving[v])
-            {
-                moving[v] = 0;
-                shell.reached[v] += delta[v];
-                if (shell.reached[v] >= shell.target[v])
-                    active[v] = 0;
-            }
-    }
-    return shell;
-}
-
-// Target offsets: `fraction` of the local thickness — the distance to the surface along the
-// offset direction, or the diameter of the ball tangent at the vertex that holds its 1-ring (the
-// curvature bound: offsetting a convex bump inward by more than its radius turns it inside
-// out), whichever is smaller — capped by `cap` × the part's diagonal, then bounded to
-// grow by at most `slope` per unit of distance along the edges (by Dijkstra from every vertex):
-// a ray along a thin tip's axis sees its length, not its width, and would offset the tip
-// through itself; its neighbours' rays see the width.
-std::vector<double> target_offsets(const Mesh& mesh, const Positions& p, const TriangleBvh& surface,
-                                   const Positions& normals, const std::vector<Part>& parts, int direction,
-                                   double fraction, double cap, double slope)
-{
-    std::vector<double> target(p.rows(), 0.0);
-    for (const Part& part : parts)
-        for (int v : part.vertices)
-        {
-            const Vec3 d = direction * normals.row(v).transpose();
-            if (d.squaredNorm() == 0.0)
-                continue;
-            const double limit = cap * part.diagonal;
-            // The ball tangent at v that holds the 1-ring on its side has radius
-            // min |e|² / (2 e·d) over the edges e = p_v − p_w that lean away from d.
-            const Vec3 pv = p.row(v).transpose();
-            double thickness = infinity;
-            for (const auto w : mesh.vv_range(Mesh::VertexHandle(v)))
-            {
-                const Vec3 e = pv - p.row(w.idx()).transpose();
-                const double lean = e.dot(d);
-                if (lean > 0.0)
-                    thickness = std::min(thickness, e.squaredNorm() / lean);
-            }
-            const auto hit = surface.cast_ray(pv, d, std::min(limit / fraction, thickness), v);
-            if (hit)
-                thickness = std::min(thickness, hit->t);
-            target[v] = std::min(fraction * thickness, limit);
-        }
-    using Entry = std::pair<double, int>;
-    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
-    for (int v = 0; v < static_cast<int>(target.size()); ++v)
-        queue.emplace(target[v], v);
-    while (!queue.empty())
-    {
-        const auto [t, v] = queue.top();
-        queue.pop();
-        if (t > target[v])
-            continue;
-        for (const auto w : mesh.vv_range(Mesh::VertexHandle(v)))
-        {
-            const double bound = t + slope * (p.row(v) - p.row(w.idx())).norm();
-            if (bound < target[w.idx()])
-            {
-                target[w.idx()] = bound;
-                queue.emplace(bound, w.idx());
-            }
-        }
-    }
-    return target;
-}
-
-OffsetReached reached_of(const Shell& shell)
-{
-    OffsetReached r;
-    r.min = infinity;
-    int count = 0;
-    for (std::size_t v = 0; v < shell.target.size(); ++v)
-    {
-        r.target_mean += shell.target[v];
-        if (shell.target[v] <= 0.0)
-            continue;
-        const double ratio = shell.reached[v] / shell.target[v];
-        r.min = std::min(r.min, ratio);
-        r.max = std::max(r.max, ratio);
-        r.mean += ratio;
-        ++count;
-    }
-    r.target_mean /= static_cast<double>(shell.target.size());
-    if (count == 0)
-        r.min = 0.0;
-    else
-        r.mean /= count;
-    return r;
-}
 
 // The lattice of one part: nodes, edges among them and to the inner shell, anchors.
 struct Lattice
@@ -454,8 +134,11 @@ struct Lattice
     std::vector<int> anchor;                   // nearest surface vertex per node
 };
 
+// `part`: a part of the mesh the inner shell `inner` offsets (its `triangles`); `surface_vertices`:
+// the vertices of the surface part it belongs to, whose nearest one anchors each node.
 Lattice build_lattice(const Part& part, const Positions& inner, const std::vector<Triangle>& triangles,
-                      const Positions& surface_points, double h, const VolumetricGraphOptions& options)
+                      const std::vector<int>& surface_vertices, const Positions& surface_points, double h,
+                      const VolumetricGraphOptions& options)
 {
     Lattice lattice;
     std::vector<Triangle> part_triangles;
@@ -560,12 +243,11 @@ Lattice build_lattice(const Part& part, const Positions& inner, const std::vecto
             }
 
     // Nodes near M_in to the M_in vertices they see within the radius.
-    Positions part_inner(part.vertices.size(), 3), part_surface(part.vertices.size(), 3);
+    Positions part_inner(part.vertices.size(), 3), part_surface(surface_vertices.size(), 3);
     for (std::size_t k = 0; k < part.vertices.size(); ++k)
-    {
         part_inner.row(k) = inner.row(part.vertices[k]);
-        part_surface.row(k) = surface_points.row(part.vertices[k]);
-    }
+    for (std::size_t k = 0; k < surface_vertices.size(); ++k)
+        part_surface.row(k) = surface_points.row(surface_vertices[k]);
     const PointTree inner_tree(std::move(part_inner));
     const PointTree surface_tree(std::move(part_surface));
     std::vector<int> near;
@@ -574,7 +256,7 @@ Lattice build_lattice(const Part& part, const Positions& inner, const std::vecto
     {
         // Nodes come line by line, so the previous node's anchor is a close first guess.
         previous = surface_tree.nearest(lattice.nodes[a], previous);
-        lattice.anchor.push_back(part.vertices[previous]);
+        lattice.anchor.push_back(surface_vertices[previous]);
         if (lattice.clearance[a] > radius)
             continue;
         inner_tree.within(lattice.nodes[a], radius, near);
@@ -619,6 +301,41 @@ double mean_edge_length(const Mesh& mesh, const Positions& x)
     return sum / static_cast<double>(mesh.n_edges());
 }
 
+// The mesh the shells offset: the surface itself or its simplified copy. Its vertex v is
+// surface vertex origin[v].
+struct ShellBase
+{
+    std::optional<detail::SimplifiedSurface> simplified;
+    std::vector<int> origin;
+    Positions p;
+    std::vector<Triangle> triangles;
+    std::vector<Part> parts;
+};
+
+// For every surface vertex, the shell-base vertex nearest to it among those of its own part.
+std::vector<int> nearest_shell_vertex(const Positions& p, const std::vector<Part>& parts, const ShellBase& base)
+{
+    std::vector<int> part_of(p.rows());
+    for (int k = 0; k < static_cast<int>(parts.size()); ++k)
+        for (int v : parts[k].vertices)
+            part_of[v] = k;
+    std::vector<int> nearest(p.rows(), -1);
+    for (const Part& shell_part : base.parts)
+    {
+        Positions x(shell_part.vertices.size(), 3);
+        for (std::size_t k = 0; k < shell_part.vertices.size(); ++k)
+            x.row(k) = base.p.row(shell_part.vertices[k]);
+        const PointTree tree(std::move(x));
+        int previous = -1;
+        for (int u : parts[part_of[base.origin[shell_part.vertices.front()]]].vertices)
+        {
+            previous = tree.nearest(p.row(u).transpose(), previous);
+            nearest[u] = shell_part.vertices[previous];
+        }
+    }
+    return nearest;
+}
+
 }  // namespace
 
 VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions& options)
@@ -629,93 +346,147 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     const std::vector<Triangle> triangles = triangles_of(mesh);
     const std::vector<Part> parts = closed_parts(mesh, p, triangles);
     const int n = static_cast<int>(p.rows());
+    std::vector<int> part_of(n);
+    for (int k = 0; k < static_cast<int>(parts.size()); ++k)
+        for (int v : parts[k].vertices)
+            part_of[v] = k;
 
-    std::vector<int> orientation(n);
-    for (const Part& part : parts)
+    ShellBase base;
+    const long wanted = std::lround(options.shell_fraction * n);
+    if (wanted < n)
+    {
+        base.simplified = detail::simplified_surface(mesh, static_cast<int>(wanted));
+        base.origin = base.simplified->original;
+        base.p = positions(base.simplified->mesh);
+        base.triangles = triangles_of(base.simplified->mesh);
+        base.parts = closed_parts(base.simplified->mesh, base.p, base.triangles);
+        // The offsets' caps are fractions of the surface component's diagonal, not its copy's.
+        for (Part& part : base.parts)
+            part.diagonal = parts[part_of[base.origin[part.vertices.front()]]].diagonal;
+    }
+    else
+    {
+        base.origin.resize(n);
+        std::iota(base.origin.begin(), base.origin.end(), 0);
+        base.p = p;
+        base.triangles = triangles;
+        base.parts = parts;
+    }
+    const Mesh& shell_mesh = base.simplified ? base.simplified->mesh : mesh;
+    const int k = static_cast<int>(base.p.rows());
+
+    std::vector<int> orientation(k);
+    for (const Part& part : base.parts)
         for (int v : part.vertices)
             orientation[v] = part.orientation;
     const TriangleBvh surface(p, triangles);
-    const VertexFaces around(n, triangles);
-    const std::vector<std::array<int, 2>> defects = surface_defects(surface);
+    std::optional<TriangleBvh> simplified_bvh;
+    if (base.simplified)
+        simplified_bvh.emplace(base.p, base.triangles);
+    // The shells keep clear of the mesh they offset; their targets are measured on the surface,
+    // so that a shell vertex stays on its side of the surface.
+    const TriangleBvh& offset = simplified_bvh ? *simplified_bvh : surface;
+    const detail::VertexFaces around(k, base.triangles);
+    const std::vector<std::array<int, 2>> defects = detail::surface_defects(offset);
     Positions normals;
-    vertex_normals(p, triangles, orientation, normals);
+    detail::vertex_normals(base.p, base.triangles, orientation, normals);
 
-    const Shell inner =
-        offset_shell(p, triangles, surface, orientation, around,
-                     target_offsets(mesh, p, surface, normals, parts, -1, options.inner_thickness_fraction,
-                                    options.inner_max_offset, options.offset_slope),
-                     -1, defects, options);
+    const Shell inner = detail::offset_shell(
+        base.p, base.triangles, offset, orientation, around,
+        detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, -1,
+                               options.inner_thickness_fraction, options.inner_max_offset, options.offset_slope,
+                               base.simplified.has_value()),
+        -1, defects, options);
     const bool has_outer = options.outer_max_offset > 0.0;
     Shell outer;
     if (has_outer)
-        outer = offset_shell(p, triangles, surface, orientation, around,
-                             target_offsets(mesh, p, surface, normals, parts, +1,
-                                            options.outer_thickness_fraction, options.outer_max_offset,
-                                            options.offset_slope),
-                             +1, defects, options);
+        outer = detail::offset_shell(
+            base.p, base.triangles, offset, orientation, around,
+            detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, +1,
+                                   options.outer_thickness_fraction, options.outer_max_offset, options.offset_slope,
+                                   base.simplified.has_value()),
+            +1, defects, options);
 
     // Lattice spacing: the inner shell's mean edge length, grown to keep within the node budget
     // (a BCC lattice of spacing h has 2/h³ nodes per unit volume).
-    double h = options.lattice_spacing * mean_edge_length(mesh, inner.points);
+    double h = options.lattice_spacing * mean_edge_length(shell_mesh, inner.points);
     if (options.lattice_budget > 0.0)
     {
         double volume = 0.0;
-        for (const Part& part : parts)
-            volume += std::abs(signed_volume_of(inner.points, triangles, part.faces));
-        h = std::max(h, std::cbrt(2.0 * volume / (options.lattice_budget * n)));
+        for (const Part& part : base.parts)
+            volume += std::abs(signed_volume_of(inner.points, base.triangles, part.faces));
+        h = std::max(h, std::cbrt(2.0 * volume / (options.lattice_budget * k)));
     }
     std::vector<Lattice> lattices;
-    lattices.reserve(parts.size());
-    for (const Part& part : parts)
-        lattices.push_back(build_lattice(part, inner.points, triangles, p, h, options));
+    lattices.reserve(base.parts.size());
+    for (const Part& part : base.parts)
+        lattices.push_back(build_lattice(part, inner.points, base.triangles,
+                                         parts[part_of[base.origin[part.vertices.front()]]].vertices, p, h, options));
 
-    // Assemble: surface, inner twins, outer twins, lattice nodes part by part.
+    // Assemble: surface, inner shell, outer shell, lattice nodes part by part.
     VolumetricGraph graph;
-    const int shells = has_outer ? 3 : 2;
+    const int shells = has_outer ? 2 : 1;
     int lattice_total = 0;
     for (const Lattice& l : lattices)
         lattice_total += static_cast<int>(l.nodes.size());
-    const int total = shells * n + lattice_total;
+    const int total = n + shells * k + lattice_total;
     graph.points.resize(total, 3);
     graph.kinds.resize(total);
     graph.anchor.resize(total);
+    graph.shell_faces = base.triangles;
     graph.points.topRows(n) = p;
-    graph.points.middleRows(n, n) = inner.points;
+    graph.points.middleRows(n, k) = inner.points;
     if (has_outer)
-        graph.points.middleRows(2 * n, n) = outer.points;
+        graph.points.middleRows(n + k, k) = outer.points;
     for (int v = 0; v < n; ++v)
-        for (int s = 0; s < shells; ++s)
+    {
+        graph.kinds[v] = GraphPointKind::Surface;
+        graph.anchor[v] = v;
+    }
+    for (int s = 0; s < shells; ++s)
+        for (int v = 0; v < k; ++v)
         {
-            graph.kinds[s * n + v] = s == 0 ? GraphPointKind::Surface
-                                     : s == 1 ? GraphPointKind::InnerShell
-                                              : GraphPointKind::OuterShell;
-            graph.anchor[s * n + v] = v;
+            graph.kinds[n + s * k + v] = s == 0 ? GraphPointKind::InnerShell : GraphPointKind::OuterShell;
+            graph.anchor[n + s * k + v] = base.origin[v];
         }
     auto& edges = graph.edges;
-    for (const auto e : mesh.edges())
+    auto add_mesh_edges = [&](const Mesh& m, int offset_of_rows) {
+        for (const auto e : m.edges())
+        {
+            const auto he = m.halfedge_handle(e, 0);
+            const int a = m.from_vertex_handle(he).idx(), b = m.to_vertex_handle(he).idx();
+            edges.push_back({offset_of_rows + std::min(a, b), offset_of_rows + std::max(a, b)});
+        }
+    };
+    add_mesh_edges(mesh, 0);
+    for (int s = 0; s < shells; ++s)
+        add_mesh_edges(shell_mesh, n + s * k);
+    // Each shell vertex to the surface vertex it was offset from; on a simplified shell also
+    // each surface vertex to the shell vertices nearest to it, so that every one has a twin.
+    for (int s = 0; s < shells; ++s)
+        for (int v = 0; v < k; ++v)
+            edges.push_back({base.origin[v], n + s * k + v});
+    if (base.simplified)
     {
-        const auto he = mesh.halfedge_handle(e, 0);
-        const int a = mesh.from_vertex_handle(he).idx(), b = mesh.to_vertex_handle(he).idx();
-        for (int s = 0; s < shells; ++s)
-            edges.push_back({s * n + std::min(a, b), s * n + std::max(a, b)});
+        const std::vector<int> nearest = nearest_shell_vertex(p, parts, base);
+        for (int u = 0; u < n; ++u)
+            for (int s = 0; s < shells; ++s)
+                edges.push_back({u, n + s * k + nearest[u]});
     }
-    for (int v = 0; v < n; ++v)
-        for (int s = 1; s < shells; ++s)
-            edges.push_back({v, s * n + v});
-    int base = shells * n;
+    int row = n + shells * k;
     for (const Lattice& l : lattices)
     {
         for (std::size_t a = 0; a < l.nodes.size(); ++a)
         {
-            graph.points.row(base + a) = l.nodes[a].transpose();
-            graph.kinds[base + a] = GraphPointKind::Lattice;
-            graph.anchor[base + a] = l.anchor[a];
+            graph.points.row(row + a) = l.nodes[a].transpose();
+            graph.kinds[row + a] = GraphPointKind::Lattice;
+            graph.anchor[row + a] = l.anchor[a];
         }
         for (const auto& e : l.edges)
-            edges.push_back({base + e[0], base + e[1]});
+            edges.push_back({row + e[0], row + e[1]});
         for (const auto& e : l.to_shell)
-            edges.push_back({n + e[1], base + e[0]});
-        base += static_cast<int>(l.nodes.size());
+            edges.push_back({n + e[1], row + e[0]});
+        row += static_cast<int>(l.nodes.size());
     }
     std::sort(edges.begin(), edges.end());
     edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
@@ -730,13 +501,13 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
 
     GraphStatistics& s = graph.statistics;
     s.surface_points = n;
-    s.inner_points = n;
-    s.outer_points = has_outer ? n : 0;
+    s.inner_points = k;
+    s.outer_points = has_outer ? k : 0;
     s.lattice_points = lattice_total;
     s.edges = static_cast<int>(edges.size());
-    s.inner = reached_of(inner);
+    s.inner = detail::reached_of(inner);
     if (has_outer)
-        s.outer = reached_of(outer);
+        s.outer = detail::reached_of(outer);
     s.lattice_spacing = h;
     s.undone_steps = inner.undone + outer.undone;
     s.surface_intersections = static_cast<int>(defects.size());

@@ -6,30 +6,43 @@
 /// Laplacian editing.
 ///
 /// Construction (the paper's outline; the constants are ours, see `VolumetricGraphOptions`):
-/// 1. **Inner shell** M_in: the surface's connectivity, each vertex moved inward along the
-///    (recomputed) vertex normal in `offset_steps` steps towards its target offset — a fraction
-///    of the local thickness (the distance to the surface along an inward ray), capped by a
-///    fraction of the component's bounding-box diagonal. After every step the moved triangles
-///    are tested, with exact shared-vertex rules, against M_in itself and against M (a BVH of
-///    each); the vertices of an offending triangle go back, halve their step and, after
-///    `step_refinements` halvings, stop. So M_in never intersects itself or M — but where M
+/// 0. **Shell base** S: the surface M itself, or, with `shell_fraction` f < 1, a copy of M
+///    simplified to about f·n vertices by halfedge collapses in the order of their quadric error
+///    (Garland & Heckbert 1997; collapses that would flip a face, make a sliver or collapse an
+///    edge longer than 2/√f mean edge lengths are refused, so that flat parts do not turn into
+///    a few long triangles). A halfedge
+///    collapse keeps the vertex it keeps where it is, so S's vertices are some of M's vertices,
+///    at their positions; the graph's size (about (1 + 3f)·n points) follows f.
+/// 1. **Inner shell** M_in: S's connectivity, each vertex moved inward along the (recomputed)
+///    vertex normal in `offset_steps` steps towards its target offset — a fraction of the local
+///    thickness (the distance to M along an inward ray), capped by a fraction of the component's
+///    bounding-box diagonal. After every step the moved triangles are tested, with exact
+///    shared-vertex rules, against M_in itself and against S (a BVH of each); the vertices of an
+///    offending triangle go back, halve their step and, after `step_refinements` halvings, stop.
+///    So M_in never intersects itself or S, and its vertices stay inside M (a vertex moves at
+///    most that fraction of its way to M along its ray) — but where S
 ///    intersects itself already (the tiger has 216 such triangle pairs), M_in keeps the same
-///    pairs intersecting rather than freezing there: at the start M_in is M.
+///    pairs intersecting rather than freezing there: at the start M_in is S.
 /// 2. **Lattice**: a body-centred cubic lattice (grid points and cell centres) of spacing about
-///    the shell's mean edge length (bounded by a node budget), its nodes kept when strictly
-///    inside M_in (exact winding numbers along the grid lines) and at least a clearance away
-///    from it; BCC neighbours (6 axis, 8 diagonal) are joined unless the edge crosses M_in.
-/// 3. **Edges**: M's edges, M_in's edges, each vertex to its inner twin, each lattice node near
-///    M_in to the M_in vertices within a radius (by segments that do not cross M_in); a lattice
-///    part left apart is joined by its node nearest to M_in, so the graph of each mesh component
-///    is connected.
-/// 4. **Outer shell** M_out: the same offset outward (thinner), tied to M by twin edges.
-/// 5. **Anchor**: a shell point takes the transform of its twin's surface vertex; a lattice node
-///    the transform of its nearest surface vertex (of its component).
+///    the shell's mean edge length (bounded by a node budget per shell vertex), its nodes kept
+///    when strictly inside M_in (exact winding numbers along the grid lines) and at least a
+///    clearance away from it; BCC neighbours (6 axis, 8 diagonal) are joined unless the edge
+///    crosses M_in.
+/// 3. **Edges**: M's edges, M_in's edges, each shell vertex to the surface vertex it was offset
+///    from (its twin) and, on a simplified shell, each surface vertex to the shell vertex nearest
+///    to it at rest (of its component), each lattice node near M_in to the M_in vertices within a
+///    radius (by segments that do not cross M_in); a lattice part left apart is joined by its node
+///    nearest to M_in, so the graph of each mesh component is connected.
+/// 4. **Outer shell** M_out: the same offset outward (thinner), tied to M by the same edges.
+/// 5. **Anchor**: a shell point takes the transform of the surface vertex it was offset from
+///    (the surface vertex at its rest position before the offset, so its nearest one); a lattice
+///    node the transform of its nearest surface vertex (of its component).
 ///
-/// Point order: rows [0, n) are the mesh's vertices in order, [n, 2n) their inner twins (row
-/// n + i is the twin of vertex i), then, with an outer shell, [2n, 3n) the outer twins, then the
-/// lattice nodes, component by component.
+/// Point order: rows [0, n) are the mesh's vertices in order, then the k inner-shell vertices
+/// in S's vertex order (k = n without simplification, and row n + i is then the twin of vertex
+/// i), then, with an outer shell, the k outer-shell vertices in the same order, then the lattice
+/// nodes, component by component. `anchor` of a shell row is the surface vertex it was offset
+/// from.
 
 #include <lapdeform/types.h>
 
@@ -82,13 +95,23 @@ struct VolumetricGraphOptions
     double lattice_spacing = 1.0;            ///< BCC spacing (cube side) relative to the inner
                                              ///< shell's mean edge length; default 1
     double lattice_budget = 1.0;             ///< the spacing grows so that about at most this many
-                                             ///< lattice nodes per surface vertex fill the inner
-                                             ///< volume; default 1 (so the graph has about 4n
-                                             ///< points); 0: no limit
+                                             ///< lattice nodes per shell vertex fill the inner
+                                             ///< volume; default 1 (so the graph has about
+                                             ///< (1 + 3f)·n points, f = `shell_fraction`); 0: no
+                                             ///< limit
     double lattice_clearance = 0.25;         ///< nodes closer than this × spacing to M_in are
                                              ///< dropped; default 0.25
     double shell_connection_radius = 1.0;    ///< a node within this × spacing of M_in is joined to
                                              ///< the M_in vertices within that radius; default 1
+    double shell_fraction = 1.0;             ///< the shells' vertices over the surface's: the
+                                             ///< shells offset a copy of the surface simplified
+                                             ///< to this fraction of its vertices; in (0, 1].
+                                             ///< Default 1, the surface itself: a simplified
+                                             ///< shell changes the volume the bars of
+                                             ///< docs/vgl.md keep by more than a percentage
+                                             ///< point. 0.25 makes the graph about 1.75·n points
+                                             ///< instead of about 4n, for meshes whose full
+                                             ///< graph does not factor
     GraphWeighting weighting = GraphWeighting::InverseLength;  ///< for the Deformer's L_G
 };
 
@@ -113,7 +136,8 @@ struct GraphStatistics
     OffsetReached outer;           ///< zero without an outer shell
     double lattice_spacing = 0.0;  ///< in mesh units
     int undone_steps = 0;          ///< vertex steps undone because they made a shell intersect
-    int surface_intersections = 0; ///< pairs of mesh triangles that already intersect each other
+    int surface_intersections = 0; ///< pairs of triangles of the shell base S (the mesh or its
+                                   ///< simplified copy) that already intersect each other
                                    ///< (tolerated: the shells do not count them)
     int components = 0;            ///< connected parts of the graph (= the mesh's components)
     double build_ms = 0.0;         ///< wall-clock time of `volumetric_graph`
@@ -127,6 +151,9 @@ struct VolumetricGraph
     std::vector<std::array<int, 2>> edges;  ///< undirected, i < j, unique, sorted
     std::vector<int> anchor;                ///< N: the surface vertex whose transform (and strength)
                                             ///< the point takes; anchor[i] = i for surface points
+    std::vector<std::array<int, 3>> shell_faces;  ///< the shell base S's triangles, as indices
+                                                  ///< v < k of the shell vertices: M_in's are these
+                                                  ///< over rows n + v, M_out's over rows n + k + v
     GraphStatistics statistics;
 
     /// \return n, the number of surface points (the mesh's vertices).
@@ -140,7 +167,7 @@ struct VolumetricGraph
 ///        vertex on no face, a non-finite coordinate or a component of zero volume, or when an
 ///        option is out of range (fractions, spacing and radius must be positive; `outer_max_offset`,
 ///        `offset_slope`, `lattice_budget` and `lattice_clearance` non-negative; `offset_steps` in
-///        [1, 1000], `step_refinements` in [0, 10]).
+///        [1, 1000], `step_refinements` in [0, 10], `shell_fraction` in (0, 1]).
 VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions& options = {});
 
 /// The N × N graph Laplacian, with laplacian.h's default convention: 1 on the diagonal,
