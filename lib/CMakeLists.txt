@@ -24,6 +24,7 @@ add_library(lapdeform
   src/predicates.cpp
   src/bvh.cpp
   src/volumetric_graph.cpp
+  src/volumetric_graph_shell.cpp
   src/curve.cpp
   src/curve_target.cpp
   src/curve_deformer.cpp
@@ -45,7 +46,7 @@ endif()
 target_include_directories(lapdeform SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)
+  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads OpenMeshTools)
 # SuiteSparse back ends of the solver module, CHOLMOD's Cholesky and UMFPACK's LU: optional.
 # CHOLMOD's supernodal module and UMFPACK are GPL: a lapdeform built with them is distributed
 # under the GPL's terms (see solver.h).

@@ -219,6 +219,12 @@ std::vector<OptionSpec> make_table()
                                       "graph points)", kEditing},
                                      1e-8, 1e8, false, [](auto& o) -> auto& { return o.graph_weight; }),
                                 false));
+    OptionSpec shells = real({"--shell-fraction", "shell_fraction", "graph.shell_fraction", "F",
+                              "vgl: the shells offset the surface simplified to this fraction of its vertices "
+                              "(1: the surface itself)", kGraphBuilding},
+                             0.0, 1.0, true, [](auto& o) -> auto& { return o.graph.shell_fraction; });
+    shells.range_checked_here = true;
+    t.push_back(when_volumetric(std::move(shells), true));
     t.push_back(graph_real({"--inner-fraction", "inner_fraction", "graph.inner_thickness_fraction", "F",
                             "vgl: inner shell target offset, as a fraction of the local thickness"},
                            false, &G::inner_thickness_fraction));
