@@ -1,6 +1,7 @@
 include(GNUInstallDirs)
 add_library(lapdeform
   src/types.cpp
+  src/arrays.cpp
   src/io/atomic_file.cpp
   src/io/faces.cpp
   src/io/mesh_io.cpp

@@ -8,6 +8,7 @@ endif()
 
 add_executable(lapdeform_tests
   laplacian_test.cpp
+  arrays_test.cpp
   strength_field_test.cpp
   transform_test.cpp
   solver_test.cpp

@@ -3,28 +3,10 @@
 
 #include "formats.h"
 
-#include <OpenMesh/Core/System/omstream.hh>
+#include "../detail/silence_omerr.h"
 
 namespace lapdeform::io {
 namespace {
-
-/// OpenMesh reports every face that `add_face` refuses on omerr; we report them as one notice
-/// or an exception instead. Restores the previous state, so a caller's own disable() survives.
-class SilenceOmerr
-{
-  public:
-    SilenceOmerr() : enabled_(::omerr().is_enabled()) { ::omerr().disable(); }
-    ~SilenceOmerr()
-    {
-        if (enabled_)
-            ::omerr().enable();
-    }
-    SilenceOmerr(const SilenceOmerr&) = delete;
-    SilenceOmerr& operator=(const SilenceOmerr&) = delete;
-
-  private:
-    bool enabled_;
-};
 
 bool repeats_vertex(const int* begin, const int* end, std::vector<int>& scratch)
 {
@@ -88,7 +70,7 @@ void add_faces(const std::string& name, const RawFaces& raw, const ReadOptions& 
     std::size_t polygons = 0, polygon_triangles = 0, dropped = 0, split = 0;
     std::vector<int> scratch;
     {
-        SilenceOmerr quiet;
+        const detail::SilenceOmerr quiet;
         raw.for_each_face(
             [&](std::size_t f, const int* begin, const int* end)
             {
