@@ -19,19 +19,9 @@ using options::option_flags;
 using options::parse_enum;
 using options::parse_falloff;
 using options::parse_number;
-
-/// "X,Y,Z" → vector.
-Vec3 parse_vec3(std::string_view option, std::string_view text);
-
-/// A rotation axis and angle, as `--rotate` takes them.
-struct Rotation
-{
-    Vec3 axis = Vec3::UnitX();
-    double degrees = 0.0;
-};
-
-/// "x:15", "y:-30" or "AX,AY,AZ:DEG".
-Rotation parse_rotation(std::string_view option, std::string_view text);
+using options::parse_rotation;
+using options::parse_vec3;
+using options::Rotation;
 
 /// The deformation options as the driver's JSON records name them (deform's `--report`, bench's
 /// configuration): every entry of the option table under its key, numbers and switches as JSON

@@ -1,6 +1,7 @@
 // lapdeform: the command-line driver of the lapdeform library.
 
 #include "commands.h"
+#include "options/option_table.h"
 #include "picture.h"
 
 #include <lapdeform/errors.h>
@@ -8,6 +9,8 @@
 
 #include <iostream>
 #include <new>
+#include <string>
+#include <vector>
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -18,7 +21,7 @@ namespace {
 // Keeps freed memory in the process for the next factorisation. glibc returns blocks above its
 // mmap threshold, and the heap's top beyond its trim threshold, to the kernel on free, so each
 // setup of a session (bench, view) faulted its workspaces in afresh: on this project's 2-core
-// VM, half of the tiger's setup under load (README, Benchmarks). Blocks over 64 MiB
+// VM, more than half of a small mesh's setup (docs/performance.md#memory-and-threads). Blocks over 64 MiB
 // are still mapped and unmapped (a large factor is not kept twice). A program linking the
 // library gets the same with GLIBC_TUNABLES=glibc.malloc.mmap_threshold=67108864:
 // glibc.malloc.trim_threshold=268435456.
@@ -28,6 +31,22 @@ void keep_freed_memory()
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif
+}
+
+// "; did you mean '--weights'?" for a mistyped flag of the subcommand that was parsed.
+std::string suggestion(const CLI::App& app)
+{
+    for (const CLI::App* command : app.get_subcommands())
+    {
+        std::vector<std::string> flags;
+        for (const CLI::Option* option : command->get_options())
+            for (const std::string& name : option->get_lnames())
+                flags.push_back("--" + name);
+        for (const std::string& word : command->remaining())
+            if (word.rfind("--", 0) == 0)
+                return lapdeform::options::did_you_mean(word.substr(0, word.find('=')), flags);
+    }
+    return "";
 }
 
 }  // namespace
@@ -65,7 +84,7 @@ int main(int argc, char** argv)
     catch (const CLI::ParseError& e)
     {
         // One line, as for every other error (CLI11's default adds a second one).
-        std::cerr << "lapdeform: " << e.what() << " (see lapdeform --help)\n";
+        std::cerr << "lapdeform: " << e.what() << suggestion(app) << " (see lapdeform --help)\n";
         return 2;
     }
     catch (const lapdeform::Error& e)

@@ -304,5 +304,41 @@ TEST(OptionTable, TheReadmeShowsTheTable)
         << rows;
 }
 
+TEST(OptionValues, RotationsAndVectorsParseOrSayWhatIsWrong)
+{
+    const options::Rotation x = options::parse_rotation("--rotate", "x:-15");
+    EXPECT_EQ(x.axis, Vec3::UnitX());
+    EXPECT_EQ(x.degrees, -15.0);
+    const options::Rotation free = options::parse_rotation("--rotate", "1,1,0:30");
+    EXPECT_EQ(free.axis, Vec3(1, 1, 0));
+    EXPECT_EQ(options::parse_vec3("--pivot", "1,-2.5,3e2"), Vec3(1, -2.5, 300));
+    const auto message = [](const char* text) {
+        try
+        {
+            options::parse_rotation("--rotate", text);
+        }
+        catch (const InvalidInput& e)
+        {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    EXPECT_EQ(message("q:-15"), "--rotate 'q:-15': the axis 'q' is not x, y, z or three numbers AX,AY,AZ");
+    EXPECT_EQ(message("x"), "--rotate 'x': expected AXIS:DEGREES, AXIS one of x, y, z or AX,AY,AZ");
+    EXPECT_EQ(message("0,0,0:5"), "--rotate '0,0,0:5': the axis must be a non-zero direction");
+    EXPECT_EQ(message("x:ten"), "--rotate 'x:ten': 'ten' is not a finite number");
+    EXPECT_THROW(options::parse_vec3("--pivot", "1,2"), InvalidInput);
+}
+
+TEST(OptionValues, DidYouMeanNamesTheClosestCandidateWithinTwoEdits)
+{
+    const std::vector<std::string> flags = {"--weights", "--interp", "--distance", "--fixed"};
+    EXPECT_EQ(options::did_you_mean("--weight", flags), "; did you mean '--weights'?");
+    EXPECT_EQ(options::did_you_mean("--distnace", flags), "; did you mean '--distance'?");
+    EXPECT_EQ(options::did_you_mean("--fix", flags), "; did you mean '--fixed'?");
+    EXPECT_EQ(options::did_you_mean("--colour", flags), "");
+    EXPECT_EQ(options::did_you_mean("ab", {"xy"}), "") << "two edits of two letters is no match";
+}
+
 }  // namespace
 }  // namespace lapdeform

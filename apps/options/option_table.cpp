@@ -1,5 +1,6 @@
 #include "option_table.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -436,6 +437,110 @@ double parse_number(std::string_view option, std::string_view text)
     if (!std::isfinite(value))
         throw InvalidInput(std::string(option) + " '" + std::string(text) + "': not finite");
     return value;
+}
+
+namespace {
+
+[[noreturn]] void refuse(std::string_view option, std::string_view text, const std::string& what)
+{
+    throw InvalidInput(std::string(option) + " '" + std::string(text) + "': " + what);
+}
+
+// Comma-separated finite numbers; a token that is not one is refused quoting the whole text.
+std::vector<double> parse_list(std::string_view option, std::string_view whole, std::string_view text)
+{
+    std::vector<double> values;
+    std::size_t start = 0;
+    while (true)
+    {
+        const std::size_t comma = text.find(',', start);
+        const std::string_view token = text.substr(start, comma - start);
+        double value = 0.0;
+        const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+        if (token.empty() || error != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
+            refuse(option, whole, "'" + std::string(token) + "' is not a finite number");
+        values.push_back(value);
+        if (comma == std::string_view::npos)
+            return values;
+        start = comma + 1;
+    }
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b)
+{
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j)
+        row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i)
+    {
+        std::size_t diagonal = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j)
+        {
+            const std::size_t above = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = above;
+        }
+    }
+    return row[b.size()];
+}
+
+}  // namespace
+
+Vec3 parse_vec3(std::string_view option, std::string_view text)
+{
+    const auto v = parse_list(option, text, text);
+    if (v.size() != 3)
+        refuse(option, text, "expected three comma-separated numbers X,Y,Z");
+    return {v[0], v[1], v[2]};
+}
+
+Rotation parse_rotation(std::string_view option, std::string_view text)
+{
+    const std::size_t colon = text.rfind(':');
+    if (colon == std::string_view::npos)
+        refuse(option, text, "expected AXIS:DEGREES, AXIS one of x, y, z or AX,AY,AZ");
+    const std::string_view axis = text.substr(0, colon);
+    Rotation r;
+    if (axis == "x" || axis == "X")
+        r.axis = Vec3::UnitX();
+    else if (axis == "y" || axis == "Y")
+        r.axis = Vec3::UnitY();
+    else if (axis == "z" || axis == "Z")
+        r.axis = Vec3::UnitZ();
+    else if (axis.find(',') == std::string_view::npos)
+        refuse(option, text, "the axis '" + std::string(axis) + "' is not x, y, z or three numbers AX,AY,AZ");
+    else
+    {
+        const auto v = parse_list(option, text, axis);
+        if (v.size() != 3)
+            refuse(option, text, "the axis is x, y, z or three numbers AX,AY,AZ");
+        r.axis = Vec3(v[0], v[1], v[2]);
+        const double length = r.axis.stableNorm();
+        if (!(length > 0.0) || !std::isfinite(length))
+            refuse(option, text, "the axis must be a non-zero direction");
+    }
+    const auto degrees = parse_list(option, text, text.substr(colon + 1));
+    if (degrees.size() != 1)
+        refuse(option, text, "the angle is one number of degrees");
+    r.degrees = degrees[0];
+    return r;
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates)
+{
+    const std::string* best = nullptr;
+    std::size_t best_distance = 3;
+    for (const std::string& c : candidates)
+    {
+        const std::size_t d = edit_distance(word, c);
+        if (d < best_distance && 2 * d < word.size())
+        {
+            best = &c;
+            best_distance = d;
+        }
+    }
+    return best == nullptr ? "" : "; did you mean '" + *best + "'?";
 }
 
 Falloff parse_falloff(std::string_view option, std::string_view text)

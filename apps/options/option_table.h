@@ -120,6 +120,26 @@ Enum parse_enum(std::string_view option, std::string_view text)
     throw InvalidInput(std::string(option) + " '" + std::string(text) + "': expected " + names_of<Enum>());
 }
 
+/// "X,Y,Z" → vector.
+/// \throw InvalidInput "OPTION 'TEXT': …" unless `text` is three finite comma-separated numbers
+Vec3 parse_vec3(std::string_view option, std::string_view text);
+
+/// A rotation axis (not necessarily unit) and angle, as `--rotate` takes them.
+struct Rotation
+{
+    Vec3 axis = Vec3::UnitX();
+    double degrees = 0.0;  ///< right-hand rule about `axis`
+};
+
+/// "x:15", "y:-30" or "AX,AY,AZ:DEG".
+/// \throw InvalidInput "OPTION 'TEXT': …" naming what is wrong: no colon, an axis that is neither
+///        x, y, z nor three numbers, a zero axis, an angle that is not a finite number
+Rotation parse_rotation(std::string_view option, std::string_view text);
+
+/// "; did you mean 'CANDIDATE'?" for the candidate closest to `word` by edit distance (at most
+/// two edits, and fewer than half of `word`'s characters), or "" when none is that close.
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
 /// "linear", "sigmoid", "sigmoid:A,B", "smoothstep", "none".
 /// \throw InvalidInput naming `option` for another text
 Falloff parse_falloff(std::string_view option, std::string_view text);
