@@ -18,6 +18,7 @@ option(LAPDEFORM_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_
 option(LAPDEFORM_WERROR      "Treat the project's warnings as errors" OFF)
 option(LAPDEFORM_BUILD_FUZZ  "Build the libFuzzer targets of fuzz/ (clang only)" OFF)
 option(LAPDEFORM_BUILD_RENDER "Build lapdeform::render, offscreen pictures (when EGL, OpenGL, libpng and FreeType are found)" ON)
+option(LAPDEFORM_BUILD_PYTHON "Build the Python module in build/python (pybind11, numpy; python/)" OFF)
 option(LAPDEFORM_BUILD_VIEWER "Build `lapdeform view` (when GLFW, Dear ImGui and lapdeform::render are found)" ON)
 
 # Warnings for the project's own targets only (never for dependencies' headers).
@@ -46,6 +47,9 @@ endif()
 if(LAPDEFORM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(LAPDEFORM_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 if(LAPDEFORM_BUILD_FUZZ)
   add_subdirectory(fuzz)

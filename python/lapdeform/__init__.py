@@ -1,0 +1,36 @@
+"""lapdeform: large mesh deformation with Laplacian coordinates, on numpy arrays.
+
+The surface method and the Volumetric Graph Laplacian of Zhou et al. (SIGGRAPH 2005), with the
+reproduction report's system (``preset="report"``) beside the paper's choices. Every keyword
+option is one of the driver's options, by the same table: ``weights="cotan"``,
+``falloff="sigmoid"``, ``interp="blend"``, ``method="vgl"``, ``preserve_volume=True``, … —
+``lapdeform.options()`` lists them with their defaults.
+
+    V, F, groups = lapdeform.read_mesh("creature.obj")
+    V2 = lapdeform.deform(V, F, groups["head"], rotate=("x", -15), preset="report")
+    lapdeform.write_mesh("raised.obj", V2, F)
+
+Errors are ``ValueError`` for bad input, ``OSError`` for files, ``ArithmeticError`` when a
+factorisation or solve fails, each with the library's one-line message.
+"""
+
+from ._lapdeform import (
+    Deformer,
+    deform,
+    measure,
+    options,
+    read_mesh,
+    strength_field,
+    write_mesh,
+)
+
+__all__ = [
+    "Deformer",
+    "deform",
+    "measure",
+    "options",
+    "read_mesh",
+    "strength_field",
+    "write_mesh",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,530 @@
+// The `lapdeform._lapdeform` extension: the library on numpy arrays. Options are the driver's,
+// by the same table (apps/options): a keyword is an entry's key, its value the text the driver
+// takes (numbers and booleans are spelled as the driver would spell them).
+
+#include "options/option_table.h"
+
+#include <lapdeform/arrays.h>
+#include <lapdeform/deformation.h>
+#include <lapdeform/errors.h>
+#include <lapdeform/mesh_io.h>
+#include <lapdeform/metrics.h>
+#include <lapdeform/selection.h>
+#include <lapdeform/strength_field.h>
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <charconv>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace py = pybind11;
+
+namespace lapdeform::python {
+
+namespace {
+
+using RowMajorPositions = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+
+[[noreturn]] void refuse(const std::string& what) { throw InvalidInput(what); }
+
+std::string shape_of(const py::array& a)
+{
+    std::string s = "(";
+    for (py::ssize_t k = 0; k < a.ndim(); ++k)
+        s += (k > 0 ? ", " : "") + std::to_string(a.shape(k));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// Any real array of shape (n, 3), in any layout or float type, as positions.
+Positions to_positions(const py::handle& object, const char* name)
+{
+    const py::array raw = py::array::ensure(object);
+    if (!raw || !(py::isinstance<py::array_t<double>>(raw) || raw.dtype().kind() == 'f' ||
+                  raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u'))
+        refuse(std::string(name) + ": expected an array of real numbers");
+    if (raw.ndim() != 2 || raw.shape(1) != 3)
+        refuse(std::string(name) + ": expected shape (n, 3), got " + shape_of(raw));
+    const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+    Positions x(a.shape(0), 3);
+    const auto view = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < a.shape(0); ++i)
+        for (py::ssize_t c = 0; c < 3; ++c)
+            x(i, c) = view(i, c);
+    return x;
+}
+
+// An integer array of shape (m, 3) as faces.
+Faces to_faces(const py::handle& object)
+{
+    const py::array raw = py::array::ensure(object);
+    if (!raw || !(raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u'))
+        refuse("F: expected an array of integers");
+    if (raw.ndim() != 2 || raw.shape(1) != 3)
+        refuse("F: expected shape (m, 3), got " + shape_of(raw));
+    const auto a = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(raw);
+    Faces f(a.shape(0), 3);
+    const auto view = a.unchecked<2>();
+    for (py::ssize_t i = 0; i < a.shape(0); ++i)
+        for (py::ssize_t c = 0; c < 3; ++c)
+        {
+            const long long k = view(i, c);
+            if (k < 0 || k > std::numeric_limits<int>::max())
+                refuse("F: row " + std::to_string(i) + " has the index " + std::to_string(k) +
+                       ", outside the vertices");
+            f(i, c) = static_cast<int>(k);
+        }
+    return f;
+}
+
+py::array_t<double> to_numpy(const Positions& x)
+{
+    py::array_t<double> out({static_cast<py::ssize_t>(x.rows()), py::ssize_t{3}});
+    auto view = out.mutable_unchecked<2>();
+    for (Eigen::Index i = 0; i < x.rows(); ++i)
+        for (int c = 0; c < 3; ++c)
+            view(i, c) = x(i, c);
+    return out;
+}
+
+py::array_t<int> faces_numpy(const Mesh& mesh)
+{
+    const Faces f = faces_of(mesh);
+    py::array_t<int> out({static_cast<py::ssize_t>(f.rows()), py::ssize_t{3}});
+    auto view = out.mutable_unchecked<2>();
+    for (Eigen::Index i = 0; i < f.rows(); ++i)
+        for (int c = 0; c < 3; ++c)
+            view(i, c) = f(i, c);
+    return out;
+}
+
+py::array_t<int> to_numpy(const VertexIndices& v)
+{
+    py::array_t<int> out(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), out.mutable_data());
+    return out;
+}
+
+py::array_t<double> to_numpy(const std::vector<double>& v)
+{
+    py::array_t<double> out(static_cast<py::ssize_t>(v.size()));
+    std::copy(v.begin(), v.end(), out.mutable_data());
+    return out;
+}
+
+// A vertex set: None (empty), a selection string of the driver ("slab:longest,0.9,1"), a
+// boolean mask of #V, or vertex indices.
+VertexIndices to_indices(const py::handle& object, const char* name, const Mesh& mesh)
+{
+    if (object.is_none())
+        return {};
+    if (py::isinstance<py::str>(object))
+    {
+        try
+        {
+            return select_vertices(object.cast<std::string>(), mesh);
+        }
+        catch (const Error& e)
+        {
+            refuse(std::string(name) + ": " + e.what());
+        }
+    }
+    const py::array raw = py::array::ensure(object);
+    if (!raw || raw.ndim() != 1)
+        refuse(std::string(name) + ": expected vertex indices, a boolean mask or a selection string");
+    const auto n = static_cast<long long>(mesh.n_vertices());
+    VertexIndices v;
+    if (raw.dtype().kind() == 'b')
+    {
+        if (raw.shape(0) != n)
+            refuse(std::string(name) + ": a mask needs one entry per vertex (" + std::to_string(n) +
+                   "), got " + std::to_string(raw.shape(0)));
+        const auto booleans = py::array_t<bool, py::array::forcecast>::ensure(raw);
+        const auto mask = booleans.unchecked<1>();
+        for (py::ssize_t i = 0; i < raw.shape(0); ++i)
+            if (mask(i))
+                v.push_back(static_cast<int>(i));
+        return v;
+    }
+    if (!(raw.dtype().kind() == 'i' || raw.dtype().kind() == 'u') && raw.shape(0) > 0)
+        refuse(std::string(name) + ": expected integer vertex indices");
+    const auto integers = py::array_t<long long, py::array::forcecast>::ensure(raw);
+    const auto ids = integers.unchecked<1>();
+    for (py::ssize_t i = 0; i < raw.shape(0); ++i)
+    {
+        if (ids(i) < 0 || ids(i) >= n)
+            refuse(std::string(name) + ": index " + std::to_string(ids(i)) + " is outside [0, " +
+                   std::to_string(n) + ")");
+        v.push_back(static_cast<int>(ids(i)));
+    }
+    std::sort(v.begin(), v.end());
+    v.erase(std::unique(v.begin(), v.end()), v.end());
+    return v;
+}
+
+// A keyword's value as the driver would spell it.
+std::string spelled(const py::handle& value)
+{
+    if (py::isinstance<py::bool_>(value))
+        return value.cast<bool>() ? "true" : "false";
+    if (py::isinstance<py::int_>(value))
+        return std::to_string(value.cast<long long>());
+    if (py::isinstance<py::float_>(value))
+        return options::format_exact(value.cast<double>());
+    if (py::isinstance<py::str>(value))
+        return value.cast<std::string>();
+    return py::str(value).cast<std::string>();
+}
+
+// The deformation options of `preset` and the keywords, through the option table; the library
+// checks the result.
+DeformationOptions to_options(const std::optional<std::string>& preset, const py::kwargs& keywords)
+{
+    DeformationOptions o;
+    if (preset)
+        options::find_key("preset")->set(o, *preset);
+    for (const auto& [key, value] : keywords)
+    {
+        const std::string name = key.cast<std::string>();
+        const options::OptionSpec* spec = options::find_key(name);
+        if (spec == nullptr || name == "preset")
+        {
+            std::vector<std::string> keys;
+            for (const options::OptionSpec& s : options::option_table())
+                if (s.key != "preset")
+                    keys.emplace_back(s.key);
+            refuse("unknown option '" + name + "'" + options::did_you_mean(name, keys));
+        }
+        spec->set(o, spelled(value));
+    }
+    try
+    {
+        validate(o);
+    }
+    catch (const InvalidOption& e)
+    {
+        // The library names the struct's field; a Python user wrote the keyword.
+        const options::OptionSpec* spec = options::find_field(e.field());
+        refuse((spec != nullptr ? std::string(spec->key) : e.field()) + ": " + e.reason());
+    }
+    return o;
+}
+
+Vec3 to_vec3(const py::handle& object, const char* name)
+{
+    const auto v = object.cast<std::vector<double>>();
+    if (v.size() != 3 || !std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
+        refuse(std::string(name) + ": expected three finite numbers");
+    return {v[0], v[1], v[2]};
+}
+
+// rotate = ("x", 15), ((ax, ay, az), degrees) or "x:15"; pivot = "origin", "centroid" or
+// (x, y, z); translate = (dx, dy, dz).
+HandleTransform to_transform(const py::handle& rotate, const py::handle& pivot,
+                             const py::handle& translate, const Mesh& mesh,
+                             const VertexIndices& handle)
+{
+    options::Rotation r;
+    if (py::isinstance<py::str>(rotate))
+        r = options::parse_rotation("rotate", rotate.cast<std::string>());
+    else if (!rotate.is_none())
+    {
+        const auto pair = rotate.cast<py::tuple>();
+        if (pair.size() != 2)
+            refuse("rotate: expected (axis, degrees), e.g. (\"x\", 15) or ((0, 0, 1), 30)");
+        if (py::isinstance<py::str>(pair[0]))
+            r = options::parse_rotation(
+                "rotate", pair[0].cast<std::string>() + ":" + options::format_exact(pair[1].cast<double>()));
+        else
+        {
+            r.axis = to_vec3(pair[0], "rotate");
+            r.degrees = pair[1].cast<double>();
+        }
+    }
+    Vec3 c = Vec3::Zero();
+    if (py::isinstance<py::str>(pivot))
+    {
+        const std::string p = pivot.cast<std::string>();
+        if (p == "centroid")
+        {
+            for (int i : handle)
+                c += point(mesh, Mesh::VertexHandle(i));
+            c /= static_cast<double>(std::max<std::size_t>(handle.size(), 1));
+        }
+        else if (p != "origin")
+            refuse("pivot: expected \"origin\", \"centroid\" or (x, y, z), got '" + p + "'");
+    }
+    else
+        c = to_vec3(pivot, "pivot");
+    const Vec3 t = translate.is_none() ? Vec3::Zero() : to_vec3(translate, "translate");
+    return HandleTransform::rotation_about(r.axis, r.degrees, c, t);
+}
+
+// A session on arrays: the mesh it was built on and the library's session.
+class PyDeformer
+{
+  public:
+    PyDeformer(const py::handle& V, const py::handle& F, const std::optional<std::string>& preset,
+               const py::kwargs& keywords)
+        : mesh_(mesh_from_arrays(to_positions(V, "V"), to_faces(F)))
+    {
+        const DeformationOptions o = to_options(preset, keywords);
+        py::gil_scoped_release release;
+        session_ = std::make_unique<Deformer>(mesh_, o);
+    }
+
+    void set_constraints(const py::handle& handle, const py::handle& fixed, const py::handle& roi)
+    {
+        const VertexIndices h = to_indices(handle, "handle", mesh_);
+        const VertexIndices f = to_indices(fixed, "fixed", mesh_);
+        const VertexIndices r = to_indices(roi, "roi", mesh_);
+        py::gil_scoped_release release;
+        session_->set_constraints(h, f, r);
+    }
+
+    py::array_t<double> deform(const py::handle& rotate, const py::handle& pivot,
+                               const py::handle& translate) const
+    {
+        const HandleTransform t = to_transform(rotate, pivot, translate, mesh_, session_->handle());
+        Positions x;
+        {
+            py::gil_scoped_release release;
+            x = session_->deform(t);
+        }
+        return to_numpy(x);
+    }
+
+    py::array_t<double> deform_general(const py::handle& transforms, const py::handle& handle_targets,
+                                       const py::handle& fixed_targets) const
+    {
+        const auto raw = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(transforms);
+        const auto n = static_cast<py::ssize_t>(mesh_.n_vertices());
+        if (!raw || raw.ndim() != 3 || raw.shape(0) != n || raw.shape(1) != 3 || raw.shape(2) != 3)
+            refuse("transforms: expected shape (" + std::to_string(n) + ", 3, 3)" +
+                   (raw ? ", got " + shape_of(raw) : std::string()));
+        const auto view = raw.unchecked<3>();
+        std::vector<Mat3> T(static_cast<std::size_t>(n));
+        for (py::ssize_t i = 0; i < n; ++i)
+            for (int r = 0; r < 3; ++r)
+                for (int c = 0; c < 3; ++c)
+                    T[static_cast<std::size_t>(i)](r, c) = view(i, r, c);
+        const Positions q = to_positions(handle_targets, "handle_targets");
+        Positions f;
+        if (fixed_targets.is_none())
+        {
+            f.resize(static_cast<Eigen::Index>(session_->fixed().size()), 3);
+            for (std::size_t k = 0; k < session_->fixed().size(); ++k)
+                f.row(static_cast<Eigen::Index>(k)) =
+                    point(mesh_, Mesh::VertexHandle(session_->fixed()[k])).transpose();
+        }
+        else
+            f = to_positions(fixed_targets, "fixed_targets");
+        Positions x;
+        {
+            py::gil_scoped_release release;
+            x = session_->deform(T, q, f);
+        }
+        return to_numpy(x);
+    }
+
+    py::array_t<double> strength() const { return to_numpy(session_->strength().strength); }
+    py::array_t<int> handle() const { return to_numpy(session_->handle()); }
+    py::array_t<int> fixed() const { return to_numpy(session_->fixed()); }
+    long long unknowns() const { return static_cast<long long>(session_->unknowns()); }
+
+  private:
+    Mesh mesh_;
+    std::unique_ptr<Deformer> session_;
+};
+
+py::dict metrics_dict(const DeformationMetrics& m)
+{
+    py::dict d;
+    d["handle_error_max"] = m.handle_error_max;
+    d["handle_error_rms"] = m.handle_error_rms;
+    d["detail_residual"] = m.detail_residual;
+    d["volume_ratio"] = m.volume_ratio ? py::object(py::float_(*m.volume_ratio)) : py::object(py::none());
+    d["edge_distortion_mean"] = m.edge_distortion_mean;
+    d["edge_distortion_max"] = m.edge_distortion_max;
+    d["area_distortion_mean"] = m.area_distortion_mean;
+    d["area_distortion_max"] = m.area_distortion_max;
+    d["angle_distortion_mean_degrees"] = m.angle_distortion_mean_degrees;
+    d["arap_energy"] = m.arap_energy;
+    d["negative_cotangent_share"] = m.negative_cotangent_share;
+    d["flipped_triangles"] = m.flipped_triangles;
+    d["collapsed_triangles"] = m.collapsed_triangles;
+    return d;
+}
+
+const char* kind_name(options::ValueKind kind)
+{
+    switch (kind)
+    {
+        case options::ValueKind::Switch: return "switch";
+        case options::ValueKind::Choice: return "choice";
+        case options::ValueKind::Falloff: return "falloff";
+        case options::ValueKind::Real: return "real";
+        case options::ValueKind::Integer: return "integer";
+    }
+    return "text";
+}
+
+py::list option_list()
+{
+    py::list list;
+    for (const options::OptionSpec& s : options::option_table())
+    {
+        py::dict d;
+        d["key"] = std::string(s.key);
+        d["flag"] = std::string(s.flag);
+        d["help"] = std::string(s.help);
+        d["default"] = s.default_text();
+        py::list choices;
+        for (const auto& c : s.choices)
+            choices.append(std::string(c.name));
+        d["choices"] = choices;
+        d["range"] = s.range_text();
+        d["kind"] = kind_name(s.kind);
+        list.append(d);
+    }
+    return list;
+}
+
+}  // namespace
+
+}  // namespace lapdeform::python
+
+PYBIND11_MODULE(_lapdeform, m)
+{
+    using namespace lapdeform;
+    using namespace lapdeform::python;
+    m.doc() = "Large mesh deformation with Laplacian coordinates, on numpy arrays.";
+
+    py::register_exception_translator([](std::exception_ptr p) {
+        try
+        {
+            if (p)
+                std::rethrow_exception(p);
+        }
+        catch (const InvalidInput& e)
+        {
+            PyErr_SetString(PyExc_ValueError, e.what());
+        }
+        catch (const IoError& e)
+        {
+            PyErr_SetString(PyExc_OSError, e.what());
+        }
+        catch (const SolverError& e)
+        {
+            PyErr_SetString(PyExc_ArithmeticError, e.what());
+        }
+    });
+
+    m.def(
+        "read_mesh",
+        [](const std::string& path) {
+            const MeshFile file = read_mesh(path);
+            py::dict groups;
+            for (const auto& name : file.groups.names)
+                groups[py::str(name)] = to_numpy(file.groups.vertices(file.mesh, name));
+            return py::make_tuple(to_numpy(positions(file.mesh)), faces_numpy(file.mesh), groups);
+        },
+        py::arg("path"),
+        "Reads a triangle mesh (.obj, .off, .ply, .stl) with exact coordinates.\n\n"
+        "Returns (V, F, groups): V float64 (#V, 3), F int32 (#F, 3), groups a dict from each OBJ "
+        "group's name to its sorted vertex indices. Raises OSError naming the file when it "
+        "cannot be read.");
+
+    m.def(
+        "write_mesh",
+        [](const std::string& path, const py::handle& V, const py::handle& F) {
+            const Mesh mesh = mesh_from_arrays(to_positions(V, "V"), to_faces(F));
+            py::gil_scoped_release release;
+            write_mesh(path, mesh);
+        },
+        py::arg("path"), py::arg("V"), py::arg("F"),
+        "Writes V (#V, 3) and F (#F, 3) by the extension of path (.obj, .off, .ply, .stl), "
+        "coordinates exactly; the file is written to a temporary file and renamed, so a failed "
+        "write never leaves a partial file. Raises OSError naming the file.");
+
+    m.def(
+        "deform",
+        [](const py::handle& V, const py::handle& F, const py::handle& handle, const py::handle& fixed,
+           const py::handle& roi, const py::handle& rotate, const py::handle& pivot,
+           const py::handle& translate, const std::optional<std::string>& preset,
+           const py::kwargs& keywords) {
+            PyDeformer session(V, F, preset, keywords);
+            session.set_constraints(handle, fixed, roi);
+            return session.deform(rotate, pivot, translate);
+        },
+        py::arg("V"), py::arg("F"), py::arg("handle"), py::kw_only(), py::arg("fixed") = py::none(),
+        py::arg("roi") = py::none(), py::arg("rotate") = py::none(), py::arg("pivot") = "origin",
+        py::arg("translate") = py::none(), py::arg("preset") = py::none(),
+        "One deformation: the handle moved by the rotation (about the pivot) and then the "
+        "translation, the fixed set at rest. Returns the deformed V (#V, 3).");
+
+    py::class_<PyDeformer>(m, "Deformer",
+                           "A deformation session: factors once per constraint set, then poses "
+                           "by back-substitution.")
+        .def(py::init<const py::handle&, const py::handle&, const std::optional<std::string>&,
+                      const py::kwargs&>(),
+             py::arg("V"), py::arg("F"), py::kw_only(), py::arg("preset") = py::none(),
+             "Assembles the Laplacian (and for method='vgl' builds the volumetric graph) of the "
+             "mesh V (#V, 3), F (#F, 3) with the options given as keywords.")
+        .def("set_constraints", &PyDeformer::set_constraints, py::arg("handle"),
+             py::arg("fixed") = py::none(), py::arg("roi") = py::none(),
+             "Sets the handle, the fixed set and the region of interest (indices, a boolean "
+             "mask or a selection string) and factors the system.")
+        .def("deform", &PyDeformer::deform, py::kw_only(), py::arg("rotate") = py::none(),
+             py::arg("pivot") = "origin", py::arg("translate") = py::none(),
+             "The deformed V (#V, 3) for the handle's rotation and translation.")
+        .def("deform_with", &PyDeformer::deform_general, py::arg("transforms"),
+             py::arg("handle_targets"), py::arg("fixed_targets") = py::none(),
+             "The general solve: transforms (#V, 3, 3) applied to the Laplacian coordinates, "
+             "handle_targets (|H|, 3) in the order of handle, fixed_targets (|F|, 3) in the "
+             "order of fixed (None: at rest).")
+        .def_property_readonly("strength", &PyDeformer::strength,
+                               "The current handle's strength field, (#V,).")
+        .def_property_readonly("handle", &PyDeformer::handle)
+        .def_property_readonly("fixed", &PyDeformer::fixed)
+        .def_property_readonly("unknowns", &PyDeformer::unknowns,
+                               "The order of the factored system.");
+
+    m.def(
+        "strength_field",
+        [](const py::handle& V, const py::handle& F, const py::handle& handle, const py::handle& fixed,
+           const std::optional<std::string>& preset, const py::kwargs& keywords) {
+            const Mesh mesh = mesh_from_arrays(to_positions(V, "V"), to_faces(F));
+            const DeformationOptions o = to_options(preset, keywords);
+            const StrengthField field = strength_field(mesh, to_indices(handle, "handle", mesh), o.strength,
+                                                       to_indices(fixed, "fixed", mesh));
+            return py::make_tuple(to_numpy(field.strength), to_numpy(field.distance));
+        },
+        py::arg("V"), py::arg("F"), py::arg("handle"), py::kw_only(), py::arg("fixed") = py::none(),
+        py::arg("preset") = py::none(),
+        "The handle's strength field with the distance and falloff options: returns (strength, "
+        "distance), each (#V,).");
+
+    m.def(
+        "measure",
+        [](const py::handle& V, const py::handle& F, const py::handle& deformed, const py::handle& handle,
+           const py::handle& targets) {
+            const Mesh mesh = mesh_from_arrays(to_positions(V, "V"), to_faces(F));
+            return metrics_dict(measure_deformation(mesh, to_positions(deformed, "deformed"),
+                                                    to_indices(handle, "handle", mesh),
+                                                    to_positions(targets, "targets")));
+        },
+        py::arg("V"), py::arg("F"), py::arg("deformed"), py::arg("handle"), py::arg("targets"),
+        "The comparison metrics of a deformation (handle error, detail residual, volume ratio, "
+        "distortions, ARAP energy) as a dict; targets (|H|, 3) in the order of the sorted handle.");
+
+    m.def("options", &option_list,
+          "The deformation options: a list of dicts with key, flag, help, default, choices, "
+          "range and kind (switch, choice, falloff, real, integer) — the keywords every "
+          "function takes.");
+}

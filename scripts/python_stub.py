@@ -1,0 +1,93 @@
+"""Writes python/lapdeform/_lapdeform.pyi from the option table, so that an editor completes
+every option keyword with its type: run it with the built module on the path,
+
+    PYTHONPATH=build/python /usr/bin/python3 scripts/python_stub.py python/lapdeform/_lapdeform.pyi
+
+tests/python/test_lapdeform.py checks that the committed stub is what it writes.
+"""
+import sys
+
+import lapdeform
+
+TYPES = {"switch": "bool", "real": "float", "integer": "int", "falloff": "str"}
+
+
+def option_type(option):
+    if option["kind"] == "choice":
+        return "Literal[" + ", ".join(f'"{c}"' for c in option["choices"]) + "]"
+    return TYPES[option["kind"]]
+
+
+def keywords():
+    return "".join(
+        f"    {o['key']}: {option_type(o)} = ...,\n"
+        for o in lapdeform.options() if o["key"] != "preset")
+
+
+def stub():
+    k = keywords()
+    return f'''"""Type stubs of lapdeform._lapdeform, written by scripts/python_stub.py from the option table."""
+from typing import Any, Literal, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+Vertices = Union[str, npt.ArrayLike, None]
+Rotation = Union[str, Tuple[str, float], Tuple[Sequence[float], float], None]
+Pivot = Union[Literal["origin", "centroid"], Sequence[float]]
+Preset = Optional[Literal["report"]]
+
+def read_mesh(path: str) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, npt.NDArray[np.int32]]]: ...
+def write_mesh(path: str, V: npt.ArrayLike, F: npt.ArrayLike) -> None: ...
+def deform(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    handle: Vertices,
+    *,
+    fixed: Vertices = None,
+    roi: Vertices = None,
+    rotate: Rotation = None,
+    pivot: Pivot = "origin",
+    translate: Optional[Sequence[float]] = None,
+    preset: Preset = None,
+{k}) -> npt.NDArray[np.float64]: ...
+def strength_field(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    handle: Vertices,
+    *,
+    fixed: Vertices = None,
+    preset: Preset = None,
+{k}) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+def measure(V: npt.ArrayLike, F: npt.ArrayLike, deformed: npt.ArrayLike, handle: Vertices, targets: npt.ArrayLike) -> dict[str, Any]: ...
+def options() -> list[dict[str, Any]]: ...
+
+class Deformer:
+    def __init__(
+        self,
+        V: npt.ArrayLike,
+        F: npt.ArrayLike,
+        *,
+        preset: Preset = None,
+{k.replace("    ", "        ")}    ) -> None: ...
+    def set_constraints(self, handle: Vertices, fixed: Vertices = None, roi: Vertices = None) -> None: ...
+    def deform(self, *, rotate: Rotation = None, pivot: Pivot = "origin", translate: Optional[Sequence[float]] = None) -> npt.NDArray[np.float64]: ...
+    def deform_with(self, transforms: npt.ArrayLike, handle_targets: npt.ArrayLike, fixed_targets: Optional[npt.ArrayLike] = None) -> npt.NDArray[np.float64]: ...
+    @property
+    def strength(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def handle(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def fixed(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def unknowns(self) -> int: ...
+'''
+
+
+if __name__ == "__main__":
+    text = stub()
+    if len(sys.argv) > 1:
+        with open(sys.argv[1], "w", encoding="utf-8") as out:
+            out.write(text)
+    else:
+        sys.stdout.write(text)

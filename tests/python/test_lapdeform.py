@@ -1,0 +1,165 @@
+"""The Python module against the library's mathematics and the driver's results."""
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import lapdeform
+
+# Positions are compared relative to the rest mesh's bounding-box diagonal.
+EXACT = 1e-12      # two computations of the same solve
+SOLVE = 1e-9       # a solve against an analytic answer
+
+
+def diagonal(V):
+    return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+
+
+def far(A, B):
+    return float(np.abs(A - B).max())
+
+
+@pytest.fixture
+def bar(meshes):
+    return lapdeform.read_mesh(str(meshes / "bar.obj"))
+
+
+def test_read_mesh_gives_arrays_and_groups(bar):
+    V, F, groups = bar
+    assert V.dtype == np.float64 and V.shape[1] == 3
+    assert F.dtype == np.int32 and F.shape[1] == 3
+    assert F.min() == 0 and F.max() == len(V) - 1
+    assert set(groups) == {"left_end", "right_end", "middle"}
+    assert all(np.all(np.diff(ids) > 0) for ids in groups.values())
+
+
+def test_write_then_read_returns_the_same_arrays(bar, tmp_path):
+    V, F, _ = bar
+    path = tmp_path / "bar.ply"
+    lapdeform.write_mesh(str(path), V, F)
+    V2, F2, groups = lapdeform.read_mesh(str(path))
+    assert np.array_equal(V, V2) and np.array_equal(F, F2) and groups == {}
+
+
+def test_identity_pose_returns_the_input(bar):
+    V, F, groups = bar
+    for preset in (None, "report"):
+        X = lapdeform.deform(V, F, groups["right_end"], fixed=groups["left_end"], preset=preset)
+        assert far(X, V) < SOLVE * diagonal(V)
+
+
+def test_translating_every_constraint_translates_the_mesh(bar):
+    V, F, groups = bar
+    t = np.array([0.5, -2.0, 1.0])
+    X = lapdeform.deform(V, F, np.arange(len(V)), translate=t, weights="uniform")
+    assert far(X, V + t) < SOLVE * diagonal(V)
+
+
+def test_a_rigid_motion_of_the_whole_mesh_is_reproduced(bar):
+    V, F, groups = bar
+    angle = np.radians(30.0)
+    R = np.array([[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0], [0, 0, 1]])
+    pivot = np.array([1.0, 2.0, 3.0])
+    X = lapdeform.deform(V, F, "all", rotate=((0, 0, 1), 30.0), pivot=pivot, constraints="hard")
+    assert far(X, (V - pivot) @ R.T + pivot) < SOLVE * diagonal(V)
+
+
+def test_a_session_poses_as_fresh_calls_do(bar):
+    V, F, groups = bar
+    session = lapdeform.Deformer(V, F, interp="slerp", distance="geodesic")
+    session.set_constraints(groups["right_end"], fixed=groups["left_end"])
+    session.deform(rotate=("z", 10), pivot="centroid")
+    second = session.deform(rotate=("z", 40), pivot="centroid")
+    fresh = lapdeform.deform(V, F, groups["right_end"], fixed=groups["left_end"], rotate="z:40",
+                             pivot="centroid", interp="slerp", distance="geodesic")
+    assert far(second, fresh) < EXACT * diagonal(V)
+    assert session.unknowns == len(V)
+    assert np.all((session.strength >= 0) & (session.strength <= 1))
+
+
+def test_float32_and_strided_arrays_give_the_float64_result(bar):
+    V, F, groups = bar
+    V32 = V.astype(np.float32)
+    reference = lapdeform.deform(V32.astype(np.float64), F, groups["right_end"], rotate=("x", 20))
+    assert far(lapdeform.deform(V32, F, groups["right_end"], rotate=("x", 20)), reference) == 0.0
+    expected = lapdeform.deform(V, F, groups["right_end"], rotate=("x", 20))
+    for layout in (np.asfortranarray(V), np.repeat(V, 2, axis=0)[::2]):
+        assert not layout.flags.c_contiguous
+        X = lapdeform.deform(layout, F.astype(np.int64), groups["right_end"], rotate=("x", 20))
+        assert far(X, expected) == 0.0
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda V, F: (V, np.vstack([F, [[0, 1, len(V)]]])), "outside"),
+    (lambda V, F: (np.vstack([V[:-1], [[np.nan, 0, 0]]]), F), "NaN"),
+    (lambda V, F: (V[:, :2], F), "shape (n, 3)"),
+    (lambda V, F: (V, F.astype(np.float64)), "integers"),
+])
+def test_bad_arrays_raise_value_error(bar, change, message):
+    V, F, groups = bar
+    V2, F2 = change(V, F)
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        lapdeform.deform(V2, F2, groups["right_end"])
+
+
+def test_bad_options_and_selections_raise_value_error(bar):
+    V, F, groups = bar
+    with pytest.raises(ValueError, match="handle is empty"):
+        lapdeform.deform(V, F, np.array([], dtype=int))
+    with pytest.raises(ValueError, match="weights"):
+        lapdeform.deform(V, F, groups["right_end"], weights="cotangent-ish")
+    with pytest.raises(ValueError, match="unknown option 'weight'"):
+        lapdeform.deform(V, F, groups["right_end"], weight="cotan")
+    with pytest.raises(ValueError, match="handle_weight"):
+        lapdeform.deform(V, F, groups["right_end"], handle_weight=1e12)
+    with pytest.raises(OSError, match="no-such.obj"):
+        lapdeform.read_mesh("no-such.obj")
+
+
+def test_options_are_the_driver_table(bar):
+    table = {o["key"]: o for o in lapdeform.options()}
+    assert table["weights"]["flag"] == "--weights"
+    assert table["weights"]["default"] == "cotan"
+    assert "uniform" in table["weights"]["choices"]
+    assert table["preserve_volume"]["kind"] == "switch"
+
+
+def test_the_report_edit_equals_the_driver(shared_mesh, driver, tmp_path):
+    tiger = shared_mesh("tiger.obj")
+    out = tmp_path / "raised.obj"
+    subprocess.run([str(driver), "deform", str(tiger), "-o", str(out), "--handle", "group:object11",
+                    "--rotate", "x:15", "--preset", "report", "-q"], check=True)
+    V, F, groups = lapdeform.read_mesh(str(tiger))
+    X = lapdeform.deform(V, F, groups["object11"], rotate=("x", 15), preset="report")
+    expected, _, _ = lapdeform.read_mesh(str(out))
+    assert far(X, expected) < EXACT * diagonal(V)
+
+
+def test_the_stub_is_what_the_table_writes():
+    root = Path(__file__).resolve().parents[2]
+    sys.path.insert(0, str(root / "scripts"))
+    try:
+        import python_stub
+    finally:
+        sys.path.pop(0)
+    committed = (root / "python" / "lapdeform" / "_lapdeform.pyi").read_text(encoding="utf-8")
+    assert python_stub.stub() == committed, "run scripts/python_stub.py (see its docstring)"
+
+
+def test_the_readme_example_runs_as_shown(tmp_path):
+    root = Path(__file__).resolve().parents[2]
+    example = (root / "examples" / "raise_head.py").read_text(encoding="utf-8")
+    assert "```python\n" + example + "```" in (root / "README.md").read_text(encoding="utf-8"), \
+        "paste examples/raise_head.py into README.md"
+    (tmp_path / "meshes").symlink_to(root / "meshes")
+    # The example imports the lapdeform these tests import, wherever it is installed.
+    env = dict(os.environ, PYTHONPATH=str(Path(lapdeform.__file__).resolve().parents[1]))
+    run = subprocess.run([sys.executable, str(root / "examples" / "raise_head.py")], cwd=tmp_path,
+                         env=env, capture_output=True, text=True, check=True)
+    volume_ratio = float(run.stdout)
+    assert 0.9 < volume_ratio < 1.1
+    V, F, _ = lapdeform.read_mesh(str(tmp_path / "creature_raised.ply"))
+    assert V.shape == (5762, 3)
