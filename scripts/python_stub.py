@@ -20,22 +20,27 @@ def option_type(option):
 
 def keywords():
     return "".join(
-        f"    {o['key']}: {option_type(o)} = ...,\n"
+        f"    {o['key']}: {option_type(o)}\n"
         for o in lapdeform.options() if o["key"] != "preset")
 
 
 def stub():
     k = keywords()
     return f'''"""Type stubs of lapdeform._lapdeform, written by scripts/python_stub.py from the option table."""
-from typing import Any, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
+from typing_extensions import Unpack
 
 Vertices = Union[str, npt.ArrayLike, None]
 Rotation = Union[str, Tuple[str, float], Tuple[Sequence[float], float], None]
 Pivot = Union[Literal["origin", "centroid"], Sequence[float]]
 Preset = Optional[Literal["report"]]
+
+class Options(TypedDict, total=False):
+    """The deformation options, each a keyword of deform, strength_field and Deformer."""
+{k}
 
 def read_mesh(path: str) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.int32], dict[str, npt.NDArray[np.int32]]]: ...
 def write_mesh(path: str, V: npt.ArrayLike, F: npt.ArrayLike) -> None: ...
@@ -50,7 +55,8 @@ def deform(
     pivot: Pivot = "origin",
     translate: Optional[Sequence[float]] = None,
     preset: Preset = None,
-{k}) -> npt.NDArray[np.float64]: ...
+    **options: Unpack[Options],
+) -> npt.NDArray[np.float64]: ...
 def strength_field(
     V: npt.ArrayLike,
     F: npt.ArrayLike,
@@ -58,7 +64,8 @@ def strength_field(
     *,
     fixed: Vertices = None,
     preset: Preset = None,
-{k}) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
+    **options: Unpack[Options],
+) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def measure(V: npt.ArrayLike, F: npt.ArrayLike, deformed: npt.ArrayLike, handle: Vertices, targets: npt.ArrayLike) -> dict[str, Any]: ...
 def options() -> list[dict[str, Any]]: ...
 
@@ -69,7 +76,8 @@ class Deformer:
         F: npt.ArrayLike,
         *,
         preset: Preset = None,
-{k.replace("    ", "        ")}    ) -> None: ...
+        **options: Unpack[Options],
+    ) -> None: ...
     def set_constraints(self, handle: Vertices, fixed: Vertices = None, roi: Vertices = None) -> None: ...
     def deform(self, *, rotate: Rotation = None, pivot: Pivot = "origin", translate: Optional[Sequence[float]] = None) -> npt.NDArray[np.float64]: ...
     def deform_with(self, transforms: npt.ArrayLike, handle_targets: npt.ArrayLike, fixed_targets: Optional[npt.ArrayLike] = None) -> npt.NDArray[np.float64]: ...

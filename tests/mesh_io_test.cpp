@@ -1,3 +1,4 @@
+#include "temp_dir.h"
 #include "test_paths.h"
 
 #include <lapdeform/errors.h>
@@ -30,41 +31,7 @@ using lapdeform::IoError;
 using lapdeform::Mesh;
 using lapdeform::MeshFile;
 
-/// A fresh directory for one test, removed with everything in it afterwards.
-class TempDir
-{
-  public:
-    TempDir()
-    {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        std::random_device entropy;
-        path_ = fs::temp_directory_path() /
-                ("lapdeform_" + std::string(info->name()) + "_" + std::to_string(entropy()));
-        fs::create_directories(path_);
-    }
-    ~TempDir()
-    {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    fs::path operator/(const std::string& name) const { return path_ / name; }
-
-    /// \return the names of the files in the directory, sorted.
-    std::vector<std::string> entries() const
-    {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(path_))
-            names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    }
-
-  private:
-    fs::path path_;
-};
+using lapdeform::test::TempDir;
 
 fs::path write_file(const fs::path& path, const std::string& content)
 {

@@ -2,6 +2,7 @@
 // signals that end a process during a write, and the temporaries a killed run leaves behind.
 // Each case runs in a forked child, so that the limit and the signal stay there.
 
+#include "temp_dir.h"
 #include "driver_helpers.h"
 #include "io/atomic_file.h"
 
@@ -30,40 +31,7 @@ namespace fs = std::filesystem;
 using lapdeform::IoError;
 using lapdeform::Mesh;
 
-/// A fresh directory for one test, removed with everything in it afterwards.
-class Dir
-{
-  public:
-    Dir()
-    {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        path_ = fs::temp_directory_path() /
-                ("lapdeform_faults_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    ~Dir()
-    {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    Dir(const Dir&) = delete;
-    Dir& operator=(const Dir&) = delete;
-
-    fs::path operator/(const std::string& name) const { return path_ / name; }
-
-    std::vector<std::string> entries() const
-    {
-        std::vector<std::string> names;
-        for (const auto& e : fs::directory_iterator(path_))
-            names.push_back(e.path().filename().string());
-        std::sort(names.begin(), names.end());
-        return names;
-    }
-
-  private:
-    fs::path path_;
-};
+using Dir = lapdeform::test::TempDir;
 
 std::string read_file(const fs::path& path)
 {
