@@ -2,6 +2,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 add_subdirectory(options)
+add_subdirectory(batch)
 
 add_executable(lapdeform_driver
   main.cpp
@@ -16,6 +17,7 @@ add_executable(lapdeform_driver
   edit.cpp
   generate_command.cpp
   check_command.cpp
+  batch_command.cpp
   bench_command.cpp
   graph_command.cpp
   graph_options.cpp
@@ -57,5 +59,5 @@ else()
 endif()
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE
-  lapdeform::lapdeform lapdeform::options CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)
+  lapdeform::lapdeform lapdeform::options lapdeform::batch CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)
 install(TARGETS lapdeform_driver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -45,6 +45,10 @@ struct ExitStatus
 /// peak memory of one configuration.
 void add_bench_command(CLI::App& app);
 
+/// `lapdeform batch MANIFEST [--shard I/N] [--report FILE]`: a manifest of edits, grouped by
+/// factorisation (lapdeform::batch).
+void add_batch_command(CLI::App& app);
+
 /// `lapdeform generate creature|bar -o OUTPUT`: the meshes that meshes/ ships.
 void add_generate_command(CLI::App& app);
 

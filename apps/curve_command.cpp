@@ -110,7 +110,7 @@ void run(const CurveArguments& a)
     options.deformation = deformation_options(a.edit);
     options.view = parse_screen_plane(a.view);
     options.transforms = parse_scale(a.scale);
-    if (!a.edit.region.empty())
+    if (!a.edit.edit_words().roi.empty())
         throw InvalidInput("--roi: curve moves the whole mesh (use --fixed to hold a part)");
     // Every target is read and every path checked before the mesh is loaded.
     const std::vector<std::filesystem::path> files = target_files(a.targets);
@@ -181,7 +181,7 @@ void run(const CurveArguments& a)
     {
         nlohmann::json o = options_json(options.deformation);
         o.update({{"curve", a.curve}, {"view", a.view}, {"scale", a.scale},
-                  {"fixed", a.edit.fixed}, {"stroke_radius", a.stroke_radius}});
+                  {"fixed", a.edit.edit_words().fixed}, {"stroke_radius", a.stroke_radius}});
         const nlohmann::json solver = {{"backend", to_string(deformer.solver().kind())},
                                        {"unknowns", deformer.unknowns()},
                                        {"factorizations", session->statistics().factorizations}};
@@ -215,7 +215,6 @@ void add_curve_command(CLI::App& app)
         "Example: lapdeform curve creature.obj -o curled.obj --curve path:170,2724 --view side "
         "--target curl.txt --fixed group:body");
     add_edit_options(*cmd, args->edit);
-    cmd->remove_option(cmd->get_option("--handle"));  // the curve takes the handle's place
     cmd->add_option("-o,--output", args->output, "Output mesh (frames: numbered)")
         ->required();
     cmd->add_option("--curve", args->curve, "Control curve: ids:FILE, path:I,J,K or stroke:FILE")

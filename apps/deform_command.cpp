@@ -21,14 +21,10 @@ namespace lapdeform::cli {
 
 namespace {
 
-// Beyond this an animation is a mistake in the arguments, not a session.
-constexpr int kMaxFrames = 10000;
-
 struct DeformArguments
 {
     EditArguments edit;
     std::string output;
-    int frames = 1;
     std::string report;
     std::string field_out;
     std::string picture;
@@ -36,21 +32,22 @@ struct DeformArguments
 };
 
 // The report's "options": the deformation options and the edit's own (selections, transform).
-nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const HandleTransform& t)
+nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const options::EditWords& w,
+                         const HandleTransform& t)
 {
     const Vec3 axis = t.rotation.axis();
     nlohmann::json j = options_json(o);
     j.update({
         {"preset", a.edit.text("preset").empty() ? "none" : a.edit.text("preset")},
-        {"roi", a.edit.region},
-        {"handle", a.edit.handle},
-        {"fixed", a.edit.fixed},
+        {"roi", w.roi},
+        {"handle", w.handle},
+        {"fixed", w.fixed},
         {"rotate_axis", {axis.x(), axis.y(), axis.z()}},
         {"rotate_degrees", t.rotation.angle() * 180.0 / EIGEN_PI},
         {"pivot", {t.pivot.x(), t.pivot.y(), t.pivot.z()}},
         {"translate", {t.translation.x(), t.translation.y(), t.translation.z()}},
-        {"non_manifold", a.edit.non_manifold},
-        {"frames", a.frames},
+        {"non_manifold", options::find_edit_key("non_manifold")->print(w)},
+        {"frames", w.frames},
     });
     return j;
 }
@@ -59,12 +56,11 @@ void run(const DeformArguments& a)
 {
     const Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit);
-    if (a.frames < 1 || a.frames > kMaxFrames)
-        throw InvalidInput("--frames: must be between 1 and " + std::to_string(kMaxFrames));
+    const options::EditWords words = a.edit.edit_words();
 
     // Every path is checked before any work, so a mistake costs nothing and writes nothing.
     Outputs outputs(a.edit.input);
-    const auto frames = frame_paths(a.output, a.frames);
+    const auto frames = frame_paths(a.output, words.frames);
     for (const auto& path : frames)
         outputs.add(path, "--output", true);
     if (!a.report.empty())
@@ -117,9 +113,9 @@ void run(const DeformArguments& a)
     Positions last;
     PoseStatistics statistics;  // of the last pose
     Mesh result = mesh;
-    for (int k = 0; k < a.frames; ++k)
+    for (int k = 0; k < words.frames; ++k)
     {
-        const double u = a.frames == 1 ? 1.0 : static_cast<double>(k) / (a.frames - 1);
+        const double u = words.frames == 1 ? 1.0 : static_cast<double>(k) / (words.frames - 1);
         start = Clock::now();
         last = deformer.deform(partial_transform(edit.transform, u), &statistics);
         const Positions& x = last;
@@ -128,8 +124,8 @@ void run(const DeformArguments& a)
         set_positions(result, x);
         outputs.write(frames[k], [&](const auto& to) { write_mesh(to, result, edit.file); });
         write_ms += milliseconds_since(start);
-        if (a.frames <= 10)
-            log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(a.frames) +
+        if (words.frames <= 10)
+            log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(words.frames) +
                      " in " + format_ms(pose_ms.back()) + " -> " + frames[k].string());
     }
     const double median_ms = median(pose_ms);
@@ -149,8 +145,8 @@ void run(const DeformArguments& a)
         picture.label = "strength";
         outputs.write(a.picture, [&](const auto& to) { write_picture(to, picture); });
     }
-    if (a.frames > 10)
-        log.line("deform   " + std::to_string(a.frames) + " poses, median " + format_ms(median_ms) +
+    if (words.frames > 10)
+        log.line("deform   " + std::to_string(words.frames) + " poses, median " + format_ms(median_ms) +
                  " -> " + frames.front().string() + " … " + frames.back().string());
 
     if (!a.report.empty())
@@ -170,7 +166,7 @@ void run(const DeformArguments& a)
             {"handle_count", edit.handle.size()},
             {"fixed_count", edit.fixed.size()},
             {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
-            {"options", edit_json(options, a, edit.transform)},
+            {"options", edit_json(options, a, words, edit.transform)},
             {"graph", deformer.graph() ? graph_json(deformer.graph()->statistics) : nlohmann::json()},
             {"solver",
              {{"backend", to_string(deformer.solver().kind())},
@@ -226,10 +222,6 @@ void add_deform_command(CLI::App& app)
                     "Output mesh; its extension picks the format; with --frames N, a zero-padded "
                     "frame number goes before the extension")
         ->required();
-    cmd->add_option("--frames", args->frames,
-                    "Poses from the identity to the full transform, on one factorisation "
-                    "(at most 10000)")
-        ->capture_default_str();
     cmd->add_option("--report", args->report,
                     "Write a JSON report of counts, options, timings and the last pose's metrics");
     cmd->add_option("--field-out", args->field_out,

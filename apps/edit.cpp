@@ -42,38 +42,44 @@ std::string EditArguments::text(std::string_view key) const
     return given_text == given.end() ? std::string() : given_text->second;
 }
 
+options::EditWords EditArguments::edit_words() const
+{
+    return options::edit_words_from(words, command, options::Naming::Flag);
+}
+
 void add_edit_options(CLI::App& cmd, EditArguments& a)
 {
     a.command = cmd.get_name();
     const unsigned command = options::command_bit(a.command);
-    // The field has no transform to apply; a curve edit takes its targets from the curve.
-    const bool editing = command != options::kField && command != options::kCurve;
     cmd.add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl)")->required();
-    // One value per occurrence, every occurrence kept: `--handle A --handle B` is the union, and
-    // a positional INPUT after `--handle A` stays the input.
-    cmd.add_option("--handle", a.handle, "Handle selection SEL (repeatable: the union)")
-        ->required()
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->take_all();
-    cmd.add_option("--fixed", a.fixed, "Fixed selection SEL (repeatable: the union)")
-        ->expected(1)
-        ->allow_extra_args(false)
-        ->take_all();
-    if (editing)
+    for (const options::EditWordSpec& s : options::edit_table())
     {
-        cmd.add_option("--rotate", a.rotate, "Handle rotation AXIS:DEG, AXIS x, y, z or AX,AY,AZ");
-        cmd.add_option("--pivot", a.pivot,
-                       "Rotation centre: origin (as in the report), centroid (of the handle) or X,Y,Z")
-            ->capture_default_str();
-        cmd.add_option("--translate", a.translate, "Handle translation DX,DY,DZ after the rotation");
+        if ((s.commands & command) == 0)
+            continue;
+        const std::string key(s.key);
+        CLI::Option* option = nullptr;
+        if (s.repeatable)
+            // One value per occurrence, every occurrence kept: `--handle A --handle B` is the
+            // union, and a positional INPUT after `--handle A` stays the input.
+            option = cmd.add_option_function<std::vector<std::string>>(
+                            std::string(s.flag),
+                            [&a, key](const std::vector<std::string>& texts) { a.words[key] = texts; },
+                            std::string(s.help))
+                         ->expected(1)
+                         ->allow_extra_args(false)
+                         ->take_all();
+        else
+            option = cmd.add_option_function<std::string>(
+                std::string(s.flag), [&a, key](const std::string& text) { a.words[key] = {text}; },
+                std::string(s.help));
+        option->type_name(std::string(s.value_name));
+        if ((s.required & command) != 0)
+            option->required();
+        if (!s.default_text().empty())
+            option->default_str(s.default_text());
+        if (!s.choices.empty())
+            option->check(CLI::IsMember(std::vector<std::string>(s.choices.begin(), s.choices.end())));
     }
-    if (command != options::kField)
-        cmd.add_option("--roi", a.region,
-                       "Region of interest SEL: only it (and the handle) moves; repeatable")
-            ->expected(1)
-            ->allow_extra_args(false)
-            ->take_all();
     for (const OptionSpec& s : options::option_table())
     {
         if ((s.commands & command) == 0)
@@ -92,11 +98,6 @@ void add_edit_options(CLI::App& cmd, EditArguments& a)
         if (!s.group.empty())
             option->group(std::string(s.group));
     }
-    cmd.add_option("--non-manifold", a.non_manifold,
-                   "split|refuse: faces at non-manifold edges or vertices get their own vertex "
-                   "copies, or the file is refused")
-        ->capture_default_str()
-        ->check(CLI::IsMember({"split", "refuse"}));
     cmd.add_flag("-q,--quiet", a.quiet, "No progress lines on stderr");
 }
 
@@ -118,23 +119,6 @@ void Log::line(const std::string& text) const
 
 void Log::warning(const std::string& text) { std::cerr << "warning: " << text << '\n'; }
 
-namespace {
-
-// The union of an option's selections, the option named in errors.
-VertexIndices union_of(const std::vector<std::string>& specs, const MeshFile& file, const char* option)
-{
-    try
-    {
-        return select_union(specs, file.mesh, file.groups);
-    }
-    catch (const Error& e)
-    {
-        throw InvalidInput(std::string(option) + ": " + e.what());
-    }
-}
-
-}  // namespace
-
 Deformer new_session(const EditArguments& a, const Edit& edit, const DeformationOptions& options)
 {
     try
@@ -155,50 +139,22 @@ Deformer new_session(const EditArguments& a, const Edit& edit, const Deformation
 
 Edit load_edit(const EditArguments& a, const Log& log)
 {
-    // The transform's words first: a typo costs no load.
-    Rotation rotation;
-    if (!a.rotate.empty())
-        rotation = parse_rotation("--rotate", a.rotate);
-    const Vec3 translation =
-        a.translate.empty() ? Vec3::Zero() : parse_vec3("--translate", a.translate);
-    const options::Pivot pivot = options::parse_pivot("--pivot", a.pivot);
+    // The words first: a typo costs no load.
+    const options::EditWords words = a.edit_words();
+    const DeformationOptions options = deformation_options(a);
 
     Edit edit;
     const auto start = Clock::now();
     ReadOptions read;
-    read.non_manifold = a.non_manifold == "refuse" ? NonManifoldPolicy::Refuse : NonManifoldPolicy::Split;
+    read.non_manifold = words.non_manifold;
     edit.file = read_mesh(a.input, read);
     edit.load_ms = milliseconds_since(start);
-    // What `lapdeform check` would say, before anything is solved: errors refuse the mesh,
-    // warnings (each handled by a documented policy) are printed once everything is checked.
-    const DeformationOptions options = deformation_options(a);
-    ValidationOptions validation;
-    validation.degenerate = options.laplacian.degenerate;
-    const MeshReport report = validate_mesh(edit.file, validation);
-    for (const Finding& f : report.findings)
-        if (f.severity == Severity::Error)
-            throw InvalidInput(a.input + ": " + f.message);
-    // What the options ask of the mesh, before the selections: the Deformer's own check, early.
-    try
-    {
-        validate(options, edit.file.mesh);
-    }
-    catch (const InvalidOption& e)
-    {
-        throw option_error(e, a.input + ": ");
-    }
-
-    edit.handle = union_of(a.handle, edit.file, "--handle");
-    edit.fixed = union_of(a.fixed, edit.file, "--fixed");
-    edit.region = union_of(a.region, edit.file, "--roi");
-    VertexIndices both;
-    std::set_intersection(edit.handle.begin(), edit.handle.end(), edit.fixed.begin(),
-                          edit.fixed.end(), std::back_inserter(both));
-    if (!both.empty())
-        throw InvalidInput("--handle and --fixed overlap in " + std::to_string(both.size()) +
-                           " vertices (first: vertex " + std::to_string(both.front()) + ")");
-    edit.transform = HandleTransform::rotation_about(
-        rotation.axis, rotation.degrees, pivot.at(positions(edit.file.mesh), edit.handle), translation);
+    options::ResolvedEdit placed = options::resolve_edit(words, edit.file, options, a.input, options::Naming::Flag);
+    edit.handle = std::move(placed.handle);
+    edit.fixed = std::move(placed.fixed);
+    edit.region = std::move(placed.region);
+    edit.transform = placed.transform;
+    const MeshReport& report = placed.report;
 
     for (const auto& notice : edit.file.notices)
         log.line("note: " + notice);

@@ -2,6 +2,8 @@
 // What every editing command shares: the input mesh, the handle and fixed selections, the handle
 // transform and the deformation options, as options on the command line and as a loaded edit.
 
+#include "options/edit_table.h"
+
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
@@ -16,29 +18,26 @@
 
 namespace lapdeform::cli {
 
-/// The command-line words of an edit, before they are checked: the edit's own (input,
-/// selections, transform) and the option table's, as given.
+/// The command-line words of an edit, before they are checked: the input, the edit table's words
+/// and the option table's options, as given.
 struct EditArguments
 {
     std::string input;
-    std::vector<std::string> handle;
-    std::vector<std::string> fixed;
-    std::vector<std::string> region;
-    std::string rotate;
-    std::string pivot = "origin";
-    std::string translate;
-    std::string non_manifold = "split";
     bool quiet = false;
     std::string command;  ///< the subcommand's name ("deform"), set by `add_edit_options`
+    options::EditTexts words;  ///< the edit table's words given: key → one text per occurrence
     std::map<std::string, std::string, std::less<>> given;  ///< the table's options given on the
                                                             ///< command line: key → text
 
     /// The text given for the table's option `key` ("weights", "preset"), or "".
     std::string text(std::string_view key) const;
+    /// The edit words, parsed (`options::edit_words_from`).
+    /// \throw InvalidInput naming the flag and its value when it does not parse.
+    options::EditWords edit_words() const;
 };
 
-/// Adds the input positional, the edit's selections (and, but for `field`, its transform and
-/// `--roi`), and the option table's options that `command` takes.
+/// Adds the input positional, the edit table's words and the option table's options that
+/// `command` takes.
 void add_edit_options(CLI::App& command, EditArguments& arguments);
 
 /// The deformation options an edit asks for: the defaults or `--preset report`, then every option
@@ -74,10 +73,10 @@ struct Edit
     double load_ms = 0.0;
 };
 
-/// Parses the transform, loads the mesh, checks what the options ask of it (`--preserve-volume`
-/// a closed mesh), resolves the selections (each the union of its `--handle` / `--fixed` words)
-/// and checks they do not overlap. Prints the load line and the
-/// reader's notes only once everything is checked, so that a refused edit prints one line.
+/// Parses the edit words, loads the mesh and places the edit on it (`options::resolve_edit`:
+/// the mesh checked, what the options ask of it, the selections, the transform). Prints the load
+/// line and the reader's notes only once everything is checked, so that a refused edit prints
+/// one line.
 /// \throw InvalidInput or IoError naming the option or file.
 Edit load_edit(const EditArguments& arguments, const Log& log);
 

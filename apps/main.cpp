@@ -65,6 +65,7 @@ int main(int argc, char** argv)
     lapdeform::cli::add_field_command(app);
     lapdeform::cli::add_check_command(app);
     lapdeform::cli::add_bench_command(app);
+    lapdeform::cli::add_batch_command(app);
     lapdeform::cli::add_generate_command(app);
     lapdeform::cli::add_graph_command(app);
     lapdeform::cli::add_render_command(app);

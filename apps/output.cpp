@@ -54,25 +54,6 @@ double median(std::vector<double> values)
     return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + mid));
 }
 
-std::vector<fs::path> frame_paths(const fs::path& output, int frames)
-{
-    if (frames <= 1)
-        return {output};
-    int digits = 3;
-    for (int n = frames - 1; n >= 1000; n /= 10)
-        ++digits;
-    std::vector<fs::path> paths;
-    for (int k = 0; k < frames; ++k)
-    {
-        std::string number = std::to_string(k);
-        number.insert(0, static_cast<std::size_t>(digits) - number.size(), '0');
-        fs::path p = output;
-        p.replace_filename(output.stem().string() + "_" + number + output.extension().string());
-        paths.push_back(p);
-    }
-    return paths;
-}
-
 namespace {
 
 // The path with `.`, `..` and links resolved as far as it exists.

@@ -2,6 +2,7 @@
 // What the driver's commands share for their output: paths, all-or-nothing writes, timing and
 // formatting.
 
+#include "options/edit_table.h"
 #include "options/option_table.h"
 
 #include <nlohmann/json_fwd.hpp>
@@ -36,9 +37,7 @@ std::string format_json(const nlohmann::json& json);
 /// The median of `values` (the mean of the middle two for an even count); 0 when empty.
 double median(std::vector<double> values);
 
-/// `output` itself for one frame; for N > 1, "name_0007.ext" with as many digits as N − 1 needs
-/// (at least three).
-std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& output, int frames);
+using options::frame_paths;  ///< the output files of an edit of N frames
 
 /// The files one command writes, checked before any work and written all or none.
 ///

@@ -30,18 +30,14 @@ void run(const ViewArguments& a)
     const Log log(a.edit.quiet);
     Session session;
     session.input = a.edit.input;
-    session.handle = a.edit.handle;
-    session.fixed = a.edit.fixed;
+    const options::EditWords words = a.edit.edit_words();
+    session.handle = words.handle;
+    session.fixed = words.fixed;
     session.options = deformation_options(a.edit);
-    if (!a.edit.rotate.empty())
-    {
-        const Rotation r = parse_rotation("--rotate", a.edit.rotate);
-        session.axis = r.axis;
-        session.degrees = r.degrees;
-    }
-    if (!a.edit.translate.empty())
-        session.translation = parse_vec3("--translate", a.edit.translate);
-    session.pivot = a.edit.pivot;
+    session.axis = words.rotate.axis;
+    session.degrees = words.rotate.degrees;
+    session.translation = words.translate;
+    session.pivot = options::find_edit_key("pivot")->print(words);
     // The whole script is read before the mesh: a mistyped line costs no load and no window.
     std::optional<Script> script;
     if (!a.script.empty())
@@ -76,7 +72,6 @@ void add_view_command(CLI::App& app)
                 "Example: xvfb-run -s '-screen 0 1280x720x24' lapdeform view creature.obj "
                 "--handle group:head --script edit.txt");
     add_edit_options(*cmd, args->edit);
-    cmd->get_option("--handle")->required(false);
     cmd->add_option("--script", args->script,
                     "Run these commands, one a frame, then quit (for tests and measurements)");
     cmd->callback([args] { run(*args); });

@@ -2,8 +2,12 @@
 # package in python/lapdeform. In the build tree the package is laid out in
 # ${CMAKE_CURRENT_BINARY_DIR}/lapdeform, so PYTHONPATH=build/python imports it.
 # The option table the driver reads its options from: the module's keywords are its keys.
+# The batch runner behind `lapdeform.batch` is the driver's too (apps/batch).
 if(NOT TARGET lapdeform_options)
   add_subdirectory(${PROJECT_SOURCE_DIR}/apps/options ${CMAKE_CURRENT_BINARY_DIR}/options)
+endif()
+if(NOT TARGET lapdeform_batch)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/apps/batch ${CMAKE_CURRENT_BINARY_DIR}/batch)
 endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
@@ -12,9 +16,9 @@ pybind11_add_module(lapdeform_python MODULE src/module.cpp)
 set_target_properties(lapdeform_python PROPERTIES
   OUTPUT_NAME _lapdeform
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lapdeform)
-target_link_libraries(lapdeform_python PRIVATE lapdeform::lapdeform lapdeform::options lapdeform_warnings)
+target_link_libraries(lapdeform_python PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch lapdeform_warnings)
 
-set(python_sources __init__.py py.typed)
+set(python_sources __init__.py _batch.py py.typed)
 foreach(file IN LISTS python_sources)
   configure_file(lapdeform/${file} ${CMAKE_CURRENT_BINARY_DIR}/lapdeform/${file} COPYONLY)
 endforeach()

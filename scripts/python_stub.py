@@ -51,7 +51,7 @@ def deform(
     roi: Vertices = None,
     rotate: Rotation = None,
     pivot: Pivot = "origin",
-    translate: Optional[Sequence[float]] = None,
+    translate: Union[str, Sequence[float], None] = None,
     preset: Preset = None,
     **options: Unpack[Options],
 ) -> npt.NDArray[np.float64]: ...
@@ -65,6 +65,21 @@ def strength_field(
     **options: Unpack[Options],
 ) -> Tuple[npt.NDArray[np.float64], npt.NDArray[np.float64]]: ...
 def measure(V: npt.ArrayLike, F: npt.ArrayLike, deformed: npt.ArrayLike, handle: Vertices, targets: npt.ArrayLike) -> dict[str, Any]: ...
+def compare(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    handle: Vertices,
+    *,
+    fixed: Vertices = None,
+    roi: Vertices = None,
+    rotate: Rotation = None,
+    pivot: Pivot = "origin",
+    translate: Union[str, Sequence[float], None] = None,
+    schemes: Sequence[Options],
+    agreement: float = 1e-3,
+    weight_factor: float = 10.0,
+    timed_poses: int = 5,
+) -> list[dict[str, Any]]: ...
 def options() -> list[dict[str, Any]]: ...
 
 class Deformer:
@@ -77,7 +92,7 @@ class Deformer:
         **options: Unpack[Options],
     ) -> None: ...
     def set_constraints(self, handle: Vertices, fixed: Vertices = None, roi: Vertices = None) -> None: ...
-    def deform(self, *, rotate: Rotation = None, pivot: Pivot = "origin", translate: Optional[Sequence[float]] = None) -> npt.NDArray[np.float64]: ...
+    def deform(self, *, rotate: Rotation = None, pivot: Pivot = "origin", translate: Union[str, Sequence[float], None] = None) -> npt.NDArray[np.float64]: ...
     def deform_with(self, transforms: npt.ArrayLike, handle_targets: npt.ArrayLike, fixed_targets: Optional[npt.ArrayLike] = None) -> npt.NDArray[np.float64]: ...
     def measure(self, deformed: npt.ArrayLike, targets: npt.ArrayLike) -> dict[str, Any]: ...
     @property

@@ -5,6 +5,9 @@ include(GoogleTest)
 if(NOT TARGET lapdeform_options)
   add_subdirectory(${PROJECT_SOURCE_DIR}/apps/options ${CMAKE_CURRENT_BINARY_DIR}/options)
 endif()
+if(NOT TARGET lapdeform_batch)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/apps/batch ${CMAKE_CURRENT_BINARY_DIR}/batch)
+endif()
 
 add_executable(lapdeform_tests
   laplacian_test.cpp
@@ -24,6 +27,7 @@ add_executable(lapdeform_tests
   meshes_test.cpp
   names_test.cpp
   option_table_test.cpp
+  batch_test.cpp
   readme_test.cpp
   colormap_test.cpp
   validation_test.cpp
@@ -39,7 +43,7 @@ add_executable(lapdeform_tests
   curve_test.cpp
   curve_driver_test.cpp
 )
-target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
+target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 # Some units below the public headers (lib/src/detail) have tests of their own.
 target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(lapdeform_tests PRIVATE

@@ -10,12 +10,17 @@ option is one of the driver's options, by the same table: ``weights="cotan"``,
     V2 = lapdeform.deform(V, F, groups["head"], rotate=("x", -15), preset="report")
     lapdeform.write_mesh("raised.obj", V2, F)
 
+``lapdeform.batch(manifest, client=None)`` runs a manifest of edits (the driver's ``lapdeform
+batch``) on a dask.distributed cluster, one task per factorisation.
+
 Errors are ``ValueError`` for bad input, ``OSError`` for files, ``ArithmeticError`` when a
 factorisation or solve fails, each with the library's one-line message.
 """
 
+from ._batch import batch
 from ._lapdeform import (
     Deformer,
+    compare,
     deform,
     measure,
     options,
@@ -26,6 +31,8 @@ from ._lapdeform import (
 
 __all__ = [
     "Deformer",
+    "batch",
+    "compare",
     "deform",
     "measure",
     "options",

@@ -2,15 +2,20 @@
 // by the same table (apps/options): a keyword is an entry's key, its value the text the driver
 // takes (numbers and booleans are spelled as the driver would spell them).
 
+#include "batch/batch.h"
+#include "options/edit_table.h"
 #include "options/option_table.h"
 
 #include <lapdeform/arrays.h>
+#include <lapdeform/compare.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/metrics.h>
 #include <lapdeform/selection.h>
 #include <lapdeform/strength_field.h>
+
+#include <nlohmann/json.hpp>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -21,6 +26,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace py = pybind11;
@@ -189,33 +195,40 @@ Vec3 to_vec3(const py::handle& object, const char* name)
     return {v[0], v[1], v[2]};
 }
 
+// A word of the edit table from its text, as a manifest or the driver reads it.
+options::EditWords edit_word(const char* key, const std::string& text)
+{
+    return options::edit_words_from({{key, {text}}}, "", options::Naming::Key);
+}
+
 // rotate = ("x", 15), ((ax, ay, az), degrees) or "x:15"; pivot = "origin", "centroid", "X,Y,Z"
-// or (x, y, z), over the rest positions P; translate = (dx, dy, dz).
+// or (x, y, z), over the rest positions P; translate = (dx, dy, dz) or "DX,DY,DZ".
 HandleTransform to_transform(const py::handle& rotate, const py::handle& pivot,
                              const py::handle& translate, const Positions& P,
                              const VertexIndices& handle)
 {
     options::Rotation r;
     if (py::isinstance<py::str>(rotate))
-        r = options::parse_rotation("rotate", rotate.cast<std::string>());
+        r = edit_word("rotate", rotate.cast<std::string>()).rotate;
     else if (!rotate.is_none())
     {
         const auto pair = rotate.cast<py::tuple>();
         if (pair.size() != 2)
             refuse("rotate: expected (axis, degrees), e.g. (\"x\", 15) or ((0, 0, 1), 30)");
         if (py::isinstance<py::str>(pair[0]))
-            r = options::parse_rotation(
-                "rotate", pair[0].cast<std::string>() + ":" + options::format_exact(pair[1].cast<double>()));
+            r = edit_word("rotate", pair[0].cast<std::string>() + ":" + options::format_exact(pair[1].cast<double>()))
+                    .rotate;
         else
         {
             r.axis = to_vec3(pair[0], "rotate");
             r.degrees = pair[1].cast<double>();
         }
     }
-    const Vec3 c = py::isinstance<py::str>(pivot)
-                       ? options::parse_pivot("pivot", pivot.cast<std::string>()).at(P, handle)
-                       : to_vec3(pivot, "pivot");
-    const Vec3 t = translate.is_none() ? Vec3::Zero() : to_vec3(translate, "translate");
+    const Vec3 c = py::isinstance<py::str>(pivot) ? edit_word("pivot", pivot.cast<std::string>()).pivot.at(P, handle)
+                                                  : to_vec3(pivot, "pivot");
+    const Vec3 t = translate.is_none()                ? Vec3::Zero()
+                   : py::isinstance<py::str>(translate) ? edit_word("translate", translate.cast<std::string>()).translate
+                                                        : to_vec3(translate, "translate");
     return HandleTransform::rotation_about(r.axis, r.degrees, c, t);
 }
 
@@ -357,6 +370,119 @@ py::list option_list()
     return list;
 }
 
+// Every option of `o` as the driver spells it, by key (the report's `options`, as text).
+py::dict options_dict(const DeformationOptions& o)
+{
+    py::dict d;
+    for (const options::OptionSpec& s : options::option_table())
+        if (s.print)
+            d[py::str(std::string(s.key))] = s.print(o);
+    return d;
+}
+
+// `lapdeform::compare` on arrays: one edit, several schemes (each a dict of keywords), measured
+// alike; a dict per scheme.
+py::list compare_schemes(const py::handle& V, const py::handle& F, const py::handle& handle, const py::handle& fixed,
+                         const py::handle& roi, const py::handle& rotate, const py::handle& pivot,
+                         const py::handle& translate, const py::list& schemes, double agreement,
+                         double weight_factor, int timed_poses)
+{
+    const Mesh mesh = mesh_from_arrays(to_positions(V, "V"), to_faces(F));
+    ComparisonEdit edit;
+    edit.handle = to_indices(handle, "handle", mesh);
+    edit.fixed = to_indices(fixed, "fixed", mesh);
+    edit.region = to_indices(roi, "roi", mesh);
+    edit.transform = to_transform(rotate, pivot, translate, positions(mesh), edit.handle);
+    std::vector<DeformationOptions> options;
+    for (const py::handle& scheme : schemes)
+    {
+        if (!py::isinstance<py::dict>(scheme))
+            refuse("schemes: expected a dict of options per scheme, e.g. {\"weights\": \"uniform\"}");
+        std::map<std::string, std::string, std::less<>> given;
+        for (const auto& [key, value] : scheme.cast<py::dict>())
+            given[key.cast<std::string>()] = spelled(value);
+        options.push_back(options::options_from(given, "", options::Naming::Key));
+    }
+    ComparisonOptions protocol;
+    protocol.agreement = agreement;
+    protocol.weight_factor = weight_factor;
+    protocol.timed_poses = timed_poses;
+    ComparisonTable table;
+    {
+        py::gil_scoped_release release;
+        table = compare(mesh, edit, options, protocol);
+    }
+    py::list rows;
+    for (const ComparisonRow& row : table.rows)
+    {
+        py::dict d;
+        d["options"] = options_dict(row.options);
+        d["metrics"] = metrics_dict(row.metrics);
+        d["setup_ms"] = row.setup_ms;
+        d["pose_ms"] = row.pose_ms;
+        rows.append(d);
+    }
+    return rows;
+}
+
+// A batch's plan for the client: the shard's groups, each a list of (index, line, text) of its
+// edits (what a worker reads back with `batch::parse_edit`), and the refused edits' results.
+py::dict batch_plan(const std::string& path, int shard_index, int shard_count)
+{
+    const batch::Shard shard =
+        batch::parse_shard("shard", std::to_string(shard_index) + "/" + std::to_string(shard_count));
+    const batch::Manifest manifest = batch::read_manifest(path);
+    py::list groups;
+    const auto grouped = batch::group_edits(manifest);
+    for (std::size_t g = 0; g < grouped.size(); ++g)
+    {
+        if (!batch::in_shard(g, shard))
+            continue;
+        py::list items;
+        for (std::size_t i : grouped[g])
+        {
+            const batch::EditRequest& r = manifest.edits[i];
+            items.append(py::make_tuple(r.index, r.line, r.text));
+        }
+        groups.append(items);
+    }
+    py::list refused;
+    if (shard.index == 0)
+        for (const batch::EditRequest& r : manifest.edits)
+            if (!r.error.empty())
+                refused.append(py::make_tuple(r.index, batch::to_json(batch::refused(r)).dump()));
+    py::dict plan;
+    plan["folder"] = manifest.folder.string();
+    plan["edits"] = manifest.edits.size();
+    plan["groups"] = groups;
+    plan["refused"] = refused;
+    return plan;
+}
+
+// One group of a plan, run by the same code as the driver's `batch`: (index, result as JSON).
+py::list batch_run_group(const std::string& folder,
+                         const std::vector<std::tuple<std::size_t, std::size_t, std::string>>& items)
+{
+    std::vector<batch::EditRequest> requests;
+    for (const auto& [index, line, text] : items)
+    {
+        requests.push_back(batch::parse_edit(text, line, folder));
+        requests.back().index = index;
+    }
+    for (const batch::EditRequest& r : requests)
+        if (!r.error.empty() || r.group_key != requests.front().group_key)
+            throw InvalidInput("line " + std::to_string(r.line) + ": not an edit of this group");
+    std::vector<batch::EditResult> results;
+    {
+        py::gil_scoped_release release;
+        results = batch::run_group(requests);
+    }
+    py::list out;
+    for (const batch::EditResult& r : results)
+        out.append(py::make_tuple(r.index, batch::to_json(r).dump()));
+    return out;
+}
+
 }  // namespace
 
 }  // namespace lapdeform::python
@@ -487,6 +613,23 @@ PYBIND11_MODULE(_lapdeform, m)
         py::arg("V"), py::arg("F"), py::arg("deformed"), py::arg("handle"), py::arg("targets"),
         "The comparison metrics of a deformation (handle error, detail residual, volume ratio, "
         "distortions, ARAP energy) as a dict; targets (|H|, 3) in the order of the sorted handle.");
+
+    m.def("compare", &compare_schemes, py::arg("V"), py::arg("F"), py::arg("handle"), py::kw_only(),
+          py::arg("fixed") = py::none(), py::arg("roi") = py::none(), py::arg("rotate") = py::none(),
+          py::arg("pivot") = "origin", py::arg("translate") = py::none(), py::arg("schemes"),
+          py::arg("agreement") = 1e-3, py::arg("weight_factor") = 10.0, py::arg("timed_poses") = 5,
+          "One edit under several schemes, measured alike (lapdeform::compare, the driver's "
+          "compare): schemes is a list of dicts of option keywords ({\"weights\": \"uniform\"}, "
+          "{\"method\": \"vgl\"}); the constraint weights are raised by weight_factor until every "
+          "scheme's handle RMS error agrees to agreement (of the bounding-box diagonal). Returns "
+          "one dict per scheme: options (every option as the driver spells it, with the weights "
+          "settled on), metrics (as lapdeform.measure), setup_ms and pose_ms (the median of "
+          "timed_poses poses).");
+
+    m.def("_batch_plan", &batch_plan, py::arg("manifest"), py::arg("shard_index") = 0, py::arg("shard_count") = 1,
+          "A manifest's groups of edits (lapdeform.batch runs them).");
+    m.def("_batch_run_group", &batch_run_group, py::arg("folder"), py::arg("edits"),
+          "Runs one group of a batch plan; returns (index, result as JSON) per edit.");
 
     m.def("options", &option_list,
           "The deformation options: a list of dicts with key, flag, help, default, choices, "

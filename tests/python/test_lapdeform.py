@@ -168,3 +168,30 @@ def test_the_readme_example_runs_as_shown(tmp_path):
     assert 0.9 < volume_ratio < 1.1
     V, F, _ = lapdeform.read_mesh(str(tmp_path / "creature_raised.ply"))
     assert V.shape == (5762, 3)
+
+
+def test_compare_measures_every_scheme_as_the_session_does(bar):
+    V, F, groups = bar
+    schemes = [{"weights": "uniform"}, {"weights": "cotan", "interp": "blend"}]
+    rows = lapdeform.compare(V, F, groups["right_end"], fixed=groups["left_end"], rotate=("z", 30),
+                             pivot="centroid", schemes=schemes, timed_poses=1)
+    assert [r["options"]["weights"] for r in rows] == ["uniform", "cotan"]
+    assert rows[1]["options"]["interp"] == "blend"
+    # The protocol raises both schemes' weights alike until their handle errors agree.
+    assert rows[0]["options"]["handle_weight"] == rows[1]["options"]["handle_weight"]
+    errors = [r["metrics"]["handle_error_rms"] for r in rows]
+    assert abs(errors[0] - errors[1]) <= 1e-3 * diagonal(V)
+    # Each row is what a session with its settled options gives.
+    for row, scheme in zip(rows, schemes):
+        options = {k: v for k, v in row["options"].items() if k in ("weights", "interp", "handle_weight", "fixed_weight")}
+        session = lapdeform.Deformer(V, F, **options)
+        session.set_constraints(groups["right_end"], fixed=groups["left_end"])
+        X = session.deform(rotate=("z", 30), pivot="centroid")
+        c = V[groups["right_end"]].mean(axis=0)
+        a = np.radians(30)
+        R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
+        targets = (V[session.handle] - c) @ R.T + c
+        assert session.measure(X, targets)["handle_error_rms"] == pytest.approx(
+            row["metrics"]["handle_error_rms"], rel=1e-9, abs=EXACT * diagonal(V))
+    with pytest.raises(ValueError, match="schemes"):
+        lapdeform.compare(V, F, groups["right_end"], schemes=["uniform"])
