@@ -28,8 +28,16 @@ struct BatchArguments
 void run(const BatchArguments& a)
 {
     const batch::Shard shard = batch::parse_shard("--shard", a.shard);
-    if (!a.report.empty() && std::filesystem::path(a.report).extension() != ".json")
-        throw InvalidInput("--report '" + a.report + "': the report is written as JSON (.json)");
+    if (!a.report.empty())
+    {
+        // Checked before any edit runs, as every command checks its outputs.
+        const std::filesystem::path report = std::filesystem::absolute(a.report);
+        if (report.extension() != ".json")
+            throw InvalidInput("--report '" + a.report + "': the report is written as JSON (.json)");
+        if (!std::filesystem::is_directory(report.parent_path()))
+            throw InvalidInput("--report '" + a.report + "': the directory " + report.parent_path().string() +
+                               " does not exist");
+    }
     const auto start = Clock::now();
     const batch::Manifest manifest = batch::read_manifest(a.manifest);
     const auto groups = batch::group_edits(manifest);

@@ -346,6 +346,9 @@ TEST_F(BatchDriver, AManifestThatCannotBeReadIsOneLine)
     EXPECT_EQ(o.stderr_lines(), 1) << o.err;
     EXPECT_NE(o.err.find("none.jsonl: cannot read the manifest"), std::string::npos) << o.err;
     EXPECT_EQ(run("batch none.jsonl --shard 2/2").exit_code, 1);
+    const test::Outcome report = run("batch none.jsonl --report missing/r.json");
+    EXPECT_EQ(report.exit_code, 1);
+    EXPECT_NE(report.err.find("--report 'missing/r.json': the directory"), std::string::npos) << report.err;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@ constraint set, one set of options); each group is one task, run on a worker by 
 code as the driver's, so the outputs are the driver's bytes.
 """
 
+import json
 import os
 
 from . import _lapdeform
@@ -14,7 +15,6 @@ from . import _lapdeform
 
 def _run_group(folder, edits):
     """One task: a group of (index, line, text) edits, run on the worker's copy of the module."""
-    import json
     return [(index, json.loads(text)) for index, text in _lapdeform._batch_run_group(folder, edits)]
 
 
@@ -34,8 +34,6 @@ def batch(manifest, client=None, *, shard=None):
     ``deform`` and ``write`` of the edit). A failing edit does not stop the others. Raises OSError
     when the manifest cannot be read, ValueError for a bad shard.
     """
-    import json
-
     index, count = shard if shard is not None else (0, 1)
     plan = _lapdeform._batch_plan(os.fspath(manifest), index, count)
     results = {i: json.loads(text) for i, text in plan["refused"]}
