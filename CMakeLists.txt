@@ -46,6 +46,10 @@ if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON OR LA
    LAPDEFORM_BUILD_FUZZ)
   add_subdirectory(options)
 endif()
+# Batches of edits by the option table's spellings: the driver's `batch` and `lapdeform.batch`.
+if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON)
+  add_subdirectory(apps/batch)
+endif()
 if(LAPDEFORM_BUILD_APPS)
   add_subdirectory(apps)
 endif()

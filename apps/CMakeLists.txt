@@ -27,6 +27,7 @@ add_executable(lapdeform_driver
   field_command.cpp
   generate_command.cpp
   check_command.cpp
+  batch_command.cpp
   bench_command.cpp
   graph_command.cpp
 )
@@ -64,5 +65,5 @@ else()
   endif()
 endif()
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
-target_link_libraries(lapdeform_driver PRIVATE lapdeform_cli lapdeform_warnings)
+target_link_libraries(lapdeform_driver PRIVATE lapdeform_cli lapdeform::batch lapdeform_warnings)
 install(TARGETS lapdeform_driver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -22,14 +22,10 @@ namespace lapdeform::cli {
 
 namespace {
 
-// Beyond this an animation is a mistake in the arguments, not a session.
-constexpr int kMaxFrames = 10000;
-
 struct DeformArguments
 {
     EditArguments edit;
     std::string output;
-    int frames = 1;
     std::string report;
     std::string field_out;
     std::string picture;
@@ -37,21 +33,22 @@ struct DeformArguments
 };
 
 // The report's "options": the deformation options and the edit's own (selections, transform).
-nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const HandleTransform& t)
+nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const options::EditWords& w,
+                         const HandleTransform& t)
 {
     const Vec3 axis = t.rotation.axis();
     nlohmann::json j = options_json(o);
     j.update({
         {"preset", a.edit.text("preset").empty() ? "none" : a.edit.text("preset")},
-        {"roi", a.edit.region},
-        {"handle", a.edit.handle},
-        {"fixed", a.edit.fixed},
+        {"roi", w.roi},
+        {"handle", w.handle},
+        {"fixed", w.fixed},
         {"rotate_axis", {axis.x(), axis.y(), axis.z()}},
         {"rotate_degrees", t.rotation.angle() * 180.0 / EIGEN_PI},
         {"pivot", {t.pivot.x(), t.pivot.y(), t.pivot.z()}},
         {"translate", {t.translation.x(), t.translation.y(), t.translation.z()}},
-        {"non_manifold", a.edit.non_manifold},
-        {"frames", a.frames},
+        {"non_manifold", options::find_edit_key("non_manifold")->print(w)},
+        {"frames", w.frames},
     });
     return j;
 }
@@ -60,12 +57,11 @@ void run(DeformArguments a, const CLI::App& command)
 {
     Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit);
-    if (a.frames < 1 || a.frames > kMaxFrames)
-        throw InvalidInput("--frames: must be between 1 and " + std::to_string(kMaxFrames));
+    const options::EditWords words = a.edit.edit_words();
 
     // Every path is checked before any work, so a mistake costs nothing and writes nothing.
     Outputs outputs(a.edit.input);
-    const auto frames = add_frames(outputs, a.output, a.frames, a.report);
+    const auto frames = add_frames(outputs, a.output, words.frames, a.report);
     if (!a.field_out.empty())
     {
         outputs.add(a.field_out, "--field-out", true);
@@ -82,7 +78,7 @@ void run(DeformArguments a, const CLI::App& command)
 
     Edit edit = load_edit(a.edit, log);
     const Mesh& mesh = edit.file.mesh;
-    if (a.edit.rotate.empty() && a.edit.translate.empty())
+    if (a.edit.words.count("rotate") == 0 && a.edit.words.count("translate") == 0)
         log.line("note: neither --rotate nor --translate: the handle stays at rest, so the "
                  "result is the rest mesh (the identity edit)");
     if (!a.picture.empty() && command.count("--picture-view") == 0)
@@ -117,10 +113,10 @@ void run(DeformArguments a, const CLI::App& command)
     Positions last;
     PoseStatistics statistics;  // of the last pose
     Mesh result = mesh;
-    log.begin(Phase::Frames, a.frames);  // a bar on a terminal for a long animation
-    for (int k = 0; k < a.frames; ++k)
+    log.begin(Phase::Frames, words.frames);  // a bar on a terminal for a long animation
+    for (int k = 0; k < words.frames; ++k)
     {
-        const double u = a.frames == 1 ? 1.0 : static_cast<double>(k) / (a.frames - 1);
+        const double u = words.frames == 1 ? 1.0 : static_cast<double>(k) / (words.frames - 1);
         start = Clock::now();
         last = deformer.deform(partial_transform(edit.transform, u), &statistics);
         const Positions& x = last;
@@ -128,12 +124,12 @@ void run(DeformArguments a, const CLI::App& command)
         start = Clock::now();
         write_frame(outputs, frames[k], result, x, edit.file);
         write_ms += milliseconds_since(start);
-        if (a.frames <= 10)
-            log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(a.frames) +
+        if (words.frames <= 10)
+            log.line("deform   pose " + std::to_string(k + 1) + "/" + std::to_string(words.frames) +
                      " in " + format_ms(pose_ms.back()) + " -> " + frames[k].string());
-        log.advance(static_cast<double>(k + 1) / a.frames);
+        log.advance(static_cast<double>(k + 1) / words.frames);
     }
-    log.end(true, {{"frames", static_cast<double>(a.frames)}});
+    log.end(true, {{"frames", static_cast<double>(words.frames)}});
     const double median_ms = median(pose_ms);
     if (options.rotation_iterations > 0)
         log.line("refine   " + std::to_string(statistics.iterations) + " iterations, last step " +
@@ -152,8 +148,8 @@ void run(DeformArguments a, const CLI::App& command)
         outputs.write(a.picture, [&](const auto& to) { write_picture(to, picture); });
         log.line("picture  before and after, viewed from " + a.picture_arguments.view + " -> " + a.picture);
     }
-    if (a.frames > 10)
-        log.line("deform   " + std::to_string(a.frames) + " poses, median " + format_ms(median_ms) +
+    if (words.frames > 10)
+        log.line("deform   " + std::to_string(words.frames) + " poses, median " + format_ms(median_ms) +
                  " -> " + frames.front().string() + " … " + frames.back().string());
 
     if (!a.report.empty())
@@ -173,7 +169,7 @@ void run(DeformArguments a, const CLI::App& command)
             {"handle_count", edit.handle.size()},
             {"fixed_count", edit.fixed.size()},
             {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
-            {"options", edit_json(options, a, edit.transform)},
+            {"options", edit_json(options, a, words, edit.transform)},
             {"graph", deformer.graph() ? graph_json(deformer.graph()->statistics) : nlohmann::json()},
             {"solver",
              {{"backend", to_string(deformer.solver().kind())},
@@ -227,10 +223,6 @@ void add_deform_command(CLI::App& app)
                     "Output mesh; its extension picks the format; with --frames N, a zero-padded "
                     "frame number goes before the extension")
         ->required();
-    cmd->add_option("--frames", args->frames,
-                    "Poses from the identity to the full transform, on one factorisation "
-                    "(at most 10000)")
-        ->capture_default_str();
     cmd->add_option("--report", args->report,
                     "Write a JSON report of counts, options, timings and the last pose's metrics");
     cmd->add_option("--field-out", args->field_out,

@@ -39,15 +39,16 @@ void run(const ViewArguments& a)
     }
 
     Edit edit = load_edit(a.edit, log);  // parses the transform, checks the selections as deform does
+    const options::EditWords words = a.edit.edit_words();
     Session session;
     session.input = a.edit.input;
-    session.handle = a.edit.handle;
-    session.fixed = a.edit.fixed;
+    session.handle = words.handle;
+    session.fixed = words.fixed;
     session.options = deformation_options(a.edit);
     session.axis = edit.rotation.axis;
     session.degrees = edit.rotation.degrees;
     session.translation = edit.translation;
-    session.pivot = a.edit.pivot;
+    session.pivot = options::find_edit_key("pivot")->print(words);
     Model model(std::move(edit.file), session, std::move(edit.handle), std::move(edit.fixed));
     if (!model.ok())
         throw InvalidInput("--handle/--fixed: " + model.status());
@@ -73,8 +74,6 @@ void add_view_command(CLI::App& app)
                 "Example: xvfb-run -s '-screen 0 1280x720x24' lapdeform view creature.obj "
                 "--handle group:head --script edit.txt");
     add_edit_options(*cmd, args->edit);
-    cmd->get_option("--handle")->required(false);
-    cmd->remove_option(cmd->get_option("--roi"));  // the model's sessions move the whole mesh
     cmd->add_option("--script", args->script,
                     "Run these commands, one a frame, then quit (for tests and measurements)");
     cmd->callback([args] { run(*args); });
