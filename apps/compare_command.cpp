@@ -121,10 +121,13 @@ void run(const CompareArguments& a, const CLI::App& command)
             throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
         check_picture(a.picture_arguments, "--picture");
     }
+    // A row's scheme: its weights, interpolation and method, joined by `separator`.
+    const auto scheme_name = [&](std::size_t row, const std::string& separator) {
+        return rows.names[row] + separator + std::string(to_string(rows.options[row].interpolation)) +
+               separator + std::string(to_string(rows.options[row].method));
+    };
     const auto mesh_path = [&](std::size_t row) {
-        return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + rows.names[row] + "_" +
-                                      std::string(to_string(rows.options[row].interpolation)) + "_" +
-                                      std::string(to_string(rows.options[row].method)) + ".obj");
+        return fs::path(a.out_dir) / (fs::path(a.edit.input).stem().string() + "_" + scheme_name(row, "_") + ".obj");
     };
     if (!a.out_dir.empty())
     {
@@ -155,8 +158,7 @@ void run(const CompareArguments& a, const CLI::App& command)
     protocol.progress = &log;
     std::vector<std::string> schemes;  // as the rows' mesh files name them
     for (std::size_t r = 0; r < rows.names.size(); ++r)
-        schemes.push_back(rows.names[r] + " " + std::string(to_string(rows.options[r].interpolation)) + " " +
-                          std::string(to_string(rows.options[r].method)));
+        schemes.push_back(scheme_name(r, " "));
     log.name_schemes(std::move(schemes));
     protocol.keep_positions = !a.json.empty() || !a.out_dir.empty() || !a.picture.empty();
     protocol.graph = graph ? &*graph : nullptr;
@@ -192,10 +194,7 @@ void run(const CompareArguments& a, const CLI::App& command)
     {
         Mesh result = edit.file.mesh;
         for (std::size_t r = 0; r < table.rows.size(); ++r)
-        {
-            set_positions(result, table.rows[r].positions);
-            outputs.write(mesh_path(r), [&](const auto& to) { write_mesh(to, result, edit.file); });
-        }
+            write_frame(outputs, mesh_path(r), result, table.rows[r].positions, edit.file);
     }
     if (!a.picture.empty())
     {

@@ -8,6 +8,7 @@
 #include <lapdeform/curve.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/options/names.h>
 
 #include <nlohmann/json.hpp>
 
@@ -29,7 +30,7 @@ struct CurveArguments
     std::vector<std::string> targets;
     std::string view = "front";
     double stroke_radius = 0.0;
-    std::string stroke_pick = "thin";
+    std::string stroke_pick = std::string(to_string(StrokeOptions{}.pick));
     std::string scale = "on";
     std::string report;
 };
@@ -53,8 +54,7 @@ VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const Scree
         }
         if (kind == "stroke")
             return curve_from_stroke(mesh, view, read_polyline(std::filesystem::path(value)),
-                                     {a.stroke_radius, a.stroke_pick == "band" ? StrokePick::Band
-                                                                               : StrokePick::Thin});
+                                     {a.stroke_radius, *from_string<StrokePick>(a.stroke_pick)});
     }
     catch (const InvalidInput& e)
     {
@@ -125,20 +125,12 @@ void run(const CurveArguments& a)
     const Edit edit = load_edit(a.edit, log);
     const Mesh& mesh = edit.file.mesh;
     const VertexIndices curve = parse_curve(a, mesh, options.view);
-    // A fixed selection that reaches the curve (a group sharing its first ring) yields it.
-    VertexIndices fixed;
-    for (int i : edit.fixed)
-        if (std::find(curve.begin(), curve.end(), i) == curve.end())
-            fixed.push_back(i);
-    if (fixed.size() < edit.fixed.size())
-        log.line("note: " + std::to_string(edit.fixed.size() - fixed.size()) +
-                 " vertices of --fixed are on the curve and follow it");
     auto start = Clock::now();
     std::optional<CurveDeformer> session;
     try
     {
         session.emplace(mesh, options, &log);
-        session->set_curves({curve}, fixed);
+        session->set_curves({curve}, edit.fixed);
     }
     catch (const InvalidInput& e)
     {
@@ -146,6 +138,10 @@ void run(const CurveArguments& a)
     }
     const double setup_ms = milliseconds_since(start);
     const Deformer& deformer = session->deformer();
+    const VertexIndices& fixed = deformer.fixed();
+    if (fixed.size() < edit.fixed.size())
+        log.line("note: " + std::to_string(edit.fixed.size() - fixed.size()) +
+                 " vertices of --fixed are on the curve and follow it");
     log.line("setup    curve of " + std::to_string(curve.size()) + " vertices, " +
              std::to_string(deformer.unknowns()) + " unknowns factored in " + format_ms(setup_ms));
 
@@ -230,9 +226,15 @@ void add_curve_command(CLI::App& app)
                     "Screen distance of a stroke's vertices, mesh units (0: the mean edge, half of "
                     "it for band)")
         ->capture_default_str();
-    cmd->add_option("--stroke-pick", args->stroke_pick,
-                    "A stroke's vertices: thin (one a step) or band (all within the radius)")
-        ->check(CLI::IsMember({"thin", "band"}))
+    std::vector<std::string> picks;
+    std::string pick_help = "A stroke's vertices:";
+    for (const EnumName& e : enum_names<StrokePick>())
+    {
+        picks.emplace_back(e.name);
+        pick_help += " " + std::string(e.name) + " (" + std::string(e.description) + ")";
+    }
+    cmd->add_option("--stroke-pick", args->stroke_pick, pick_help)
+        ->check(CLI::IsMember(picks))
         ->capture_default_str();
     cmd->add_option("--scale", args->scale, "Local transforms' scale: on, off or clamped:MIN,MAX")
         ->capture_default_str();

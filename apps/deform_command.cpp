@@ -133,7 +133,7 @@ void run(DeformArguments a, const CLI::App& command)
                      " in " + format_ms(pose_ms.back()) + " -> " + frames[k].string());
         log.advance(static_cast<double>(k + 1) / a.frames);
     }
-    log.end(true, {{"frames", static_cast<double>(a.frames)}});
+    log.end(true, {});  // the bar alone: each pose has its line, the median follows
     const double median_ms = median(pose_ms);
     if (options.rotation_iterations > 0)
         log.line("refine   " + std::to_string(statistics.iterations) + " iterations, last step " +

@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <iostream>
 #include <iterator>
 #include <utility>
 
@@ -52,8 +51,9 @@ void add_edit_options(CLI::App& cmd, EditArguments& a)
     cmd.add_option("input", a.input, "Input mesh (.obj, .off, .ply, .stl)")->required();
     // One value per occurrence, every occurrence kept: `--handle A --handle B` is the union, and
     // a positional INPUT after `--handle A` stays the input.
+    // The viewer can start without a handle: it picks one in its window.
     CLI::Option* handle = cmd.add_option("--handle", a.handle, "Handle selection SEL (repeatable: the union)")
-        ->required()
+        ->required(command != options::kView)
         ->expected(1)
         ->allow_extra_args(false)
         ->take_all();
@@ -69,8 +69,9 @@ void add_edit_options(CLI::App& cmd, EditArguments& a)
             ->capture_default_str();
         cmd.add_option("--translate", a.translate, "Handle translation DX,DY,DZ after the rotation");
     }
+    // The field has no region; the viewer's sessions move the whole mesh.
     CLI::Option* region = nullptr;
-    if (command != options::kField)
+    if (command != options::kField && command != options::kView)
         region = cmd.add_option("--roi", a.region,
                                 "Region of interest SEL: only it (and the handle) moves; repeatable")
             ->expected(1)

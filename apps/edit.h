@@ -42,9 +42,10 @@ struct EditArguments
     std::string text(std::string_view key) const;
 };
 
-/// Adds the input positional, the edit's selections (and, but for `field`, its transform and
-/// `--roi`; but for `curve` and `view`, `--sel`, which excludes `--handle`, `--fixed` and
-/// `--roi`), and the option table's options that `command` takes.
+/// Adds the input positional, the edit's selections (`--handle`, required but for `view`;
+/// `--fixed`; `--roi` but for `field` and `view`; `--sel`, which excludes the other three, but
+/// for `curve` and `view`), the transform (but for `field` and `curve`) and the option table's
+/// options that `command` takes.
 void add_edit_options(CLI::App& command, EditArguments& arguments);
 
 /// The deformation options an edit asks for: the defaults or `--preset report`, then every option

@@ -79,8 +79,9 @@ void run(const GraphArguments& a)
     }
     catch (const InvalidOption& e)
     {
-        const options::OptionSpec* s = options::find_field("graph." + e.field());
-        throw InvalidInput((s != nullptr ? std::string(s->flag) : e.field()) + ": " + e.reason());
+        // The table knows the graph's fields by their place in `DeformationOptions`.
+        throw options::option_error(InvalidOption("DeformationOptions", "graph." + e.field(), e.reason()),
+                                    options::Naming::Flag);
     }
     const Log log(a.quiet);
     Outputs outputs(a.input);

@@ -12,7 +12,7 @@ namespace lapdeform::cli {
 
 /// Adds the option table's `VolumetricGraphOptions` options to `cmd` (group "Volumetric
 /// graph"), setting `options`, whose values are the defaults shown in the help. Values that do
-/// not parse or are out of range are parse errors naming the option.
+/// not parse are parse errors naming the option; values out of range are `validate`'s to refuse.
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options);
 
 /// "N surface, N inner-shell, N lattice, N outer-shell points; E edges; C components; built in T".

@@ -73,8 +73,6 @@ void add_view_command(CLI::App& app)
                 "Example: xvfb-run -s '-screen 0 1280x720x24' lapdeform view creature.obj "
                 "--handle group:head --script edit.txt");
     add_edit_options(*cmd, args->edit);
-    cmd->get_option("--handle")->required(false);
-    cmd->remove_option(cmd->get_option("--roi"));  // the model's sessions move the whole mesh
     cmd->add_option("--script", args->script,
                     "Run these commands, one a frame, then quit (for tests and measurements)");
     cmd->callback([args] { run(*args); });

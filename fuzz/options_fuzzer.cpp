@@ -133,11 +133,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 check(std::string_view(e.what()).rfind("--", 0) == 0); // starts with the flag
                 break;
             }
-            validate(parsed);
-            const std::string flags = options::option_flags(parsed);
-            const DeformationOptions again =
-                options::options_from(given_of(flags), command, options::Naming::Flag);
-            check(options::option_flags(again) == flags);
+            // What was accepted validates and reads back from its own flags, or the run stops.
+            try
+            {
+                validate(parsed);
+                const std::string flags = options::option_flags(parsed);
+                const DeformationOptions again =
+                    options::options_from(given_of(flags), command, options::Naming::Flag);
+                check(options::option_flags(again) == flags);
+            }
+            catch (const Error&)
+            {
+                std::abort();
+            }
             break;
         }
         default:
@@ -153,9 +161,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     catch (const InvalidInput& e)
     {
+        // Only the parsers of cases 0 to 4 may refuse their text here.
         static constexpr std::string_view names[] = {"--rotate", "--pivot", "--translate",
                                                      "--falloff", "--handle-weight"};
-        check_refusal(e, names[std::min<std::size_t>(data[0] % 7, 4)], text);
+        const std::size_t parser = data[0] % 7;
+        check(parser < std::size(names));
+        check_refusal(e, names[parser], text);
     }
     return 0;
 }

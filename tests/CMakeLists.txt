@@ -81,9 +81,8 @@ endif()
 if(TARGET lapdeform_render)
   # Mesa's EGL and GLX drivers keep allocations past eglTerminate and exit, which LeakSanitizer
   # reports (with stacks it cannot unwind through the driver): the tests that load them run with
-  # the leak check off (so do the driver's pictures, drawn through them). AddressSanitizer and
-  # UBSan still check them; the rest keep the leak check.
-  set(gl_tests "Render.*:RenderDriver.*:Viewer.*:ProgressDriver.APictureWithoutAViewLooksAlongTheRotationAxis")
+  # the leak check off. AddressSanitizer and UBSan still check them; the rest keep the leak check.
+  set(gl_tests "Render.*:RenderDriver.*:Viewer.*")
   gtest_discover_tests(lapdeform_tests TEST_FILTER "-${gl_tests}" ${mesh_environment}
     DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(lapdeform_tests TEST_FILTER "${gl_tests}"

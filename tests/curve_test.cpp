@@ -627,17 +627,41 @@ TEST(CurveDeformer, PointTargetsAreReachedOneForOne)
         const Vec3 wanted = bar.P.row(bar.curve.back()).transpose() + Vec3(0.0, 1.0, 0.0);
         EXPECT_LE((pose.targets.bottomRows(1).transpose() - wanted).norm(), kRounding);
         const double reached = (pose.positions.row(bar.curve.back()).transpose() - wanted).norm();
-        EXPECT_LE(reached, pose.max_error + kRounding);
         if (mode == ConstraintMode::Hard)
+        {
+            EXPECT_LE(reached, kExact * diagonal(bar.P));
             EXPECT_LE(pose.max_error, kExact * diagonal(bar.P));
+        }
         else
+        {
             EXPECT_LE(reached, kSoftDrag * 1.0) << "the end went most of its way";
+        }
     }
     CurveDeformer session(bar.mesh);
     session.set_curves({bar.curve}, bar.fixed);
     EXPECT_NE(error_of([&] { session.pose_points({polyline({{0, 0}, {1, 1}})}); })
                   .find("one point of 2 or 3 coordinates per vertex"),
               std::string::npos);
+}
+
+// A fixed set that reaches the curve (a group sharing its first ring) yields the curve's
+// vertices: they follow the curve, and the rest of the set stays.
+TEST(CurveDeformer, FixedVerticesOnTheCurveFollowIt)
+{
+    const BarCurve bar;
+    CurveOptions options;
+    options.deformation.constraints = ConstraintMode::Hard;
+    CurveDeformer session(bar.mesh, options);
+    VertexIndices fixed = bar.fixed;
+    fixed.push_back(bar.curve[3]);
+    session.set_curves({bar.curve}, fixed);
+    EXPECT_EQ(session.deformer().fixed(), bar.fixed);
+    const CurvePose bent = session.pose({quarter_arc(1.0, 10)});
+    for (int i : bar.fixed)
+        EXPECT_LE((bent.positions.row(i) - bar.P.row(i)).norm(), kExact * diagonal(bar.P));
+    const Eigen::Index k = 3;
+    EXPECT_LE((bent.positions.row(bar.curve[k]) - bent.targets.row(k)).norm(), kExact * diagonal(bar.P))
+        << "the curve's vertex is where the curve takes it";
 }
 
 TEST(CurveDeformer, BadUseIsRefused)
@@ -648,9 +672,6 @@ TEST(CurveDeformer, BadUseIsRefused)
               std::string::npos);
     EXPECT_NE(
         error_of([&] { session.set_curves({{bar.curve.front()}}); }).find("curve 0 has 1 vertices"),
-        std::string::npos);
-    EXPECT_NE(
-        error_of([&] { session.set_curves({bar.curve}, {bar.curve[3]}); }).find("fixed vertex"),
         std::string::npos);
     session.set_curves({bar.curve}, bar.fixed);
     EXPECT_NE(error_of([&] { session.pose({}); }).find("0 targets for 1 curves"),

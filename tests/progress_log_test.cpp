@@ -186,19 +186,6 @@ TEST_F(ProgressDriver, DegenerateTrianglesUnderUniformWeightsAreNoCotangentWarni
     EXPECT_EQ(uniform.err, "");
 }
 
-TEST_F(ProgressDriver, APictureWithoutAViewLooksAlongTheRotationAxis)
-{
-    const Outcome r = run("deform creature.obj -o out.obj --handle group:head --rotate x:-15 --picture p.png");
-    if (r.exit_code != 0 && r.err.find("render") != std::string::npos && !fs::exists(dir_ / "p.png"))
-        GTEST_SKIP() << "this lapdeform draws no pictures: " << r.err;
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    // The x axis: the camera at azimuth 90° (from +x), elevation 0.
-    EXPECT_NE(r.err.find("picture  before and after, viewed from 90,0 -> p.png"), std::string::npos) << r.err;
-    const Outcome given = run("deform creature.obj -o out.obj --handle group:head --rotate x:-15 "
-                              "--picture p.png --picture-view top");
-    EXPECT_NE(given.err.find("viewed from top -> p.png"), std::string::npos) << given.err;
-}
-
 TEST(ProgressViews, TheViewOfAnEditFollowsItsMotion)
 {
     EXPECT_EQ(cli::view_of_edit(HandleTransform()), "front");

@@ -23,13 +23,7 @@
 namespace
 {
 
-std::string read_text(const std::filesystem::path& p)
-{
-    std::ifstream in(p, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
+using lapdeform::test::read_text;
 
 // The anchors of docs/method.md: GitHub's ids of its (ASCII) headings (lower case, punctuation
 // dropped, spaces as hyphens) and explicit `<a id="…">` ids.

@@ -419,6 +419,17 @@ TEST_F(RenderDriver, DeformPictureIsBeforeAndAfter)
     EXPECT_EQ(image.height, 400);
 }
 
+TEST_F(RenderDriver, APictureWithoutAViewLooksAlongTheRotationAxis)
+{
+    const test::Outcome r = run("deform creature.obj -o out.obj --handle group:head --rotate x:-15 --picture p.png");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // The x axis: the camera at azimuth 90° (from +x), elevation 0.
+    EXPECT_NE(r.err.find("picture  before and after, viewed from 90,0 -> p.png"), std::string::npos) << r.err;
+    const test::Outcome given = run("deform creature.obj -o out.obj --handle group:head --rotate x:-15 "
+                                    "--picture p.png --picture-view top");
+    EXPECT_NE(given.err.find("viewed from top -> p.png"), std::string::npos) << given.err;
+}
+
 TEST_F(RenderDriver, RenderDrawsAFieldWithItsLegend)
 {
     ASSERT_EQ(run("field creature.obj --handle group:head --falloff sigmoid -o field.ply -q").exit_code, 0);

@@ -10,6 +10,7 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/selection.h>
 #include <lapdeform/shapes.h>
 
 #include <gtest/gtest.h>
@@ -28,6 +29,7 @@ namespace lapdeform::cli {
 namespace {
 
 constexpr double kRoundoff = 1e-10;  // relative to the bounding-box diagonal
+constexpr double kSoftDrag = 0.2;   // share of a drag that soft constraints of weight 1 leave
 
 using test::max_distance;
 
@@ -141,24 +143,44 @@ TEST_F(ViewModel, RefusedActionLeavesTheSessionAsItWas)
     EXPECT_TRUE(m.ok()) << m.status();
     EXPECT_THROW(m.set_pivot("middle"), InvalidInput);
     EXPECT_EQ(m.session().pivot, "origin");
-    // A new handle or fixed set refactors the session it has; only options build a new one.
-    EXPECT_EQ(m.sessions_built(), 1);
-    m.set_handle({"group:middle"});
-    ASSERT_TRUE(m.ok()) << m.status();
-    m.set_fixed({});
-    ASSERT_TRUE(m.ok()) << m.status();
-    EXPECT_EQ(m.sessions_built(), 1);
-    m.set_handle({"group:right_end"});
-    m.set_fixed({"group:left_end"});
-    m.set_rotation(Vec3::UnitZ(), 40.0);
-    EXPECT_LT(max_distance(m.current(), expected(HandleTransform::rotation_about(Vec3::UnitZ(), 40.0))),
-              kRoundoff * diagonal_);
     // No handle: the rest shape, nothing to factorise against.
     m.set_handle({});
     EXPECT_TRUE(m.ok()) << m.status();
     EXPECT_TRUE(m.handle().empty());
     EXPECT_EQ(max_distance(m.current(), positions(bar_.mesh)), 0.0);
     EXPECT_TRUE(m.panel().scalar.empty());
+}
+
+// A new handle or fixed set refactors the session the model has, and poses as a fresh session
+// with those sets would; only new options build a new session.
+TEST_F(ViewModel, NewSelectionsRefactorTheSessionAndNewOptionsBuildOne)
+{
+    Model m = model();
+    const HandleTransform turn = HandleTransform::rotation_about(Vec3::UnitZ(), 40.0);
+    m.set_rotation(Vec3::UnitZ(), 40.0);
+    const VertexIndices middle = select_vertices("group:middle", bar_.mesh, bar_.groups);
+    m.set_handle({"group:middle"});
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_EQ(m.handle(), middle);
+    Deformer fresh(bar_.mesh);
+    fresh.set_constraints(middle, left_);
+    EXPECT_LT(max_distance(m.current(), fresh.deform(turn)), kRoundoff * diagonal_);
+    m.set_fixed({});
+    ASSERT_TRUE(m.ok()) << m.status();
+    fresh.set_constraints(middle, {});
+    EXPECT_LT(max_distance(m.current(), fresh.deform(turn)), kRoundoff * diagonal_);
+    EXPECT_EQ(m.sessions_built(), 1);
+
+    m.set_handle({"group:right_end"});
+    m.set_fixed({"group:left_end"});
+    EXPECT_LT(max_distance(m.current(), expected(turn)), kRoundoff * diagonal_);
+    EXPECT_EQ(m.sessions_built(), 1);
+    DeformationOptions uniform;
+    uniform.laplacian.weighting = Weighting::Uniform;
+    m.set_options(uniform);
+    ASSERT_TRUE(m.ok()) << m.status();
+    EXPECT_EQ(m.sessions_built(), 2);
+    EXPECT_LT(max_distance(m.current(), expected(turn, uniform)), kRoundoff * diagonal_);
 }
 
 TEST_F(ViewModel, PanelAndViewFollowTheActions)
@@ -342,8 +364,10 @@ TEST_F(ViewModelCurve, DraggedTargetIsReachedOnOneFactorisation)
         EXPECT_EQ(m.curve_factorizations(), 1) << "a drag is a pose, not a factorisation";
         // The vertex goes to its target at its rest depth, z = 0.5: exactly with hard
         // constraints, as far as the soft energy trades it otherwise (the pose's own error).
-        const double off = (Vec3(m.current().row(front_row_.back())) - Vec3(9.0, 1.5, 0.5)).norm();
-        const double allowed = mode == ConstraintMode::Hard ? kRoundoff * diagonal_ : m.curve_max_error();
+        const Vec3 wanted(9.0, 1.5, 0.5);
+        const double off = (Vec3(m.current().row(front_row_.back())) - wanted).norm();
+        const double drag = (point(bar_.mesh, Mesh::VertexHandle(front_row_.back())) - wanted).norm();
+        const double allowed = mode == ConstraintMode::Hard ? kRoundoff * diagonal_ : kSoftDrag * drag;
         EXPECT_LE(off, allowed + kRoundoff * diagonal_) << "constraints " << static_cast<int>(mode);
         // The fixed end stays (hard: exactly).
         if (mode == ConstraintMode::Hard)

@@ -118,8 +118,8 @@ TEST_F(Viewer, CurveDrawnOnTheTailPosesAsTheCurveCommandDoes)
     const Positions rest = positions(read_mesh(creature_).mesh);
     ASSERT_EQ(saved.rows(), expected.rows());
     // The files hold 17 significant digits; the two paths lift the same targets apart.
-    EXPECT_LT((saved - expected).rowwise().norm().maxCoeff(), kSamePose * test::diagonal(rest));
-    EXPECT_GT((saved - rest).rowwise().norm().maxCoeff(), 0.05 * test::diagonal(rest)) << "the tail moved";
+    EXPECT_LT(test::max_distance(saved, expected), kSamePose * test::diagonal(rest));
+    EXPECT_GT(test::max_distance(saved, rest), 0.05 * test::diagonal(rest)) << "the tail moved";
     // The targets are drawn over the mesh, in their red.
     const Image shot = read_png(dir_ / "shot.png");
     int red = 0;

@@ -5,10 +5,12 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
+#include <lapdeform/strength_field.h>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace lapdeform::cli {
 
@@ -54,7 +56,7 @@ void Model::set_rotation(const Vec3& axis, double degrees)
 {
     session_.axis = axis;
     session_.degrees = degrees;
-    pose();
+    pose_handle();
 }
 
 void Model::turn(double degrees) { set_rotation(session_.axis, session_.degrees + degrees); }
@@ -62,14 +64,14 @@ void Model::turn(double degrees) { set_rotation(session_.axis, session_.degrees 
 void Model::set_translation(const Vec3& translation)
 {
     session_.translation = translation;
-    pose();
+    pose_handle();
 }
 
 void Model::set_pivot(const std::string& pivot)
 {
     options::parse_pivot("pivot", pivot);
     session_.pivot = pivot;
-    pose();
+    pose_handle();
 }
 
 void Model::set_handle(const std::vector<std::string>& handle)
@@ -84,7 +86,7 @@ void Model::set_handle(const std::vector<std::string>& handle)
     // Leaves curve mode unless the handle is refused.
     VertexIndices curve = std::move(curve_);
     curve_.clear();
-    if (handle_stale_)
+    if (handle_stale_ == Stale::Options)
         rebuild(candidate);
     else
         constrain(candidate);
@@ -93,7 +95,7 @@ void Model::set_handle(const std::vector<std::string>& handle)
         curve_ = std::move(curve);
         return;
     }
-    handle_stale_ = false;
+    handle_stale_ = Stale::None;
     targets_.resize(0, 2);
     curve_error_[0] = curve_error_[1] = 0.0;
 }
@@ -110,7 +112,8 @@ void Model::set_fixed(const std::vector<std::string>& fixed)
     set_curve(curve_, candidate, curve_view_, false);
     if (!ok_)
         return;
-    handle_stale_ = true;  // the handle session takes the new set when curve mode ends
+    if (handle_stale_ == Stale::None)  // the handle session takes the new set when curve mode ends
+        handle_stale_ = Stale::Constraints;
     pose_curve();
 }
 
@@ -128,7 +131,7 @@ void Model::set_options(const DeformationOptions& options)
     set_curve(curve_, candidate, curve_view_, true);
     if (!ok_)
         return;
-    handle_stale_ = true;
+    handle_stale_ = Stale::Options;
     pose_curve();
 }
 
@@ -172,8 +175,7 @@ void Model::set_curve_target(int i, const Eigen::Vector2d& target)
     {
         const double t =
             reach > 0.0 ? std::abs(along_[j] - along_[i]) / reach : (j == i ? 0.0 : 1.0);
-        if (t < 1.0)
-            targets_.row(j) += (1.0 - t * t * (3.0 - 2.0 * t)) * moved;
+        targets_.row(j) += falloff(Falloff{}, t) * moved;
     }
     targets_.row(i) = target.transpose();  // exactly where it was dragged
     pose_curve();
@@ -226,13 +228,18 @@ void Model::clear_curve()
     curve_.clear();
     targets_.resize(0, 2);
     curve_error_[0] = curve_error_[1] = 0.0;
-    if (!handle_stale_)
+    const Stale stale = std::exchange(handle_stale_, Stale::None);
+    if (stale == Stale::None)
     {
         pose();
         return;
     }
-    handle_stale_ = false;
-    rebuild(session_);
+    if (stale == Stale::Options)
+        rebuild(session_);
+    else
+        constrain(session_);
+    if (!ok_)
+        handle_stale_ = stale;
 }
 
 int Model::curve_factorizations() const
@@ -246,11 +253,8 @@ void Model::set_curve(VertexIndices curve, const Session& candidate, const View&
         curve_session_ && !curve_.empty() ? curve_session_->deformer().fixed() : VertexIndices{};
     try
     {
-        // A fixed selection that reaches the curve yields it, as `lapdeform curve` does.
-        VertexIndices fixed;
-        for (int i : select_union(candidate.fixed, file_.mesh, file_.groups))
-            if (std::find(curve.begin(), curve.end(), i) == curve.end())
-                fixed.push_back(i);
+        // A fixed selection that reaches the curve yields it (`CurveDeformer::set_curves`).
+        const VertexIndices fixed = select_union(candidate.fixed, file_.mesh, file_.groups);
         const ScreenPlane plane = ScreenPlane::from_view(view.azimuth, view.elevation);
         const auto start = Clock::now();
         std::unique_ptr<CurveDeformer> session;
@@ -325,19 +329,13 @@ void Model::set_refinement(int iterations, double tolerance)
     if (iterations < 0 || iterations > kMaxRefinements || !(tolerance >= 0.0) || !std::isfinite(tolerance))
         throw InvalidInput("refine: expected N in [0, " + std::to_string(kMaxRefinements) +
                            "] iterations and a finite tolerance ≥ 0");
-    if (!curve_.empty())
-    {
-        DeformationOptions options = session_.options;
-        options.rotation_iterations = iterations;
-        options.rotation_tolerance = tolerance;
-        set_options(options);
-        return;
-    }
+    // Neither session refactors: the refinement only changes how a pose is solved.
     session_.options.rotation_iterations = iterations;
     session_.options.rotation_tolerance = tolerance;
-    curve_session_.reset();
     if (deformer_)
         deformer_->set_refinement(iterations, tolerance);
+    if (curve_session_)
+        curve_session_->set_refinement(iterations, tolerance);
     pose();
 }
 
@@ -455,6 +453,14 @@ void Model::build(const Session& candidate, Sets sets)
     handle_ = std::move(sets.handle);
     session_ = candidate;
     factorised_ = "factorised in " + format_ms(setup_ms_);
+}
+
+void Model::pose_handle()
+{
+    // In curve mode the handle's transform waits for curve mode to end: the curve's pose does
+    // not depend on it.
+    if (curve_.empty())
+        pose();
 }
 
 void Model::pose()

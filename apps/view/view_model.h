@@ -148,6 +148,7 @@ class Model
     void pose_curve();
     void constrain(const Session& candidate);
     void pose();
+    void pose_handle();  // `pose` after a change of the handle's transform
     HandleTransform transform() const;
 
     MeshFile file_;
@@ -162,7 +163,15 @@ class Model
     std::vector<double> along_;  // the rest curve's arc lengths in the curve's plane
     View curve_view_;
     double curve_error_[2] = {0.0, 0.0};
-    bool handle_stale_ = false;  // options or fixed set changed in curve mode, not yet in deformer_
+    // What curve mode changed that `deformer_` does not have yet: nothing, the fixed set (it
+    // needs new constraints) or the options (it needs rebuilding).
+    enum class Stale
+    {
+        None,
+        Constraints,
+        Options,
+    };
+    Stale handle_stale_ = Stale::None;
     double setup_ms_ = 0.0, solve_ms_ = 0.0;
     PoseStatistics statistics_;
     unsigned long revision_ = 0;

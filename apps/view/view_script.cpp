@@ -3,6 +3,7 @@
 #include "../arguments.h"
 
 #include <lapdeform/errors.h>
+#include <lapdeform/options/names.h>
 
 #include <cmath>
 #include <filesystem>
@@ -126,10 +127,12 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
         std::istringstream words(value);
         std::string pick, radius, extra;
         words >> pick >> radius >> extra;
-        if ((pick != "thin" && pick != "band") || !extra.empty())
-            throw InvalidInput("stroke-pick '" + value + "': expected thin or band, then a radius");
+        const std::optional<StrokePick> kind = from_string<StrokePick>(pick);
+        if (!kind || !extra.empty())
+            throw InvalidInput("stroke-pick '" + value + "': expected " + names_of<StrokePick>() +
+                               ", then a radius");
         StrokeOptions o;
-        o.pick = pick == "thin" ? StrokePick::Thin : StrokePick::Band;
+        o.pick = *kind;
         o.radius = radius.empty() ? 0.0 : parse_number("stroke-pick", radius);
         if (o.radius < 0.0)
             throw InvalidInput("stroke-pick '" + value + "': the radius must be ≥ 0 (0: the default)");

@@ -1,9 +1,11 @@
+#include "detail/message.h"
+#include "detail/parse_finite.h"
+
 #include <lapdeform/camera.h>
 #include <lapdeform/errors.h>
 
 #include <Eigen/Geometry>
 
-#include <charconv>
 #include <cmath>
 #include <string>
 
@@ -12,13 +14,6 @@ namespace lapdeform {
 namespace {
 
 constexpr double kDegree = EIGEN_PI / 180.0;
-
-bool parse_number(std::string_view text, double& value)
-{
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    return ec == std::errc() && ptr == end && std::isfinite(value);
-}
 
 }  // namespace
 
@@ -32,8 +27,8 @@ View parse_view(std::string_view text)
         return {0.0, 90.0};
     const std::size_t comma = text.find(',');
     View view;
-    if (comma == std::string_view::npos || !parse_number(text.substr(0, comma), view.azimuth) ||
-        !parse_number(text.substr(comma + 1), view.elevation))
+    if (comma == std::string_view::npos || !detail::parse_finite(text.substr(0, comma), view.azimuth) ||
+        !detail::parse_finite(text.substr(comma + 1), view.elevation))
         throw InvalidInput("view '" + std::string(text) +
                            "': expected front, side, top or AZ,EL in degrees");
     if (view.elevation < -90.0 || view.elevation > 90.0)
@@ -43,6 +38,9 @@ View parse_view(std::string_view text)
 
 Mat3 view_rotation(const View& view)
 {
+    if (!std::isfinite(view.azimuth) || !(view.elevation >= -90.0 && view.elevation <= 90.0))
+        throw InvalidInput("the view's azimuth must be finite and its elevation in [-90, 90], not " +
+                           detail::shown(view.azimuth) + "," + detail::shown(view.elevation));
     const double a = view.azimuth * kDegree;
     const double e = view.elevation * kDegree;
     const Vec3 towards(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));

@@ -83,6 +83,8 @@ ComparisonRow run_row(const Mesh& mesh, const ComparisonEdit& edit,
                                          : Deformer(mesh, scheme, o.progress);
     deformer.set_constraints(edit.handle, edit.fixed, edit.region);
     row.setup_ms = milliseconds_since(start);
+    // The timed poses report to no one, so that a progress bar's drawing is not in their time.
+    deformer.set_progress(nullptr);
     std::vector<double> times;
     Positions x;
     for (int k = 0; k < o.timed_poses; ++k)

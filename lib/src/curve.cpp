@@ -2,6 +2,7 @@
 // which curve vertex every mesh vertex follows.
 
 #include "detail/curve_labels.h"
+#include "detail/parse_finite.h"
 #include "detail/shortest_paths.h"
 
 #include <lapdeform/bvh.h>
@@ -13,7 +14,6 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <numeric>
 #include <sstream>
@@ -51,20 +51,10 @@ bool sees_camera(const TriangleBvh& bvh, const Positions& x, int i, const Screen
     return !bvh.cast_ray(x.row(i).transpose(), view.towards, kInfinity, i);
 }
 
-bool parse_number(std::string_view text, double& value)
-{
-    const char* end = text.data() + text.size();
-    const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-    return ec == std::errc() && ptr == end && std::isfinite(value);
-}
-
 }  // namespace
 
 ScreenPlane ScreenPlane::from_view(double azimuth, double elevation)
 {
-    if (!std::isfinite(azimuth) || !(elevation >= -90.0 && elevation <= 90.0))
-        throw InvalidInput("the view's azimuth must be finite and the elevation "
-                           "in [-90, 90]");
     const Mat3 axes = view_rotation(View{azimuth, elevation});
     ScreenPlane plane;
     plane.right = axes.row(0).transpose();
@@ -116,7 +106,7 @@ Polyline read_polyline(std::istream& in, std::string_view source)
         [&](std::string_view word, int line)
         {
             double v = 0.0;
-            if (!parse_number(word, v))
+            if (!detail::parse_finite(word, v))
                 throw InvalidInput(at(source, line) + "'" + std::string(word) +
                                    "' is not a finite number");
             point.push_back(v);
@@ -228,7 +218,7 @@ VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoi
             throw InvalidInput("curve_from_waypoints: waypoint " + std::to_string(a) +
                                " follows itself");
         const detail::PathTree tree =
-            detail::shortest_paths(mesh, {a}, std::numeric_limits<double>::infinity(), b);
+            detail::shortest_paths(mesh, {a}, kInfinity, b);
         if (tree.parent[b] < 0)
             throw InvalidInput("curve_from_waypoints: no path over the mesh joins waypoints " +
                                std::to_string(a) + " and " + std::to_string(b));

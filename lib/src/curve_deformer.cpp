@@ -37,17 +37,45 @@ void CurveDeformer::set_curves(const std::vector<VertexIndices>& curves, const V
         if (curves[c].size() < 2)
             throw InvalidInput("curve " + std::to_string(c) + " has " +
                                std::to_string(curves[c].size()) + " vertices (a curve needs 2)");
-    CurveField field = detail::curve_labels(deformer_.mesh(), curves, fixed);
     VertexIndices handle;
     for (const VertexIndices& curve : curves)
         handle.insert(handle.end(), curve.begin(), curve.end());
+    // A fixed set that reaches a curve (a group sharing its first ring) yields the curve's
+    // vertices: they follow the curve.
+    std::vector<char> on_curve(deformer_.mesh().n_vertices(), 0);
+    for (int i : handle)
+        if (i >= 0 && i < static_cast<int>(on_curve.size()))
+            on_curve[static_cast<std::size_t>(i)] = 1;
+    VertexIndices held;
+    for (int i : fixed)
+        if (i < 0 || i >= static_cast<int>(on_curve.size()) || !on_curve[static_cast<std::size_t>(i)])
+            held.push_back(i);
+    CurveField field = detail::curve_labels(deformer_.mesh(), curves, held);
     // A failed factorisation leaves the deformer without constraints, and so this session.
     curves_.clear();
-    deformer_.set_constraints(handle, fixed);
+    deformer_.set_constraints(handle, held);
     field.strength = deformer_.strength();  // the curves' union as handle: curve_field's strength
+    const Positions& P = deformer_.rest_positions();
+    const auto rows_of = [&P](const VertexIndices& ids) {
+        Positions rows(static_cast<Eigen::Index>(ids.size()), 3);
+        for (std::size_t k = 0; k < ids.size(); ++k)
+            rows.row(static_cast<Eigen::Index>(k)) = P.row(ids[k]);
+        return rows;
+    };
+    rest_.clear();
+    for (const VertexIndices& curve : curves)
+        rest_.push_back(rows_of(curve));
+    fixed_targets_ = rows_of(deformer_.fixed());
     curves_ = curves;
     field_ = std::move(field);
     ++statistics_.factorizations;
+}
+
+void CurveDeformer::set_refinement(int iterations, double tolerance)
+{
+    deformer_.set_refinement(iterations, tolerance);
+    options_.deformation.rotation_iterations = iterations;
+    options_.deformation.rotation_tolerance = tolerance;
 }
 
 void CurveDeformer::check_targets(std::size_t count, const char* function) const
@@ -60,16 +88,6 @@ void CurveDeformer::check_targets(std::size_t count, const char* function) const
                            std::to_string(curves_.size()) + " curves (one target per curve)");
 }
 
-Positions CurveDeformer::rest_of(std::size_t curve) const
-{
-    const Positions& P = deformer_.rest_positions();
-    const VertexIndices& ids = curves_[curve];
-    Positions rest(static_cast<Eigen::Index>(ids.size()), 3);
-    for (std::size_t k = 0; k < ids.size(); ++k)
-        rest.row(static_cast<Eigen::Index>(k)) = P.row(ids[k]);
-    return rest;
-}
-
 CurvePose CurveDeformer::pose(const std::vector<Polyline>& targets) const
 {
     check_targets(targets.size(), "pose");
@@ -79,7 +97,7 @@ CurvePose CurveDeformer::pose(const std::vector<Polyline>& targets) const
     {
         try
         {
-            q[c] = curve_targets(rest_of(c), targets[c], options_.view);
+            q[c] = curve_targets(rest_[c], targets[c], options_.view);
         }
         catch (const InvalidInput& e)
         {
@@ -97,7 +115,7 @@ CurvePose CurveDeformer::pose_points(const std::vector<Polyline>& points) const
     std::vector<char> screen(curves_.size());
     for (std::size_t c = 0; c < curves_.size(); ++c)
     {
-        const Positions rest = rest_of(c);
+        const Positions& rest = rest_[c];
         const Polyline& p = points[c];
         const std::string name = "curve " + std::to_string(c);
         if (p.rows() != rest.rows() || (p.cols() != 2 && p.cols() != 3))
@@ -110,16 +128,7 @@ CurvePose CurveDeformer::pose_points(const std::vector<Polyline>& points) const
             if (!p.row(k).allFinite())
                 throw InvalidInput(name + ": point " + std::to_string(k) + " is not finite");
         screen[c] = p.cols() == 2;
-        if (!screen[c])
-        {
-            q[c] = p;
-            continue;
-        }
-        const ScreenPlane& view = options_.view;
-        q[c].resize(rest.rows(), 3);
-        for (Eigen::Index k = 0; k < rest.rows(); ++k)
-            q[c].row(k) = view.lift(p.row(k).transpose(), view.towards.dot(rest.row(k).transpose()))
-                              .transpose();
+        q[c] = screen[c] ? options_.view.lift(p, rest) : Positions(p);
     }
     return solve(q, screen);
 }
@@ -127,29 +136,21 @@ CurvePose CurveDeformer::pose_points(const std::vector<Polyline>& points) const
 CurvePose CurveDeformer::solve(const std::vector<Positions>& q,
                                const std::vector<char>& screen) const
 {
-    const Positions& P = deformer_.rest_positions();
     std::vector<std::vector<HandleTransform>> local(curves_.size());
-    Eigen::Index n_handle = 0;
-    for (const VertexIndices& curve : curves_)
-        n_handle += static_cast<Eigen::Index>(curve.size());
     CurvePose out;
-    out.targets.resize(n_handle, 3);
+    out.targets.resize(static_cast<Eigen::Index>(deformer_.handle().size()), 3);
     Eigen::Index row = 0;
     for (std::size_t c = 0; c < curves_.size(); ++c)
     {
         const std::optional<ScreenPlane> plane =
             screen[c] ? std::optional<ScreenPlane>(options_.view) : std::nullopt;
-        local[c] = curve_transforms(rest_of(c), q[c], plane, options_.transforms);
+        local[c] = curve_transforms(rest_[c], q[c], plane, options_.transforms);
         out.targets.middleRows(row, q[c].rows()) = q[c];
         row += q[c].rows();
     }
-    const VertexIndices& fixed = deformer_.fixed();
-    Positions fixed_targets(static_cast<Eigen::Index>(fixed.size()), 3);
-    for (std::size_t k = 0; k < fixed.size(); ++k)
-        fixed_targets.row(static_cast<Eigen::Index>(k)) = P.row(fixed[k]);
     const std::vector<Mat3> transforms =
         propagate_curve_transforms(field_, local, options_.deformation.interpolation);
-    out.positions = deformer_.deform(transforms, out.targets, fixed_targets, &out.statistics);
+    out.positions = deformer_.deform(transforms, out.targets, fixed_targets_, &out.statistics);
 
     const VertexIndices& handle = deformer_.handle();
     double sum = 0.0;

@@ -87,6 +87,14 @@ Polyline resample_by_arc_length(const Polyline& polyline, const std::vector<doub
     return out;
 }
 
+Positions ScreenPlane::lift(const Polyline& points, const Positions& depths) const
+{
+    Positions lifted(points.rows(), 3);
+    for (Eigen::Index i = 0; i < points.rows(); ++i)
+        lifted.row(i) = lift(points.row(i).transpose(), towards.dot(depths.row(i).transpose())).transpose();
+    return lifted;
+}
+
 Positions curve_targets(const Positions& rest, const Polyline& target, const ScreenPlane& view)
 {
     if (target.rows() < 2 || (target.cols() != 2 && target.cols() != 3))
@@ -120,11 +128,7 @@ Positions curve_targets(const Positions& rest, const Polyline& target, const Scr
     const Polyline q = resample_by_arc_length(target, along);
     if (!screen)
         return q;
-    Positions lifted(rest.rows(), 3);
-    for (Eigen::Index i = 0; i < rest.rows(); ++i)
-        lifted.row(i) =
-            view.lift(q.row(i).transpose(), view.towards.dot(rest.row(i).transpose())).transpose();
-    return lifted;
+    return view.lift(q, rest);
 }
 
 std::vector<HandleTransform> curve_transforms(const Positions& rest, const Positions& targets,

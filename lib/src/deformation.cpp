@@ -273,8 +273,7 @@ struct Deformer::Impl
         detail::ProgressScope phase(progress, Phase::Refinement, options.rotation_iterations);
         while (ran.iterations < options.rotation_iterations)
         {
-            const std::vector<Mat3> T = refinement->local_step(
-                rest, x, initial, scale, [this](int p) { return anchor_of(p); });
+            const std::vector<Mat3> T = refinement->local_step(rest, x, initial, scale);
             Positions next = with_volume_held(
                 solve(transformed_coordinates(T, true), handle_targets, fixed_targets), ran);
             ++ran.iterations;
@@ -575,8 +574,7 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             detail::ProgressScope phase(d.progress, Phase::Analysis, blocks.unknown.nonZeros());
             fresh.emplace(d.options.solver, d.options.ordering);
             fresh->analyze(blocks.unknown);
-            phase.finish({{"unknowns", static_cast<double>(blocks.unknown.rows())},
-                          {"non-zeros", static_cast<double>(blocks.unknown.nonZeros())}});
+            phase.finish({{"unknowns", static_cast<double>(blocks.unknown.rows())}});
         }
     }
     catch (...)
@@ -626,7 +624,7 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             detail::ProgressScope phase(d.progress, Phase::Basis,
                                         static_cast<std::int64_t>(d.unknowns.size()));
             d.basis = d.solve_basis();
-            phase.finish({{"solves", 4.0}});
+            phase.finish();
         }
         d.fixed = fixed;
     }

@@ -1,10 +1,10 @@
 #include "detail/deformation_options.h"
+#include "detail/message.h"
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 
@@ -35,13 +35,6 @@ DeformationOptions DeformationOptions::report()
 }
 
 namespace detail {
-
-std::string shown(double value)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
 
 void check_refinement(int iterations, double tolerance)
 {

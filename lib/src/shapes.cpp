@@ -383,6 +383,21 @@ QuadCage creature_cage()
     return cage;
 }
 
+// The bars' face groups, in `Shape::groups.names` order (no group: −1).
+enum BarGroup
+{
+    NoBarGroup = -1,
+    LeftEnd,
+    RightEnd,
+    Middle,
+};
+
+std::vector<std::string> bar_group_names() { return {"left_end", "right_end", "middle"}; }
+
+// Whether band `band` of `bands` (cells along the length) touches the plane halfway along: one
+// band when the plane cuts it, the two on either side when it is a ring of vertices.
+bool in_middle_band(int band, int bands) { return band >= (bands - 1) / 2 && band <= bands / 2; }
+
 }  // namespace
 
 Shape make_bar(double length, double width, int segments, int segments_across)
@@ -400,18 +415,7 @@ Shape make_bar(double length, double width, int segments, int segments_across)
     std::vector<BoxCell> cells;
     QuadCage cage = box_surface({linspace(0.0, length, segments), across, across}, cells);
 
-    // The bands (x cells) that touch the plane x = length/2: one when it cuts a band, the two on
-    // either side when it is a ring of vertices.
     const int bands = segments - 1;
-    const int first_middle = (bands - 1) / 2;
-    const int last_middle = bands / 2;
-
-    enum BarGroup
-    {
-        LeftEnd,
-        RightEnd,
-        Middle,
-    };
     for (std::size_t f = 0; f < cells.size(); ++f)
     {
         const BoxCell& c = cells[f];
@@ -421,7 +425,7 @@ Shape make_bar(double length, double width, int segments, int segments_across)
         {
             // On the sides normal to z the x index is u (b = 0); normal to y, it is v (c = 0).
             const int band = c.axis == 2 ? c.u : c.v;
-            if (band >= first_middle && band <= last_middle)
+            if (in_middle_band(band, bands))
                 cage.group[f] = Middle;
         }
     }
@@ -429,7 +433,7 @@ Shape make_bar(double length, double width, int segments, int segments_across)
 
     Shape shape;
     shape.mesh = to_mesh(soup.points, soup.triangles);
-    shape.groups.names = {"left_end", "right_end", "middle"};
+    shape.groups.names = bar_group_names();
     shape.groups.of_face = soup.group;
     return shape;
 }
@@ -443,7 +447,7 @@ Shape make_round_bar(double length, double width, int segments, int sides)
     require(std::isfinite(width) && width > 0.0,
             "make_round_bar: width must be positive and finite, got " + std::to_string(width));
 
-    constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+    constexpr double kTwoPi = 2.0 * pi;
     const double radius = 0.5 * width;
     std::vector<Vec3> points;
     // A ring of `count` vertices at x, of radius r: its first index.
@@ -464,19 +468,11 @@ Shape make_round_bar(double length, double width, int segments, int sides)
         triangles.push_back(normal.dot(out) >= 0.0 ? Triangle{a, b, c} : Triangle{a, c, b});
         group.push_back(g);
     };
-    enum BarGroup
-    {
-        None = -1,
-        LeftEnd,
-        RightEnd,
-        Middle,
-    };
 
     std::vector<int> lateral(segments);
     for (int i = 0; i < segments; ++i)
         lateral[i] = ring(length * i / (segments - 1), radius, sides);
     const int bands = segments - 1;
-    const int first_middle = (bands - 1) / 2, last_middle = bands / 2;
     for (int i = 0; i < bands; ++i)
         for (int k = 0; k < sides; ++k)
         {
@@ -484,7 +480,7 @@ Shape make_round_bar(double length, double width, int segments, int sides)
             const int c = lateral[i + 1] + (k + 1) % sides, d = lateral[i + 1] + k;
             const double angle = kTwoPi * (k + 0.5) / sides;
             const Vec3 out(0.0, std::cos(angle), std::sin(angle));
-            const int g = i >= first_middle && i <= last_middle ? Middle : None;
+            const int g = in_middle_band(i, bands) ? Middle : NoBarGroup;
             add(a, b, c, out, g);
             add(a, c, d, out, g);
         }
@@ -530,7 +526,7 @@ Shape make_round_bar(double length, double width, int segments, int sides)
 
     Shape shape;
     shape.mesh = to_mesh(points, triangles);
-    shape.groups.names = {"left_end", "right_end", "middle"};
+    shape.groups.names = bar_group_names();
     shape.groups.of_face = group;
     return shape;
 }

@@ -49,15 +49,6 @@ double mean_edge_length(const Mesh& mesh, const Positions& x)
     return mesh.n_edges() == 0 ? 0.0 : sum / static_cast<double>(mesh.n_edges());
 }
 
-double mean_edge_length(const Mesh& mesh)
-{
-    double sum = 0.0;
-    for (const auto e : mesh.edges())
-    {
-        const auto h = mesh.halfedge_handle(e, 0);
-        sum += (point(mesh, mesh.to_vertex_handle(h)) - point(mesh, mesh.from_vertex_handle(h))).norm();
-    }
-    return mesh.n_edges() == 0 ? 0.0 : sum / static_cast<double>(mesh.n_edges());
-}
+double mean_edge_length(const Mesh& mesh) { return mean_edge_length(mesh, positions(mesh)); }
 
 } // namespace lapdeform

@@ -1,4 +1,4 @@
-#include "detail/counted.h"
+#include "detail/message.h"
 #include "detail/disjoint_sets.h"
 
 #include <lapdeform/errors.h>

@@ -2,6 +2,7 @@
 
 #include "detail/disjoint_sets.h"
 #include "detail/graph_shell.h"
+#include "detail/message.h"
 #include "detail/progress_scope.h"
 #include "detail/signed_volume.h"
 
@@ -12,7 +13,6 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -300,9 +300,7 @@ std::vector<int> nearest_shell_vertex(const Positions& p, const std::vector<Part
 void validate(const VolumetricGraphOptions& o)
 {
     const auto refuse = [](const char* field, const std::string& reason, double value) {
-        char text[32];
-        std::snprintf(text, sizeof text, "%g", value);
-        throw InvalidOption("VolumetricGraphOptions", field, reason + ", not " + text);
+        throw InvalidOption("VolumetricGraphOptions", field, reason + ", not " + detail::shown(value));
     };
     const auto positive = [&](double value, const char* field) {
         if (!(value > 0.0) || !std::isfinite(value))
@@ -350,8 +348,9 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     long wanted = std::lround(options.shell_fraction * n);
     if (options.max_shell_vertices > 0)
         wanted = std::min<long>(wanted, options.max_shell_vertices);
+    const bool has_outer = options.outer_max_offset > 0.0;
     // The fraction done is the stages done: their costs vary too much with the mesh to weigh.
-    const double stages = 3.0 + (wanted < n) + (options.outer_max_offset > 0.0);
+    const double stages = 3.0 + (wanted < n) + has_outer;
     double stages_done = 0.0;
     const auto stage_done = [&] { phase.advance(++stages_done / stages); };
     if (wanted < n)
@@ -400,17 +399,17 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
                                base.simplified.has_value()),
         -1, defects, options);
     stage_done();
-    const bool has_outer = options.outer_max_offset > 0.0;
     Shell outer;
     if (has_outer)
+    {
         outer = detail::offset_shell(
             base.p, base.triangles, offset, orientation, around,
             detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, +1,
                                    options.outer_thickness_fraction, options.outer_max_offset, options.offset_slope,
                                    base.simplified.has_value()),
             +1, defects, options);
-    if (has_outer)
         stage_done();
+    }
 
     // Lattice spacing: the inner shell's mean edge length, grown to keep within the node budget
     // (a BCC lattice of spacing h has 2/h³ nodes per unit volume).

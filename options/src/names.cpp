@@ -63,6 +63,9 @@ constexpr Table<GraphWeighting, 2> graph_weighting_names{
 constexpr Table<GraphEnergy, 2> graph_energy_names{
     {{GraphEnergy::Laplacian, "laplacian", "the paper's: graph Laplacian coordinates"},
      {GraphEnergy::Edges, "edges", "graph edge vectors: stiffer, a sparser factor"}}};
+constexpr Table<StrokePick, 2> stroke_pick_names{
+    {{StrokePick::Thin, "thin", "one visible vertex a step along the stroke"},
+     {StrokePick::Band, "band", "every visible vertex within the radius"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -90,6 +93,8 @@ template <>
 constexpr auto& table<GraphWeighting>() { return graph_weighting_names; }
 template <>
 constexpr auto& table<GraphEnergy>() { return graph_energy_names; }
+template <>
+constexpr auto& table<StrokePick>() { return stroke_pick_names; }
 
 template <class Enum>
 std::string_view name_in_table(Enum value)
@@ -114,6 +119,7 @@ std::string_view to_string(ConstraintMode value) { return name_in_table(value); 
 std::string_view to_string(Method value) { return name_in_table(value); }
 std::string_view to_string(GraphWeighting value) { return name_in_table(value); }
 std::string_view to_string(GraphEnergy value) { return name_in_table(value); }
+std::string_view to_string(StrokePick value) { return name_in_table(value); }
 
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
@@ -154,6 +160,7 @@ template std::optional<ConstraintMode> from_string<ConstraintMode>(std::string_v
 template std::optional<Method> from_string<Method>(std::string_view);
 template std::optional<GraphWeighting> from_string<GraphWeighting>(std::string_view);
 template std::optional<GraphEnergy> from_string<GraphEnergy>(std::string_view);
+template std::optional<StrokePick> from_string<StrokePick>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
 template std::string names_of<DegenerateTriangles>();
@@ -166,6 +173,7 @@ template std::string names_of<ConstraintMode>();
 template std::string names_of<Method>();
 template std::string names_of<GraphWeighting>();
 template std::string names_of<GraphEnergy>();
+template std::string names_of<StrokePick>();
 template std::vector<EnumName> enum_names<Weighting>();
 template std::vector<EnumName> enum_names<Normalization>();
 template std::vector<EnumName> enum_names<DegenerateTriangles>();
@@ -178,5 +186,6 @@ template std::vector<EnumName> enum_names<ConstraintMode>();
 template std::vector<EnumName> enum_names<Method>();
 template std::vector<EnumName> enum_names<GraphWeighting>();
 template std::vector<EnumName> enum_names<GraphEnergy>();
+template std::vector<EnumName> enum_names<StrokePick>();
 
 }  // namespace lapdeform

@@ -360,7 +360,10 @@ unsigned command_bit(std::string_view name)
     return 0;
 }
 
-void OptionSpec::set(DeformationOptions& options, std::string_view text) const { apply(options, flag, text); }
+void OptionSpec::set(DeformationOptions& options, std::string_view text, std::string_view name) const
+{
+    apply(options, name.empty() ? flag : name, text);
+}
 
 std::string OptionSpec::default_text() const { return print ? print(DeformationOptions{}) : std::string(); }
 
@@ -559,18 +562,7 @@ DeformationOptions options_from(const std::map<std::string, std::string, std::le
                                (command.empty() ? std::string("one value") : std::string(command) + " takes one value") +
                                " (compare takes several)");
         }
-        try
-        {
-            s.set(o, text);
-        }
-        catch (const InvalidInput& e)
-        {
-            // `set` names the flag; a keyword caller wrote the key.
-            std::string message = e.what();
-            if (naming == Naming::Key && message.rfind(s.flag, 0) == 0)
-                message.replace(0, s.flag.size(), s.key);
-            throw InvalidInput(message);
-        }
+        s.set(o, text, name_of(s, naming));
     }
     // Only the viewer can start a refinement later; elsewhere the tolerance would be ignored.
     if (o.rotation_tolerance > 0.0 && o.rotation_iterations == 0 && bit != kView)

@@ -3,8 +3,6 @@
 
 #include "detail/framing.h"
 
-#include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -29,9 +27,6 @@ void validate(const Scene& scene, const RenderOptions& options)
                            std::to_string(options.height) + " is not within [16, 8192]");
     if (!(options.margin >= 0.0 && options.margin < 0.5))
         throw InvalidInput("render: the margin must be in [0, 0.5)");
-    if (!(std::isfinite(options.view.azimuth) && options.view.elevation >= -90.0 &&
-          options.view.elevation <= 90.0))
-        throw InvalidInput("render: the view's elevation must be in [-90, 90]");
     bool scalars = false;
     for (std::size_t k = 0; k < scene.panels.size(); ++k)
     {

@@ -14,7 +14,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <memory>
 #include <string>
 
@@ -514,12 +513,9 @@ std::string Renderer::description() const
 Image Renderer::render(const Scene& scene, const RenderOptions& options)
 {
     const Framing frame = framing(scene, options);
-    bool has_legend = false, has_title = false;
-    for (const Panel& p : scene.panels)
-    {
-        has_legend = has_legend || !p.scalar.empty();
-        has_title = has_title || !p.title.empty();
-    }
+    const bool has_legend = frame.plot_width < options.width;  // the framing left the legend's strip
+    const bool has_title = std::any_of(scene.panels.begin(), scene.panels.end(),
+                                       [](const Panel& p) { return !p.title.empty(); });
     // The font first: a missing one fails before any drawing, and a picture without text
     // needs none.
     detail::Font* font = nullptr;
@@ -564,8 +560,7 @@ Image Renderer::render(const Scene& scene, const RenderOptions& options)
     for (int k = 0; k < columns; ++k)
     {
         const Panel& p = scene.panels[static_cast<std::size_t>(k)];
-        const int x0 = static_cast<int>(std::lround(k * column_width));
-        const int x1 = static_cast<int>(std::lround((k + 1) * column_width));
+        const auto [x0, x1] = frame.column(k);
         glViewport(x0, 0, x1 - x0, options.height);
         const PanelBuffers buffers(p, vertex_normals(p), vertex_colors(p, scene, options));
         glUniform1i(flat_color, GL_FALSE);
@@ -608,7 +603,7 @@ Image Renderer::render(const Scene& scene, const RenderOptions& options)
     {
         const std::string& title = scene.panels[static_cast<std::size_t>(k)].title;
         if (!title.empty())
-            detail::draw_title(image, *font, static_cast<int>(std::lround(k * column_width)) + 8, 6,
+            detail::draw_title(image, *font, frame.column(k).first + 8, 6,
                                static_cast<int>(column_width) - 16, title);
     }
     if (has_legend)

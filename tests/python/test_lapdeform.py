@@ -150,8 +150,20 @@ def test_the_stub_types_every_option():
     stub = Path(lapdeform.__file__).with_name("_lapdeform.pyi").read_text(encoding="utf-8")
     options = ast.parse(stub).body
     typed = next(node for node in options if isinstance(node, ast.ClassDef) and node.name == "Options")
-    keys = [statement.target.id for statement in typed.body if isinstance(statement, ast.AnnAssign)]
-    assert keys == [o["key"] for o in lapdeform.options() if o["key"] != "preset"]
+    annotations = {statement.target.id: statement.annotation
+                   for statement in typed.body if isinstance(statement, ast.AnnAssign)}
+    table = [o for o in lapdeform.options() if o["key"] != "preset"]
+    assert list(annotations) == [o["key"] for o in table]
+    scalar = {"switch": "bool", "real": "float", "integer": "int", "falloff": "str"}
+    for o in table:
+        annotation = annotations[o["key"]]
+        if o["kind"] == "choice":
+            # Literal["a", "b", ...]: exactly the values the option takes, in the table's order.
+            assert isinstance(annotation, ast.Subscript) and annotation.value.id == "Literal", o["key"]
+            values = annotation.slice.elts if isinstance(annotation.slice, ast.Tuple) else [annotation.slice]
+            assert [v.value for v in values] == o["choices"], o["key"]
+        else:
+            assert isinstance(annotation, ast.Name) and annotation.id == scalar[o["kind"]], o["key"]
 
 
 def test_the_readme_example_runs_as_shown(tmp_path):

@@ -26,7 +26,7 @@ View parse_view(std::string_view text);
 /// The camera's axes for `view`, as the rows of a rotation: row 0 the screen's right, row 1 its
 /// up, row 2 the direction from the scene towards the camera (which looks along −row 2). A
 /// point p is at screen (row 0 · p, row 1 · p) and depth row 2 · p.
-/// \pre the azimuth is finite and the elevation in [−90, 90]
+/// \throw InvalidInput when the azimuth is not finite or the elevation is outside [−90, 90]
 Mat3 view_rotation(const View& view);
 
 }  // namespace lapdeform

@@ -56,7 +56,7 @@ struct ComparisonOptions
     ProgressSink* progress = nullptr;  ///< if given, told of each graph built (`Phase::Graph`),
                                        ///< each pass (`Phase::Comparison`, its fraction the
                                        ///< schemes done) and in it each scheme (`Phase::Scheme`,
-                                       ///< holding its session's phases; figures: the handle's
+                                       ///< holding its session's setup phases; figures: the handle's
                                        ///< RMS error); it must outlive the call. Default nullptr
 };
 

@@ -78,6 +78,11 @@ struct ScreenPlane
     {
         return s.x() * right + s.y() * up + depth * towards;
     }
+
+    /// \return `points` (n × 2 screen coordinates) lifted row by row to the depth of the same
+    ///         row of `depths` (n × 3 positions), n × 3
+    /// \pre the two have the same number of rows
+    Positions lift(const Polyline& points, const Positions& depths) const;
 };
 
 /// Parses a view as `parse_view` does (camera.h): `front` (0,0: from +z), `side` (90,0: from +x), `top`
@@ -294,7 +299,8 @@ class CurveDeformer
                            ProgressSink* progress = nullptr);
 
     /// Sets the curves (each at least 2 vertices) and the fixed set: the field of
-    /// `curve_field` and the factorisation of `Deformer::set_constraints`.
+    /// `curve_field` and the factorisation of `Deformer::set_constraints`. Fixed vertices that
+    /// are on a curve follow the curve (`deformer().fixed()` is the fixed set without them).
     /// \throw InvalidInput as `curve_field` and `Deformer::set_constraints` do, or when a curve
     ///        has fewer than 2 vertices; SolverError when the factorisation fails.
     void set_curves(const std::vector<VertexIndices>& curves, const VertexIndices& fixed = {});
@@ -321,6 +327,11 @@ class CurveDeformer
     /// stays.
     void set_view(const ScreenPlane& view) { options_.view = view; }
 
+    /// Sets the rotation refinement of later poses (`Deformer::set_refinement`): the
+    /// factorisation stays.
+    /// \throw InvalidOption as `Deformer::set_refinement`
+    void set_refinement(int iterations, double tolerance);
+
     /// Retargeting: `pose(frames[k])` for each frame in order, each handed to `each(k, pose)`
     /// as soon as it is solved (so that a long animation is written as it goes, not kept), as
     /// one `Phase::Frames` whose fraction is the frames done.
@@ -340,12 +351,13 @@ class CurveDeformer
     // about the view axis.
     CurvePose solve(const std::vector<Positions>& q, const std::vector<char>& screen) const;
     void check_targets(std::size_t count, const char* function) const;
-    Positions rest_of(std::size_t curve) const;
 
     CurveOptions options_;
     ProgressSink* progress_;
     Deformer deformer_;
     std::vector<VertexIndices> curves_;
+    std::vector<Positions> rest_;  // per curve: its vertices' rest positions, in order
+    Positions fixed_targets_;      // the fixed set's rest positions: where it stays
     CurveField field_;
     mutable CurveStatistics statistics_; // counts poses, which do not change the session
 };

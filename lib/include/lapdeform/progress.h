@@ -30,7 +30,8 @@ enum class Phase
     Refinement,     ///< a pose's rotation refinement: size = the iterations asked for
     Volume,         ///< a pose's volume constraint (its back-substitutions): size = the unknowns
     Comparison,     ///< one pass of `compare` over its schemes: size = the schemes
-    Scheme,         ///< one scheme (a row) of `compare`, in order: its setup and timed poses;
+    Scheme,         ///< one scheme (a row) of `compare`, in order: its setup (its timed poses
+                    ///< report nothing, so that no bar is drawn in their time);
                     ///< size = the mesh's vertices
     Frames,         ///< `CurveDeformer::retarget`'s frames: size = the frames
 };

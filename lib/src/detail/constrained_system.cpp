@@ -1,7 +1,7 @@
 #include "constrained_system.h"
 
-#include "deformation_options.h"
 #include "disjoint_sets.h"
+#include "message.h"
 
 #include <lapdeform/errors.h>
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
 
 namespace lapdeform::detail {
@@ -37,13 +38,15 @@ class ProgressScope
         sink_->advance(last_);
     }
 
-    // Done (fraction 1), with what the phase found; the scope then reports nothing more.
-    void finish(const std::vector<Figure>& figures = {})
+    // Done (fraction 1), with what the phase found; the scope then reports nothing more. The
+    // figures become a vector only for a sink: a pose without one allocates nothing.
+    void finish(std::initializer_list<Figure> figures = {})
     {
         if (!sink_)
             return;
-        sink_->advance(1.0);
-        sink_->end(true, figures);
+        if (last_ < 1.0)
+            sink_->advance(1.0);
+        sink_->end(true, std::vector<Figure>(figures));
         sink_ = nullptr;
     }
 

@@ -1,5 +1,7 @@
 #include "rotation_refinement.h"
 
+#include <numeric>
+
 namespace lapdeform::detail {
 
 namespace {
@@ -38,6 +40,13 @@ RotationRefinement::RotationRefinement(const Eigen::SparseMatrix<double>& L,
                                        const VolumetricGraph* graph, GraphWeighting weighting)
     : weights_(rotation_weights(L, graph, weighting))
 {
+    if (graph)
+        anchor_ = graph->anchor;
+    else
+    {
+        anchor_.resize(static_cast<std::size_t>(L.rows()));
+        std::iota(anchor_.begin(), anchor_.end(), 0);
+    }
     unweighted_.assign(static_cast<std::size_t>(weights_.rows()), 1);
     for (Eigen::Index p = 0; p < weights_.outerSize(); ++p)
         for (RotationWeights::InnerIterator it(weights_, p); it; ++it)
@@ -47,13 +56,12 @@ RotationRefinement::RotationRefinement(const Eigen::SparseMatrix<double>& L,
 
 std::vector<Mat3> RotationRefinement::local_step(const Positions& rest, const Positions& x,
                                                  const std::vector<Mat3>& initial,
-                                                 const std::vector<double>& scale,
-                                                 const std::function<int(int)>& anchor) const
+                                                 const std::vector<double>& scale) const
 {
     std::vector<Mat3> T = fit_rotations(weights_, rest, x);
     for (std::size_t p = 0; p < T.size(); ++p)
     {
-        const auto a = static_cast<std::size_t>(anchor(static_cast<int>(p)));
+        const auto a = static_cast<std::size_t>(anchor_[p]);
         T[p] = unweighted_[p] ? initial[a] : scale[a] * T[p];
     }
     return T;

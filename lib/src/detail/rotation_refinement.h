@@ -8,7 +8,6 @@
 
 #include <Eigen/Sparse>
 
-#include <functional>
 #include <vector>
 
 namespace lapdeform::detail {
@@ -27,23 +26,22 @@ class RotationRefinement
     RotationRefinement(const Eigen::SparseMatrix<double>& L, const VolumetricGraph* graph,
                        GraphWeighting weighting);
 
-    /// The local step: per point p with anchor a, T_p = scale[a]·R_p for the rotation R_p of
+    /// The local step: per point p with anchor a (p itself for a vertex, `VolumetricGraph::anchor`
+    /// for a graph point), T_p = scale[a]·R_p for the rotation R_p of
     /// `fit_rotations` that maps p's rest neighbourhood onto x's, or initial[a] for a point the
     /// fit cannot see (no positive weight).
     /// \param rest    #P × 3 rest positions
     /// \param x       #P × 3 current positions
     /// \param initial one transform per vertex
     /// \param scale   one isotropic scale per vertex
-    /// \param anchor  per point: its vertex (itself for a vertex, `VolumetricGraph::anchor` for
-    ///                a graph point)
     /// \return #P transforms
     std::vector<Mat3> local_step(const Positions& rest, const Positions& x,
-                                 const std::vector<Mat3>& initial, const std::vector<double>& scale,
-                                 const std::function<int(int)>& anchor) const;
+                                 const std::vector<Mat3>& initial, const std::vector<double>& scale) const;
 
   private:
     RotationWeights weights_;
     std::vector<char> unweighted_;  // per point: no positive weight
+    std::vector<int> anchor_;       // per point: the vertex whose transform it takes
 };
 
 }  // namespace lapdeform::detail

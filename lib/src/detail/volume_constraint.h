@@ -19,8 +19,6 @@ namespace lapdeform::detail {
 class VolumeConstraint
 {
   public:
-    VolumeConstraint() = default;
-
     /// The parts, their centres and their rest volumes.
     /// \param KtK     the energy's normal matrix over the points (#P × #P): its pattern couples them
     /// \param mesh    the surface, closed (`validate` refuses one with a boundary)

@@ -4,6 +4,7 @@
 
 #include "formats.h"
 
+#include <cfloat>
 #include <climits>
 #include <cstdint>
 #include <cmath>
@@ -594,24 +595,42 @@ void skip_ascii(const std::string& name, TextCursor& in, const PlyElement& e, st
             fail_truncated(name, e, k);
 }
 
+/// Reads one value of type `type` (property `p`'s, or its list count's) and appends it to
+/// `record` as the writer writes it. \return the value
+/// \throw IoError when the value does not fit its type (the binary record could not hold it).
+double copy_ascii_value(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
+                        const PlyProperty& p, Scalar type, std::string& record)
+{
+    const auto refuse = [&](const std::string& value) {
+        fail_at(name, in.line(),
+                value + " does not fit property '" + p.name + "' (" + std::string(name_of(type)) + ")");
+    };
+    double value = 0.0;
+    if (is_integer(type))
+    {
+        const std::int64_t v = ascii_integer(name, in, e, k);
+        if (!fits(type, v))
+            refuse(std::to_string(v));
+        value = static_cast<double>(v);
+    }
+    else
+    {
+        value = ascii_real(name, in, e, k);
+        if (type == Scalar::Float32 && std::isfinite(value) && std::abs(value) > FLT_MAX)
+            refuse(detail::shown(value));
+    }
+    append_value(record, type, value);
+    return value;
+}
+
 /// Reads property `p` and appends it to `record` as the writer writes it.
-/// \throw IoError when an integer does not fit its type (the binary record could not hold it).
+/// \throw IoError as `copy_ascii_value`.
 void copy_ascii(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
                 const PlyProperty& p, std::string& record)
 {
-    const auto integer = [&](Scalar type) {
-        const std::int64_t v = ascii_integer(name, in, e, k);
-        if (!fits(type, v))
-            fail_at(name, in.line(),
-                    std::to_string(v) + " does not fit property '" + p.name + "' (" + std::string(name_of(type)) + ")");
-        return v;
-    };
-    const std::int64_t n = p.count_type ? integer(*p.count_type) : 1;
-    if (p.count_type)
-        append_value(record, *p.count_type, static_cast<double>(n));
-    for (std::int64_t i = 0; i < n; ++i)
-        append_value(record, p.type,
-                     is_integer(p.type) ? static_cast<double>(integer(p.type)) : ascii_real(name, in, e, k));
+    const double n = p.count_type ? copy_ascii_value(name, in, e, k, p, *p.count_type, record) : 1.0;
+    for (double i = 0; i < n; ++i)
+        copy_ascii_value(name, in, e, k, p, p.type, record);
 }
 
 void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
@@ -639,13 +658,13 @@ void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyL
                         skip_ascii(name, in, e, k, p);
                     else if (to == kKept)
                         copy_ascii(name, in, e, k, p, record);
+                    else if (to == kQuality)
+                        xyzq[to] = copy_ascii_value(name, in, e, k, p, p.type, record);
                     else
                     {
                         xyzq[to] = ascii_real(name, in, e, k);
-                        if (to < 3 && !std::isfinite(xyzq[to]))
+                        if (!std::isfinite(xyzq[to]))
                             fail_at(name, in.line(), "non-finite coordinate");
-                        if (to == kQuality)
-                            append_value(record, p.type, xyzq[to]);
                     }
                 }
                 file.mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));

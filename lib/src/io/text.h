@@ -2,7 +2,7 @@
 // What the readers share: the file in memory, the tokenizer, number parsing, the faces as
 // found before the half-edge mesh is built, and the messages' shape.
 
-#include "../detail/counted.h"
+#include "../detail/message.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>

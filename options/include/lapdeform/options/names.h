@@ -5,6 +5,7 @@
 /// a one-line description for help texts and the README's option table. The library itself
 /// knows no spellings: these are the driver's (and a binding's) words for its enums.
 
+#include <lapdeform/curve.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/laplacian.h>
 #include <lapdeform/solver.h>
@@ -31,6 +32,7 @@ std::string_view to_string(ConstraintMode value);
 std::string_view to_string(Method value);
 std::string_view to_string(GraphWeighting value);
 std::string_view to_string(GraphEnergy value);
+std::string_view to_string(StrokePick value);
 
 /// One value of an option enum as the driver spells it.
 struct EnumName

@@ -80,7 +80,8 @@ struct OptionSpec
 
     /// Sets the option from `text` (`apply`); whether the value is in range is `validate`'s to say.
     /// \throw InvalidInput naming the flag and the value when it does not parse
-    void set(DeformationOptions& options, std::string_view text) const;
+    /// `name` names the option in errors (default: the flag; a binding passes the key).
+    void set(DeformationOptions& options, std::string_view text, std::string_view name = {}) const;
     /// `print` of a default-constructed `DeformationOptions` ("" for `--preset`).
     std::string default_text() const;
     /// "[1e-08, 1e+08]", "(0, ∞)", or "" without a range.

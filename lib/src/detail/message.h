@@ -1,7 +1,8 @@
 #pragma once
-// Counts in messages: "1 vertex", "3 vertices".
+// The pieces of messages: counts ("1 vertex", "3 vertices") and numbers as a user reads them.
 
 #include <cstddef>
+#include <cstdio>
 #include <string>
 
 namespace lapdeform::detail {
@@ -10,6 +11,14 @@ namespace lapdeform::detail {
 inline std::string counted(std::size_t n, const char* one, const char* many)
 {
     return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+/// `value` in six significant digits ("%g": "1e+08", "0.25").
+inline std::string shown(double value)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
 }
 
 }  // namespace lapdeform::detail
