@@ -48,7 +48,7 @@ if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON OR LA
 endif()
 # Batches of edits by the option table's spellings: the driver's `batch` and `lapdeform.batch`.
 if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON)
-  add_subdirectory(apps/batch)
+  add_subdirectory(batch)
 endif()
 if(LAPDEFORM_BUILD_APPS)
   add_subdirectory(apps)

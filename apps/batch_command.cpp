@@ -4,7 +4,7 @@
 #include "commands.h"
 #include "output.h"
 
-#include <batch/batch.h>
+#include <lapdeform/batch.h>
 
 #include <lapdeform/mesh_io.h>
 

@@ -196,7 +196,7 @@ void run(const BenchArguments& a, const CLI::App& command)
             {"memory_mib",
              {{"peak_rss", peak_mib}, {"loaded_rss", loaded_mib}, {"peak_above_loaded", peak_mib - loaded_mib}}},
         };
-        outputs.write_json(a.json, record);
+        write_json(outputs, a.json, record);
     }
     outputs.commit();
 }

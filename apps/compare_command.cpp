@@ -188,7 +188,7 @@ void run(const CompareArguments& a, const CLI::App& command)
             out << comparison_table(table, rows.names, TableFormat::Csv);
         });
     if (!a.json.empty())
-        outputs.write_json(a.json, comparison_json(a.edit.input, edit, options, graph ? &*graph : nullptr,
+        write_json(outputs, a.json, comparison_json(a.edit.input, edit, options, graph ? &*graph : nullptr,
                                                    table, rows.names));
     if (!a.out_dir.empty())
     {

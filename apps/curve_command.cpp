@@ -187,7 +187,7 @@ void run(const CurveArguments& a)
                                        {"factorizations", session->statistics().factorizations}};
         const nlohmann::json timings = {{"load", edit.load_ms}, {"setup", setup_ms},
                                         {"pose_median", median(pose_ms)}, {"pose", pose_ms}};
-        outputs.write_json(a.report, {{"input", a.edit.input}, {"vertices", mesh.n_vertices()},
+        write_json(outputs, a.report, {{"input", a.edit.input}, {"vertices", mesh.n_vertices()},
                                       {"faces", mesh.n_faces()}, {"curve", curve},
                                       {"fixed_count", fixed.size()}, {"options", o},
                                       {"solver", solver}, {"timings_ms", timings},

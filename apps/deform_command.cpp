@@ -195,7 +195,7 @@ void run(DeformArguments a, const CLI::App& command)
             {"metrics", metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
             {"swept_volume", swept_volume_json(mesh, last, edit.handle, edit.fixed)},
         };
-        outputs.write_json(a.report, report);
+        write_json(outputs, a.report, report);
     }
     commit(outputs, a.report, log);
 }

@@ -8,6 +8,7 @@ add_library(lapdeform
   src/io/obj.cpp
   src/io/off.cpp
   src/io/output.cpp
+  src/io/outputs.cpp
   src/io/ply.cpp
   src/io/stl.cpp
   src/io/text.cpp
@@ -17,6 +18,7 @@ add_library(lapdeform
   src/transform.cpp
   src/camera.cpp
   src/progress.cpp
+  src/timing.cpp
   src/solver.cpp
   src/deformation.cpp
   src/deformation_options.cpp

@@ -4,7 +4,7 @@
 #include "driver_helpers.h"
 #include "temp_dir.h"
 
-#include <batch/batch.h>
+#include <lapdeform/batch.h>
 #include <lapdeform/options/edit_table.h>
 
 #include <lapdeform/deformation.h>

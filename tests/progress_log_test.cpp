@@ -113,7 +113,7 @@ TEST(ProgressOutputs, AWritersRefusalNamesTheTargetNotTheTemporaryFile)
     fs::create_directories(dir);
     const fs::path target = dir / "field.ply";
     {
-        cli::Outputs outputs(dir / "in.obj");
+        Outputs outputs(dir / "in.obj");
         outputs.add(target, "--field-out", true);
         try
         {

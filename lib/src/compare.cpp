@@ -3,9 +3,9 @@
 #include "detail/progress_scope.h"
 
 #include <lapdeform/errors.h>
+#include <lapdeform/timing.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -13,20 +13,6 @@
 namespace lapdeform {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double milliseconds_since(Clock::time_point start)
-{
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-double median(std::vector<double> values)
-{
-    std::sort(values.begin(), values.end());
-    const std::size_t n = values.size();
-    return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 void check(const Mesh& mesh, const ComparisonEdit& edit,
            const std::vector<DeformationOptions>& schemes, const ComparisonOptions& o)

@@ -8,10 +8,10 @@
 
 #include <lapdeform/bvh.h>
 #include <lapdeform/errors.h>
+#include <lapdeform/timing.h>
 
 #include <algorithm>
 #include <cassert>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -332,7 +332,7 @@ void validate(const VolumetricGraphOptions& o)
 VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions& options,
                                  ProgressSink* progress)
 {
-    const auto start = std::chrono::steady_clock::now();
+    const auto start = Clock::now();
     validate(options);
     detail::ProgressScope phase(progress, Phase::Graph, static_cast<std::int64_t>(mesh.n_vertices()));
     const Positions p = positions(mesh);
@@ -517,7 +517,7 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     s.undone_steps = inner.undone + outer.undone;
     s.surface_intersections = static_cast<int>(defects.size());
     s.components = components;
-    s.build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    s.build_ms = milliseconds_since(start);
     phase.finish({{"surface points", static_cast<double>(s.surface_points)},
                   {"inner-shell points", static_cast<double>(s.inner_points)},
                   {"lattice points", static_cast<double>(s.lattice_points)},

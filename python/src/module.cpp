@@ -2,7 +2,7 @@
 // by the same table (options/): a keyword is an entry's key, its value the text the driver
 // takes (numbers and booleans are spelled as the driver would spell them).
 
-#include <batch/batch.h>
+#include <lapdeform/batch.h>
 #include <lapdeform/options/edit_table.h>
 #include <lapdeform/options/option_table.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-/// \file batch.h
+/// \file
 /// Batches of edits, from C++ without the driver: a manifest of edits in JSON Lines, grouped so
 /// that the edits of one mesh with one constraint set and one set of options share one
 /// factorisation (one task, many poses), run group by group with the driver's guarantees.

@@ -1,14 +1,15 @@
-#include "batch.h"
+#include <lapdeform/batch.h>
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/outputs.h>
+#include <lapdeform/timing.h>
 #include <lapdeform/transform.h>
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <charconv>
-#include <chrono>
 #include <fstream>
 #include <new>
 #include <optional>
@@ -19,23 +20,6 @@ namespace lapdeform::batch {
 namespace fs = std::filesystem;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double milliseconds_since(Clock::time_point start)
-{
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// The path with `.`, `..` and links resolved as far as it exists (the driver's rule for
-// recognising the input among the outputs).
-fs::path resolved(const fs::path& p)
-{
-    std::error_code ec;
-    const fs::path absolute = fs::absolute(p, ec).lexically_normal();
-    fs::path r = fs::weakly_canonical(absolute, ec);
-    return ec ? absolute : r;
-}
 
 fs::path against(const fs::path& folder, const std::string& path)
 {
@@ -115,26 +99,9 @@ std::string sorted_join(std::vector<std::string> texts)
 std::string group_key(const EditRequest& r)
 {
     const char separator = '\x1f';
-    return resolved(r.input).string() + separator + options::find_edit_key("non_manifold")->print(r.edit) +
+    return resolved_path(r.input).string() + separator + options::find_edit_key("non_manifold")->print(r.edit) +
            separator + sorted_join(r.edit.handle) + separator + sorted_join(r.edit.fixed) + separator +
            sorted_join(r.edit.roi) + separator + options::option_flags(r.options);
-}
-
-// Why `target` cannot be an output of an edit of `input`, or nothing (the driver's checks).
-std::optional<std::string> refused_output(const fs::path& target, const fs::path& input)
-{
-    const std::string where = "output '" + target.string() + "'";
-    std::error_code ec;
-    if (resolved(target) == resolved(input) || (fs::exists(target, ec) && fs::equivalent(target, input, ec)))
-        return where + ": is the input file; lapdeform never overwrites its input";
-    if (fs::is_directory(target, ec))
-        return where + ": is a directory";
-    const fs::path directory = resolved(target).parent_path();
-    if (!fs::is_directory(directory, ec))
-        return where + ": the directory " + directory.string() + " does not exist";
-    if (!has_mesh_extension(target))
-        return where + ": unknown mesh extension (expected .obj, .off, .ply or .stl)";
-    return std::nullopt;
 }
 
 // Every output there and written after the input was (last) changed.
@@ -265,14 +232,14 @@ Manifest parse_manifest(std::istream& in, const fs::path& folder)
     std::set<fs::path> inputs;
     for (const EditRequest& r : m.edits)
         if (r.error.empty())
-            inputs.insert(resolved(r.input));
+            inputs.insert(resolved_path(r.input));
     for (EditRequest& r : m.edits)
     {
         if (!r.error.empty())
             continue;
         for (const fs::path& p : options::frame_paths(r.output, r.edit.frames))
         {
-            const fs::path full = resolved(p);
+            const fs::path full = resolved_path(p);
             if (const auto earlier = written.find(full); earlier != written.end())
             {
                 r.error = "output '" + p.string() + "': is also the output of line " + std::to_string(earlier->second);
@@ -372,7 +339,7 @@ std::vector<EditResult> run_group(const std::vector<EditRequest>& requests)
     {
         EditResult result = result_of(r);
         for (const fs::path& p : result.frames)
-            if (const auto why = refused_output(p, r.input))
+            if (const auto why = output_refusal(p, r.input, true, "output"))
             {
                 result.error = *why;
                 break;
