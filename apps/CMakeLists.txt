@@ -2,8 +2,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 # What the subcommands share (option values and records, the edit, all-or-nothing outputs, the
-# metrics' columns, the graph's options): one static library that the driver, the viewer's model
-# and the unit tests link.
+# metrics' columns, the graph's options): one static library that the driver and the unit tests
+# link.
 add_library(lapdeform_cli STATIC
   arguments.cpp
   edit.cpp
@@ -38,31 +38,13 @@ if(TARGET lapdeform_render)
 else()
   target_sources(lapdeform_driver PRIVATE picture_unavailable.cpp)
 endif()
-# The interactive viewer, when GLFW and Dear ImGui (with its GLFW and OpenGL 3 backends, as
-# Debian's libimgui-dev builds them) are found; it draws through lapdeform::render.
-if(LAPDEFORM_BUILD_VIEWER AND TARGET lapdeform_render)
-  find_package(glfw3 3.3 QUIET)
-  find_package(PkgConfig QUIET)
-  if(PkgConfig_FOUND)
-    pkg_check_modules(IMGUI QUIET IMPORTED_TARGET imgui)
-  endif()
-endif()
-# The viewer's model and script language need no window: the unit tests link them too.
-if(TARGET lapdeform_render)
-  add_library(lapdeform_view_model STATIC view/view_model.cpp view/view_script.cpp)
-  target_link_libraries(lapdeform_view_model
-    PUBLIC lapdeform_cli lapdeform::render
-    PRIVATE lapdeform_warnings)
-endif()
-if(TARGET lapdeform_render AND glfw3_FOUND AND IMGUI_FOUND)
-  target_sources(lapdeform_driver PRIVATE view_command.cpp view/view_window.cpp)
-  target_link_libraries(lapdeform_driver PRIVATE lapdeform_view_model glfw PkgConfig::IMGUI OpenGL::OpenGL)
+# The interactive viewer (view/), when its window was built.
+if(TARGET lapdeform_view_window)
+  target_sources(lapdeform_driver PRIVATE view_command.cpp)
+  target_link_libraries(lapdeform_driver PRIVATE lapdeform::view_window)
   set_property(TARGET lapdeform_driver PROPERTY LAPDEFORM_VIEWER ON)
 else()
   target_sources(lapdeform_driver PRIVATE view_unavailable.cpp)
-  if(LAPDEFORM_BUILD_VIEWER)
-    message(STATUS "GLFW, Dear ImGui or lapdeform::render not found: `lapdeform view` is skipped")
-  endif()
 endif()
 set_target_properties(lapdeform_driver PROPERTIES OUTPUT_NAME lapdeform)
 target_link_libraries(lapdeform_driver PRIVATE lapdeform_cli lapdeform::batch lapdeform_warnings)

@@ -2,16 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include <cstdio>
-
 namespace lapdeform::cli {
-
-std::string format_number(double value)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%.6g", value);
-    return text;
-}
 
 std::string format_json(const nlohmann::json& json)
 {

@@ -14,10 +14,8 @@
 
 namespace lapdeform::cli {
 
-/// `value` with six significant digits ("%.6g").
-std::string format_number(double value);
-
-using options::format_exact;  ///< the shortest text that reads back as exactly the value
+using options::format_exact;   ///< the shortest text that reads back as exactly the value
+using options::format_number;  ///< six significant digits
 
 /// `json` as the driver writes it: indented by two spaces, with a final newline; bytes that are
 /// not UTF-8 (a file name in Latin-1) become U+FFFD, so that a record never fails on a name.

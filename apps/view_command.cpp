@@ -1,15 +1,15 @@
 // `lapdeform view`: an interactive session in a window. The session and its actions are the
-// model (view/view_model.h), `--script` its language (view/view_script.h), the window the
-// drawing (view/view_window.h); this file reads the command line into them.
+// model (lapdeform/view/model.h), `--script` its language (lapdeform/view/script.h), the window
+// the drawing (lapdeform/view/window.h); this file reads the command line into them.
 
 #include "arguments.h"
 #include "commands.h"
 #include "edit.h"
-#include "view/view_model.h"
-#include "view/view_script.h"
-#include "view/view_window.h"
 
 #include <lapdeform/errors.h>
+#include <lapdeform/view/model.h>
+#include <lapdeform/view/script.h>
+#include <lapdeform/view/window.h>
 
 #include <fstream>
 #include <memory>
@@ -18,6 +18,10 @@
 namespace lapdeform::cli {
 
 namespace {
+
+using view::Model;
+using view::Script;
+using view::Session;
 
 struct ViewArguments
 {
@@ -35,7 +39,7 @@ void run(const ViewArguments& a)
         std::ifstream in(a.script);
         if (!in)
             throw IoError(a.script + ": cannot open the script");
-        script = parse_script(in, a.script);
+        script = view::parse_script(in, a.script);
     }
 
     Edit edit = load_edit(a.edit, log);  // parses the transform, checks the selections as deform does
@@ -53,7 +57,7 @@ void run(const ViewArguments& a)
     if (!model.ok())
         throw InvalidInput("--handle/--fixed: " + model.status());
     log.line("setup    " + model.status());
-    run_window(model, script ? &*script : nullptr, log);
+    view::run_window(model, script ? &*script : nullptr, [&log](const std::string& text) { log.line(text); });
 }
 
 }  // namespace

@@ -20,19 +20,12 @@ foreach(name ${fuzz_targets})
 endforeach()
 target_link_libraries(fuzz_options PRIVATE lapdeform::options)
 
-# The viewer's script parser, with the sources it links against (apps/CMakeLists.txt's
-# lapdeform_cli and lapdeform_view_model, which a build without the driver does not define) (its model draws through
-# lapdeform::render, so it needs that library; the window is not linked).
-if(TARGET lapdeform_render)
-  find_package(CLI11 REQUIRED)
-  find_package(nlohmann_json 3 REQUIRED)
-  set(apps ${PROJECT_SOURCE_DIR}/apps)
-  add_executable(fuzz_view_script view_script_fuzzer.cpp ${apps}/view/view_script.cpp ${apps}/view/view_model.cpp
-    ${apps}/arguments.cpp ${apps}/edit.cpp ${apps}/edit_view.cpp ${apps}/graph_options.cpp ${apps}/output.cpp
-    ${apps}/progress_log.cpp ${apps}/report.cpp)
-  target_include_directories(fuzz_view_script PRIVATE ${apps})
+# The viewer's script parser and model (lapdeform::view, instrumented too; its model draws
+# through lapdeform::render, so it needs that library; the window is not linked).
+if(TARGET lapdeform_view)
+  target_compile_options(lapdeform_view PRIVATE -fsanitize=fuzzer-no-link ${fuzz_sanitizers})
+  add_executable(fuzz_view_script view_script_fuzzer.cpp)
   target_compile_options(fuzz_view_script PRIVATE -fsanitize=fuzzer ${fuzz_sanitizers})
   target_link_options(fuzz_view_script PRIVATE -fsanitize=fuzzer ${fuzz_sanitizers})
-  target_link_libraries(fuzz_view_script PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::render
-    CLI11::CLI11 nlohmann_json::nlohmann_json lapdeform_warnings)
+  target_link_libraries(fuzz_view_script PRIVATE lapdeform::view lapdeform_warnings)
 endif()

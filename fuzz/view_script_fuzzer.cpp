@@ -3,7 +3,7 @@
 // hold what the language promises (finite numbers, a nonzero axis, fps ≥ 1, a .png screenshot)
 // or is refused by an InvalidInput of one line naming the file and the line.
 
-#include "view/view_script.h"
+#include <lapdeform/view/script.h>
 
 #include <lapdeform/errors.h>
 
@@ -19,7 +19,7 @@ namespace
 {
 
 using namespace lapdeform;
-using namespace lapdeform::cli;
+using namespace lapdeform::view;
 
 void check(bool condition)
 {

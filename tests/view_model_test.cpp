@@ -3,8 +3,8 @@
 
 #include "test_meshes.h"
 
-#include "view/view_model.h"
-#include "view/view_script.h"
+#include <lapdeform/view/model.h>
+#include <lapdeform/view/script.h>
 
 #include <lapdeform/curve.h>
 #include <lapdeform/deformation.h>
@@ -25,7 +25,7 @@
 #include <string>
 #include <utility>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
 namespace {
 
 constexpr double kRoundoff = 1e-10;  // relative to the bounding-box diagonal
@@ -456,4 +456,4 @@ TEST_F(ViewModelCurve, ScriptDrivesTheCurveAsTheWindowDoes)
 }
 
 }  // namespace
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

@@ -1,7 +1,7 @@
 // The viewer's script language without a window: what each command parses to, and every
 // refusal one line naming the script and the line.
 
-#include "view/view_script.h"
+#include <lapdeform/view/script.h>
 
 #include <lapdeform/errors.h>
 
@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
 namespace {
 
 Script parse(const std::string& text)
@@ -141,4 +141,4 @@ TEST(ViewScript, RefusalsNameTheFileTheLineAndTheValue)
 }
 
 }  // namespace
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

@@ -15,7 +15,7 @@
 namespace lapdeform {
 namespace {
 
-// The window the viewer opens and the controls' width (apps/view/view_window.cpp).
+// The window the viewer opens and the controls' width (view/src/window.cpp).
 constexpr int kWidth = 1280;
 constexpr int kHeight = 720;
 constexpr int kPanel = 380;

@@ -652,4 +652,11 @@ std::string format_exact(double value)
     return std::string(text, end);
 }
 
+std::string format_number(double value)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", value);
+    return text;
+}
+
 }  // namespace lapdeform::options

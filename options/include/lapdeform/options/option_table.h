@@ -190,4 +190,7 @@ std::string falloff_name(const Falloff& falloff);
 /// A double as the shortest text that reads back to it ("0.1", "1e-08").
 std::string format_exact(double value);
 
+/// A double with six significant digits ("%.6g"), for messages and tables.
+std::string format_number(double value);
+
 }  // namespace lapdeform::options

@@ -1,6 +1,6 @@
-#include "view_script.h"
+#include <lapdeform/view/script.h>
 
-#include "../arguments.h"
+#include <lapdeform/options/option_table.h>
 
 #include <lapdeform/errors.h>
 #include <lapdeform/options/names.h>
@@ -12,7 +12,14 @@
 #include <ostream>
 #include <sstream>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
+
+using options::parse_enum;
+using options::parse_falloff;
+using options::parse_number;
+using options::parse_rotation;
+using options::parse_vec3;
+using options::Rotation;
 
 namespace {
 
@@ -258,4 +265,4 @@ WindowRequest run_line(Model& model, const Script& script, const ScriptLine& lin
     return request;
 }
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

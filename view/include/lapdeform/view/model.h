@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
 
 /// The refinements a session takes at most: beyond, a typing slip.
 constexpr int kMaxRefinements = 1000;
@@ -180,4 +180,4 @@ class Model
     std::string factorised_, error_;
 };
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

@@ -1,7 +1,8 @@
-#include "view_model.h"
+#include <lapdeform/view/model.h>
 
-#include "../arguments.h"
-#include "../output.h"
+#include <lapdeform/options/option_table.h>
+#include <lapdeform/outputs.h>
+#include <lapdeform/timing.h>
 
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
@@ -12,7 +13,10 @@
 #include <sstream>
 #include <utility>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
+
+using options::format_exact;
+using options::option_flags;
 
 std::string Session::command_line(const std::string& output) const
 {
@@ -497,4 +501,4 @@ HandleTransform Model::transform() const
     return HandleTransform::rotation_about(axis, session_.degrees, pivot, session_.translation);
 }
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

@@ -2,7 +2,7 @@
 // The viewer's script language: one command a line, parsed before the window opens and run one
 // a frame over the model. `lapdeform view --help` lists the commands.
 
-#include "view_model.h"
+#include <lapdeform/view/model.h>
 
 #include <lapdeform/curve.h>
 #include <lapdeform/strength_field.h>
@@ -13,7 +13,7 @@
 #include <variant>
 #include <vector>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
 
 /// The commands, each with its parsed value.
 namespace script {
@@ -88,4 +88,4 @@ struct WindowRequest
 /// \throw InvalidInput "FILE line N: …" when the model refuses the line (see `Model::ok`).
 WindowRequest run_line(Model& model, const Script& script, const ScriptLine& line, std::ostream& out);
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view

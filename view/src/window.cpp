@@ -3,10 +3,12 @@
 // model). The mesh is drawn by lapdeform::render in the window's own OpenGL context, so the
 // window shows exactly what `lapdeform render` writes.
 
-#include "view_window.h"
+#include <lapdeform/view/window.h>
 
-#include "../output.h"
+#include <lapdeform/outputs.h>
+#include <lapdeform/timing.h>
 #include <lapdeform/options/names.h>
+#include <lapdeform/options/option_table.h>
 
 #include <lapdeform/errors.h>
 #include <lapdeform/render.h>
@@ -26,7 +28,9 @@
 #include <optional>
 #include <sstream>
 
-namespace lapdeform::cli {
+namespace lapdeform::view {
+
+using options::format_number;
 
 namespace {
 
@@ -454,7 +458,7 @@ struct FpsMeasurement
 
 }  // namespace
 
-void run_window(Model& model, const Script* script, const Log& log)
+void run_window(Model& model, const Script* script, const std::function<void(const std::string&)>& note)
 {
     Window window;
     Gui gui(window.get());
@@ -514,7 +518,7 @@ void run_window(Model& model, const Script* script, const Log& log)
             outputs.add(*request.screenshot, "screenshot", false);
             outputs.write(*request.screenshot, [&](const auto& to) { write_png(to, screenshot(width, height)); });
             outputs.commit();
-            log.line("view     screenshot " + *request.screenshot);
+            note("view     screenshot " + *request.screenshot);
         }
         glfwSwapBuffers(window.get());
         if (fps.left > 0 && --fps.left == 0)
@@ -531,4 +535,4 @@ void run_window(Model& model, const Script* script, const Log& log)
     }
 }
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::view
