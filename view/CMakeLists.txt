@@ -1,8 +1,8 @@
 # lapdeform::view: the interactive viewer. Its model (the session the user edits and what each
 # action does) and its script language need no window, so the unit tests and the fuzzers link
 # them alone; the window (GLFW and Dear ImGui, with the GLFW and OpenGL 3 backends as Debian's
-# libimgui-dev builds them) is lapdeform::view_window, built when both are found. Above
-# lapdeform::options and lapdeform::render; below the driver's `view` command. Included as
+# libimgui-dev builds them) is lapdeform::view_window, built for the driver when both are found.
+# Above lapdeform::options and lapdeform::render; below the driver's `view` command. Included as
 # <lapdeform/view/model.h>, <lapdeform/view/script.h> and <lapdeform/view/window.h>.
 add_library(lapdeform_view STATIC src/model.cpp src/script.cpp)
 add_library(lapdeform::view ALIAS lapdeform_view)
@@ -11,7 +11,7 @@ target_link_libraries(lapdeform_view
   PUBLIC lapdeform::lapdeform lapdeform::options lapdeform::render
   PRIVATE lapdeform_warnings)
 
-if(LAPDEFORM_BUILD_VIEWER)
+if(LAPDEFORM_BUILD_VIEWER AND LAPDEFORM_BUILD_APPS)
   find_package(glfw3 3.3 QUIET)
   find_package(PkgConfig QUIET)
   if(PkgConfig_FOUND)
