@@ -4,7 +4,7 @@
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 CONFIG REQUIRED)
 
-pybind11_add_module(lapdeform_python MODULE src/module.cpp)
+pybind11_add_module(lapdeform_python MODULE src/module.cpp src/convert.cpp src/curve.cpp)
 set_target_properties(lapdeform_python PROPERTIES
   OUTPUT_NAME _lapdeform
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lapdeform)

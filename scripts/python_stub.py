@@ -25,7 +25,7 @@ def keywords():
 def stub():
     k = keywords()
     return f'''"""Type stubs of lapdeform._lapdeform, written by scripts/python_stub.py from the option table."""
-from typing import Any, Literal, Optional, Sequence, Tuple, TypedDict, Union
+from typing import Any, Literal, Optional, Sequence, Tuple, TypedDict, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -35,6 +35,8 @@ Vertices = Union[str, npt.ArrayLike, None]
 Rotation = Union[str, Tuple[str, float], Tuple[Sequence[float], float], None]
 Pivot = Union[Literal["origin", "centroid"], Sequence[float]]
 Preset = Optional[Literal["report"]]
+View = Union[str, Tuple[float, float], None]
+Polylines = Sequence[npt.ArrayLike]
 
 class Options(TypedDict, total=False):
     """The deformation options, each a keyword of deform, strength_field and Deformer."""
@@ -103,6 +105,107 @@ class Deformer:
     def fixed(self) -> npt.NDArray[np.int32]: ...
     @property
     def unknowns(self) -> int: ...
+
+def read_polyline(path: str) -> npt.NDArray[np.float64]: ...
+def read_curve_ids(path: str) -> npt.NDArray[np.int32]: ...
+def curve_from_ids(V: npt.ArrayLike, F: npt.ArrayLike, ids: npt.ArrayLike, *, adjacency: Literal["path", "sequence"] = "path") -> npt.NDArray[np.int32]: ...
+def curve_from_waypoints(V: npt.ArrayLike, F: npt.ArrayLike, waypoints: npt.ArrayLike) -> npt.NDArray[np.int32]: ...
+def curve_from_stroke(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    stroke: npt.ArrayLike,
+    *,
+    view: View = None,
+    stroke_radius: float = 0.0,
+    stroke_pick: Literal["thin", "band"] = "thin",
+) -> npt.NDArray[np.int32]: ...
+def visible_vertices(V: npt.ArrayLike, F: npt.ArrayLike, *, view: View = None) -> npt.NDArray[np.bool_]: ...
+def arc_lengths(polyline: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+def resample_by_arc_length(polyline: npt.ArrayLike, s: Sequence[float]) -> npt.NDArray[np.float64]: ...
+def curve_targets(rest: npt.ArrayLike, target: npt.ArrayLike, *, view: View = None) -> npt.NDArray[np.float64]: ...
+@overload
+def curve_deform(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    curves: Sequence[npt.ArrayLike],
+    targets: Polylines,
+    *,
+    fixed: Vertices = None,
+    view: View = None,
+    scale: str = "on",
+    preset: Preset = None,
+    full: Literal[False] = False,
+    **options: Unpack[Options],
+) -> npt.NDArray[np.float64]: ...
+@overload
+def curve_deform(
+    V: npt.ArrayLike,
+    F: npt.ArrayLike,
+    curves: Sequence[npt.ArrayLike],
+    targets: Polylines,
+    *,
+    fixed: Vertices = None,
+    view: View = None,
+    scale: str = "on",
+    preset: Preset = None,
+    full: Literal[True],
+    **options: Unpack[Options],
+) -> CurvePose: ...
+
+class CurvePose:
+    @property
+    def positions(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def targets(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def max_error(self) -> float: ...
+    @property
+    def rms_error(self) -> float: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def volume_solves(self) -> int: ...
+
+class CurveDeformer:
+    def __init__(
+        self,
+        V: npt.ArrayLike,
+        F: npt.ArrayLike,
+        curves: Sequence[npt.ArrayLike],
+        *,
+        fixed: Vertices = None,
+        view: View = None,
+        scale: str = "on",
+        preset: Preset = None,
+        **options: Unpack[Options],
+    ) -> None: ...
+    def set_curves(self, curves: Sequence[npt.ArrayLike], fixed: Vertices = None) -> None: ...
+    @overload
+    def pose(self, targets: Polylines, *, full: Literal[False] = False) -> npt.NDArray[np.float64]: ...
+    @overload
+    def pose(self, targets: Polylines, *, full: Literal[True]) -> CurvePose: ...
+    @overload
+    def pose_points(self, points: Polylines, *, full: Literal[False] = False) -> npt.NDArray[np.float64]: ...
+    @overload
+    def pose_points(self, points: Polylines, *, full: Literal[True]) -> CurvePose: ...
+    @overload
+    def retarget(self, frames: Sequence[Polylines], *, full: Literal[False] = False) -> list[npt.NDArray[np.float64]]: ...
+    @overload
+    def retarget(self, frames: Sequence[Polylines], *, full: Literal[True]) -> list[CurvePose]: ...
+    def set_view(self, view: View) -> None: ...
+    def set_refinement(self, iterations: int, tolerance: float) -> None: ...
+    @property
+    def curves(self) -> list[npt.NDArray[np.int32]]: ...
+    @property
+    def fixed(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def strength(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def unknowns(self) -> int: ...
+    @property
+    def factorizations(self) -> int: ...
+    @property
+    def poses(self) -> int: ...
 '''
 
 
