@@ -77,8 +77,12 @@ VertexIndices to_ordered_ids(const py::handle& object, const std::string& name)
 // A list of curves, each a 1-D integer array.
 std::vector<VertexIndices> to_curves(const py::handle& object)
 {
-    if (!py::isinstance<py::sequence>(object) || py::isinstance<py::str>(object))
-        refuse("curves: expected a list of curves, each an array of vertex ids");
+    // One curve's ids alone would read as curves of one vertex each: say what was meant.
+    const bool one_curve =
+        py::isinstance<py::array>(object) && object.cast<py::array>().ndim() == 1;
+    if (!py::isinstance<py::sequence>(object) || py::isinstance<py::str>(object) || one_curve)
+        refuse("curves: expected a list of curves, each an array of vertex ids ([ids] for one "
+               "curve)");
     std::vector<VertexIndices> curves;
     const auto list = object.cast<py::sequence>();
     for (std::size_t c = 0; c < list.size(); ++c)
@@ -89,8 +93,12 @@ std::vector<VertexIndices> to_curves(const py::handle& object)
 // One polyline per curve.
 std::vector<Polyline> to_polylines(const py::handle& object, const std::string& name)
 {
-    if (!py::isinstance<py::sequence>(object) || py::isinstance<py::str>(object))
-        refuse(name + ": expected a list of polylines, one (k, 2) or (k, 3) array per curve");
+    // One curve's polyline alone would read as polylines of one point each.
+    const bool one_curve =
+        py::isinstance<py::array>(object) && object.cast<py::array>().ndim() == 2;
+    if (!py::isinstance<py::sequence>(object) || py::isinstance<py::str>(object) || one_curve)
+        refuse(name + ": expected a list of polylines, one (k, 2) or (k, 3) array per curve "
+                      "([target] for one curve)");
     std::vector<Polyline> polylines;
     const auto list = object.cast<py::sequence>();
     for (std::size_t c = 0; c < list.size(); ++c)

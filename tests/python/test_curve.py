@@ -174,6 +174,8 @@ def test_bad_input_raises_value_error_with_one_line(creature, tail, session):
     one_line_value_error(lambda: session.pose([target, target]), "2 targets")
     one_line_value_error(lambda: session.retarget([[target], [target[:1]]]), r"^frames\[1\]: ")
     one_line_value_error(lambda: session.pose([target[:, :1]]), r"targets\[0\]: expected shape")
+    one_line_value_error(lambda: session.pose(target), r"\[target\] for one curve")
+    one_line_value_error(lambda: lapdeform.CurveDeformer(V, F, tail), r"\[ids\] for one curve")
     one_line_value_error(lambda: lapdeform.curve_from_ids(V, F, [tail[0], len(V)]), "out of range")
     one_line_value_error(lambda: lapdeform.CurveDeformer(V, F, [[0, len(V)]]), "out of range")
     one_line_value_error(lambda: lapdeform.curve_from_ids(V, F, [0, 5]), "share no edge|no edge")
