@@ -86,32 +86,13 @@ std::vector<std::filesystem::path> target_files(const std::vector<std::string>& 
     return files;
 }
 
-CurveTransformOptions parse_scale(const std::string& text)
-{
-    CurveTransformOptions o;
-    const std::size_t comma = text.find(',');
-    if (text == "on" || text == "off")
-        o.scaling = text == "on" ? CurveScaling::On : CurveScaling::Off;
-    else if (text.rfind("clamped:", 0) != 0 || comma == std::string::npos)
-        throw InvalidInput("--scale '" + text + "': expected on, off or clamped:MIN,MAX");
-    else
-    {
-        o.scaling = CurveScaling::Clamped;
-        o.min_scale = parse_number("--scale", text.substr(8, comma - 8));
-        o.max_scale = parse_number("--scale", text.substr(comma + 1));
-        if (!(o.min_scale > 0.0 && o.max_scale >= o.min_scale))
-            throw InvalidInput("--scale '" + text + "': expected 0 < MIN <= MAX");
-    }
-    return o;
-}
-
 void run(const CurveArguments& a)
 {
     Log log(a.edit.quiet);
     CurveOptions options;
     options.deformation = deformation_options(a.edit);
     options.view = parse_screen_plane(a.view);
-    options.transforms = parse_scale(a.scale);
+    options.transforms = options::parse_curve_scale("--scale", a.scale);
     if (!a.edit.edit_words().roi.empty())
         throw InvalidInput("--roi: curve moves the whole mesh (use --fixed to hold a part)");
     // Every target is read and every path checked before the mesh is loaded.

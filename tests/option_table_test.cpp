@@ -327,5 +327,28 @@ TEST(OptionValues, DidYouMeanNamesTheClosestCandidateWithinTwoEdits)
     EXPECT_EQ(options::did_you_mean("ab", {"xy"}), "") << "two edits of two letters is no match";
 }
 
+TEST(OptionTable, CurveScaleReadsEachFormAndNamesTheOptionItRefuses)
+{
+    EXPECT_EQ(options::parse_curve_scale("--scale", "on").scaling, CurveScaling::On);
+    EXPECT_EQ(options::parse_curve_scale("--scale", "off").scaling, CurveScaling::Off);
+    const CurveTransformOptions clamped = options::parse_curve_scale("--scale", "clamped:0.5,2");
+    EXPECT_EQ(clamped.scaling, CurveScaling::Clamped);
+    EXPECT_EQ(clamped.min_scale, 0.5);
+    EXPECT_EQ(clamped.max_scale, 2.0);
+    EXPECT_EQ(options::parse_curve_scale("scale", "clamped:1,1").max_scale, 1.0) << "MIN = MAX holds the scale";
+    for (const char* bad : {"maybe", "clamped", "clamped:2,1", "clamped:0,1", "clamped:a,1", "clamped:1,nan"})
+    {
+        try
+        {
+            options::parse_curve_scale("--scale", bad);
+            ADD_FAILURE() << bad << " was accepted";
+        }
+        catch (const InvalidInput& e)
+        {
+            EXPECT_EQ(std::string(e.what()).rfind("--scale", 0), 0u) << e.what();
+        }
+    }
+}
+
 }  // namespace
 }  // namespace lapdeform

@@ -637,6 +637,28 @@ Falloff parse_falloff(std::string_view option, std::string_view text)
     return f;
 }
 
+CurveTransformOptions parse_curve_scale(std::string_view option, std::string_view text)
+{
+    const auto fail = [&](const char* what) {
+        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': " + what);
+    };
+    CurveTransformOptions o;
+    const std::size_t comma = text.find(',');
+    if (text == "on" || text == "off")
+        o.scaling = text == "on" ? CurveScaling::On : CurveScaling::Off;
+    else if (text.rfind("clamped:", 0) != 0 || comma == std::string_view::npos)
+        fail("expected on, off or clamped:MIN,MAX");
+    else
+    {
+        o.scaling = CurveScaling::Clamped;
+        o.min_scale = parse_number(option, text.substr(8, comma - 8));
+        o.max_scale = parse_number(option, text.substr(comma + 1));
+        if (!(o.min_scale > 0.0 && o.max_scale >= o.min_scale))
+            fail("expected 0 < MIN <= MAX");
+    }
+    return o;
+}
+
 std::string falloff_name(const Falloff& f)
 {
     std::string n(to_string(f.kind));

@@ -130,32 +130,12 @@ ScreenPlane to_view(const py::handle& object)
     }
 }
 
-// The driver's --scale: `on`, `off` or `clamped:MIN,MAX`.
-CurveTransformOptions to_scale(const std::string& text)
-{
-    CurveTransformOptions o;
-    const std::size_t comma = text.find(',');
-    if (text == "on" || text == "off")
-        o.scaling = text == "on" ? CurveScaling::On : CurveScaling::Off;
-    else if (text.rfind("clamped:", 0) != 0 || comma == std::string::npos)
-        refuse("scale '" + text + "': expected on, off or clamped:MIN,MAX");
-    else
-    {
-        o.scaling = CurveScaling::Clamped;
-        o.min_scale = options::parse_number("scale", text.substr(8, comma - 8));
-        o.max_scale = options::parse_number("scale", text.substr(comma + 1));
-        if (!(o.min_scale > 0.0 && o.max_scale >= o.min_scale))
-            refuse("scale '" + text + "': expected 0 < MIN <= MAX");
-    }
-    return o;
-}
-
 CurveOptions to_curve_options(const py::handle& view, const std::string& scale,
                               const std::optional<std::string>& preset, const py::kwargs& keywords)
 {
     CurveOptions o;
     o.deformation = to_options(preset, keywords);
-    o.transforms = to_scale(scale);
+    o.transforms = options::parse_curve_scale("scale", scale);
     o.view = to_view(view);
     return o;
 }

@@ -13,6 +13,7 @@
 
 #include "names.h"
 
+#include <lapdeform/curve.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 
@@ -183,6 +184,11 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
 /// "linear", "sigmoid", "sigmoid:A,B", "smoothstep", "none".
 /// \throw InvalidInput naming `option` for another text
 Falloff parse_falloff(std::string_view option, std::string_view text);
+
+/// A curve edit's scaling of its local transforms: "on", "off" or "clamped:MIN,MAX" with
+/// 0 < MIN ≤ MAX (the curve command's `--scale`, Python's `scale=`).
+/// \throw InvalidInput naming `option` for another text
+CurveTransformOptions parse_curve_scale(std::string_view option, std::string_view text);
 
 /// "sigmoid:56,12" for the sigmoid, the kind's name otherwise.
 std::string falloff_name(const Falloff& falloff);
