@@ -289,6 +289,8 @@ struct CurvePose
 ///     session.set_curves({tail}, body);          // strength field, factorisation
 ///     for (const Polyline& frame : frames)       // 2D polylines in options.view's plane
 ///         Positions x = session.pose({frame}).positions;
+///
+/// One thread at a time, as for `Deformer`.
 class CurveDeformer
 {
   public:

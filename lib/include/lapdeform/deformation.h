@@ -162,6 +162,9 @@ struct PoseStatistics
 ///
 /// Vertices with an all-zero Laplacian row (isolated vertices; vertices whose every triangle is
 /// degenerate) keep their rest position.
+///
+/// A session is used by one thread at a time (a pose updates its statistics); distinct sessions
+/// share nothing and run in parallel.
 class Deformer
 {
   public:
