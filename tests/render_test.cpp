@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -147,6 +148,35 @@ TEST(Render, PanelsShareOneFrame)
     EXPECT_EQ(pair.at(60, 50), kWhite);        // x ≈ 1.44: beside it
     EXPECT_EQ(pair.at(100 + 40, 50), kWhite);  // x ≈ 0.56: beside the shifted sphere
     EXPECT_NE(pair.at(100 + 80, 50), kWhite);  // x ≈ 2.33: the shifted sphere
+}
+
+TEST(Render, FramePointsSetTheFramingWhateverThePanelsHold)
+{
+    // The 2 × 1 rectangle at x ∈ [1, 3], framed by points spanning x ∈ [0, 4]: 90 pixels of a
+    // 100-pixel column over 4 units, 22.5 a unit, centred on x = 2. Moving the rectangle keeps
+    // that framing (the poses of one drag share it); a non-finite point is refused.
+    Mesh rect = make_grid(2, 1, 1.0);
+    Positions x = positions(rect);
+    x.col(0).array() += 1.0;
+    Scene scene;
+    scene.panels = {Panel{x, triangles(rect), {}, {}, {}}};
+    scene.frame = Positions(2, 3);
+    scene.frame << 0.0, 0.0, 0.0, 4.0, 1.0, 0.0;
+    RenderOptions o;
+    o.width = 100;
+    o.height = 100;
+    const Framing f = framing(scene, o);
+    EXPECT_DOUBLE_EQ(f.scale, 22.5);
+    EXPECT_NEAR(f.pixel(Vec3(1.0, 0.0, 0.0)).x(), 5.0 + 22.5, 1e-12);
+    scene.panels[0].positions.col(0).array() += 0.5;
+    scene.panels[0].positions.col(2).array() += 3.0;  // out of the points' depth: still drawn
+    const Framing moved = framing(scene, o);
+    EXPECT_DOUBLE_EQ(moved.scale, f.scale);
+    EXPECT_EQ(moved.centre, f.centre);
+    EXPECT_NEAR(std::abs(moved.depth_centre), 1.5, 1e-12) << "the depth range spans the panels";
+    EXPECT_GE(moved.depth, 1.5);
+    scene.frame(0, 0) = std::nan("");
+    EXPECT_THROW(framing(scene, o), InvalidInput);
 }
 
 TEST(Render, FramingSaysWhereEachPointIsDrawn)

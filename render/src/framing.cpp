@@ -51,6 +51,8 @@ void validate(const Scene& scene, const RenderOptions& options)
     if (scalars && !(std::isfinite(scene.legend.lo) && std::isfinite(scene.legend.hi) &&
                      scene.legend.lo < scene.legend.hi))
         throw InvalidInput("render: the legend range must be finite and increasing");
+    if (!scene.frame.allFinite())
+        throw InvalidInput("render: the framing points have a non-finite coordinate");
 }
 
 } // namespace
@@ -72,11 +74,23 @@ Framing framing(const Scene& scene, const RenderOptions& options)
     // The extent of every vertex in camera coordinates.
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity());
     Vec3 hi = -lo;
+    const auto extend = [&](const Positions& points, Vec3& low, Vec3& high) {
+        const Eigen::MatrixX3d camera = points * f.rotation.transpose();
+        low = low.cwiseMin(camera.colwise().minCoeff().transpose());
+        high = high.cwiseMax(camera.colwise().maxCoeff().transpose());
+    };
     for (const Panel& p : scene.panels)
+        extend(p.positions, lo, hi);
+    if (scene.frame.rows() > 0)
     {
-        const Eigen::MatrixX3d camera = p.positions * f.rotation.transpose();
-        lo = lo.cwiseMin(camera.colwise().minCoeff().transpose());
-        hi = hi.cwiseMax(camera.colwise().maxCoeff().transpose());
+        // The given points frame the picture across; the depth keeps the panels' range too.
+        Vec3 frame_lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+        Vec3 frame_hi = -frame_lo;
+        extend(scene.frame, frame_lo, frame_hi);
+        lo.head<2>() = frame_lo.head<2>();
+        hi.head<2>() = frame_hi.head<2>();
+        lo.z() = std::min(lo.z(), frame_lo.z());
+        hi.z() = std::max(hi.z(), frame_hi.z());
     }
     const Vec3 size = hi - lo;
     const double extent = std::max({size.x(), size.y(), 1e-12});

@@ -47,10 +47,13 @@ class MeshView
     MeshView(const MeshView&) = delete;
     MeshView& operator=(const MeshView&) = delete;
 
-    void draw(const Model& model, int width, int height)
+    /// Draws the current pose, framed by `frame` when it holds points (a drag in progress), by
+    /// the pose itself otherwise.
+    void draw(const Model& model, int width, int height, const Positions& frame)
     {
         Scene scene;
         scene.panels = {model.panel()};
+        scene.frame = frame;
         scene.legend.label = "strength";
         RenderOptions o;
         o.width = std::max(width, 16);
@@ -119,6 +122,8 @@ struct Controls
     MouseMode mouse = MouseMode::Orbit;
     std::vector<ImVec2> stroke;                  // the stroke being drawn, window pixels
     int dragged = -1;                            // the target point being dragged, or −1
+    Positions held_frame;                        // while it is dragged: the pose the drag
+                                                 // started from, which frames the picture
 };
 
 // Pixels within which a press grabs a target point.
@@ -203,6 +208,10 @@ void mouse_on_mesh(Model& model, Controls& ui, const MeshView& view)
                     ui.dragged = static_cast<int>(k);
                 }
             }
+            // The picture keeps its framing while the target moves, so the point stays under
+            // the pointer; it is framed again on release.
+            if (ui.dragged >= 0)
+                ui.held_frame = model.current();
         }
         return;
     }
@@ -236,6 +245,7 @@ void mouse_on_mesh(Model& model, Controls& ui, const MeshView& view)
     }
     ui.stroke.clear();
     ui.dragged = -1;
+    ui.held_frame.resize(0, 3);
 }
 
 // The stroke being drawn and, in the curve's view, its target points over the mesh.
@@ -498,12 +508,13 @@ void run_window(Model& model, const Script* script, const std::function<void(con
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
         const unsigned long before = model.revision();
+        const bool held = ui.held_frame.rows() > 0;
         controls(model, ui);
         mouse_on_mesh(model, ui, view);
-        dirty = dirty || model.revision() != before;
+        dirty = dirty || model.revision() != before || held != (ui.held_frame.rows() > 0);
         const int view_width = width - static_cast<int>(kPanelWidth);
         if (dirty)
-            view.draw(model, view_width, height);
+            view.draw(model, view_width, height, ui.held_frame);
         dirty = false;
         view.show(kPanelWidth);
         curve_overlay(model, ui, view);

@@ -72,6 +72,10 @@ struct Scene
 {
     std::vector<Panel> panels;  ///< side by side, left to right, in equal columns
     Legend legend;              ///< drawn when any panel has a scalar
+    /// Points (k × 3) whose extent across the view sets the framing instead of the panels' own,
+    /// so that the poses of one edit can be drawn in one framing (an interactive drag); the depth
+    /// range still spans the panels, so nothing is clipped. Empty (the default): the panels'.
+    Positions frame;
 };
 
 /// How `render` draws a scene.
