@@ -148,7 +148,8 @@ EditResult result_of(const EditRequest& r)
     result.line = r.line;
     result.input = r.input;
     result.output = r.output;
-    result.frames = options::frame_paths(r.output, r.edit.frames);
+    if (!r.output.empty())
+        result.frames = options::frame_paths(r.output, r.edit.frames);
     return result;
 }
 
@@ -320,14 +321,8 @@ std::string_view to_string(Status status)
 
 EditResult refused(const EditRequest& request)
 {
-    EditResult result;
-    result.index = request.index;
-    result.line = request.line;
-    result.input = request.input;
-    result.output = request.output;
+    EditResult result = result_of(request);
     result.error = request.error;
-    if (!request.output.empty())
-        result.frames = options::frame_paths(request.output, request.edit.frames);
     return result;
 }
 
