@@ -32,8 +32,22 @@ struct CurveArguments
     double stroke_radius = 0.0;
     std::string stroke_pick = std::string(to_string(StrokeOptions{}.pick));
     std::string scale = "on";
+    std::string match = std::string(to_string(CurveMatch::ArcLength));
     std::string report;
 };
+
+// An option whose values are `Enum`'s names, each described in the help after `what`.
+template <class Enum>
+void add_enum_option(CLI::App& cmd, const std::string& flag, std::string& value, std::string what)
+{
+    std::vector<std::string> names;
+    for (const EnumName& e : enum_names<Enum>())
+    {
+        names.emplace_back(e.name);
+        what += " " + std::string(e.name) + " (" + std::string(e.description) + ")";
+    }
+    cmd.add_option(flag, value, what)->check(CLI::IsMember(names))->capture_default_str();
+}
 
 // `ids:FILE`, `path:I,J,K` or `stroke:FILE`, as a curve of `mesh`.
 VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const ScreenPlane& view)
@@ -149,7 +163,7 @@ void run(const CurveArguments& a)
     };
     try
     {
-        session->retarget(per_frame, each);
+        session->retarget(per_frame, each, *from_string<CurveMatch>(a.match));
     }
     catch (const InvalidInput& e)
     {
@@ -160,7 +174,7 @@ void run(const CurveArguments& a)
     if (!a.report.empty())
     {
         nlohmann::json o = options_json(options.deformation);
-        o.update({{"curve", a.curve}, {"view", a.view}, {"scale", a.scale},
+        o.update({{"curve", a.curve}, {"view", a.view}, {"scale", a.scale}, {"match", a.match},
                   {"fixed", a.edit.edit_words().fixed}, {"stroke_radius", a.stroke_radius},
                   {"stroke_pick", a.stroke_pick}});
         const nlohmann::json solver = {{"backend", to_string(deformer.solver().kind())},
@@ -189,7 +203,8 @@ void add_curve_command(CLI::App& app)
         "(waypoints joined by shortest paths), stroke:FILE (x y points in --view: one visible "
         "vertex a step along it, or with --stroke-pick band every one within --stroke-radius).\n"
         "Targets: one point a line, x y in --view's plane (front: x right, y up; the curve keeps "
-        "its depth) or x y z, matched to the curve by arc length. Several --target files, or a "
+        "its depth) or x y z, matched to the curve by arc length (--match vertices: one point per "
+        "curve vertex, as it is). Several --target files, or a "
         "folder of them in name order, are frames: OUTPUT_000.ext, ... on one factorisation.\n"
         "Example: lapdeform curve creature.obj -o curled.obj --curve path:170,2724 --view side "
         "--target curl.txt --fixed group:body");
@@ -206,16 +221,8 @@ void add_curve_command(CLI::App& app)
                     "Screen distance of a stroke's vertices, mesh units (0: the mean edge, half of "
                     "it for band)")
         ->capture_default_str();
-    std::vector<std::string> picks;
-    std::string pick_help = "A stroke's vertices:";
-    for (const EnumName& e : enum_names<StrokePick>())
-    {
-        picks.emplace_back(e.name);
-        pick_help += " " + std::string(e.name) + " (" + std::string(e.description) + ")";
-    }
-    cmd->add_option("--stroke-pick", args->stroke_pick, pick_help)
-        ->check(CLI::IsMember(picks))
-        ->capture_default_str();
+    add_enum_option<StrokePick>(*cmd, "--stroke-pick", args->stroke_pick, "A stroke's vertices:");
+    add_enum_option<CurveMatch>(*cmd, "--match", args->match, "A target's points:");
     cmd->add_option("--scale", args->scale, "Local transforms' scale: on, off or clamped:MIN,MAX")
         ->capture_default_str();
     cmd->add_option("--report", args->report, "JSON report: options, timings, errors");

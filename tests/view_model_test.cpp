@@ -1,6 +1,8 @@
 // The viewer's model without a window: each action gives what a session of the same options
 // gives, a refused action changes nothing, and the script runs on it as the controls do.
 
+#include "driver_helpers.h"
+#include "temp_dir.h"
 #include "test_meshes.h"
 
 #include <lapdeform/view/model.h>
@@ -431,6 +433,34 @@ TEST_F(ViewModelCurve, DrawnShapeIsTheSessionsArcLengthPose)
     EXPECT_TRUE(m.curve().empty());
     EXPECT_EQ(m.panel().highlight, right_);
     EXPECT_LT(max_distance(m.current(), positions(bar_.mesh)), kRoundoff * diagonal_);
+}
+
+TEST_F(ViewModelCurve, PrintedCommandWritesWhatTheModelSaved)
+{
+#ifndef LAPDEFORM_DRIVER
+    GTEST_SKIP() << "the driver is not built";
+#else
+    // After a drag, `save` writes the pose and the curve's targets; the printed `lapdeform
+    // curve` line, run in the same folder, writes the same pose from them.
+    test::TempDir dir;
+    write_mesh(dir / "bar.obj", bar_.mesh, bar_.groups);
+    Model m = curve_model();
+    ASSERT_TRUE(m.ok()) << m.status();
+    m.set_curve_target(static_cast<int>(front_row_.size()) - 1, Eigen::Vector2d(8.5, 2.0));
+    ASSERT_TRUE(m.ok()) << m.status();
+    m.save((dir / "saved.obj").string());
+    EXPECT_TRUE(std::filesystem::exists(dir / "saved_target.txt"));
+    std::string line = m.command_line("saved.obj");
+    const std::string start = "lapdeform curve bar.obj -o saved.obj --curve path:";
+    ASSERT_EQ(line.rfind(start, 0), 0u) << line;
+    EXPECT_NE(line.find(" --target saved_target.txt --match vertices "), std::string::npos) << line;
+    line.replace(0, start.size(), "curve bar.obj -o driven.obj --curve path:");
+    const test::Outcome run = test::run_driver(dir / ".", line + " --quiet");
+    ASSERT_EQ(run.exit_code, 0) << line << "\n" << run.err;
+    const Positions saved = positions(read_mesh(dir / "saved.obj").mesh);
+    const Positions driven = positions(read_mesh(dir / "driven.obj").mesh);
+    EXPECT_LE(max_distance(saved, driven), kRoundoff * diagonal_) << line;
+#endif
 }
 
 TEST_F(ViewModelCurve, ScriptDrivesTheCurveAsTheWindowDoes)

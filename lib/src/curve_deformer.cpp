@@ -167,12 +167,13 @@ CurvePose CurveDeformer::solve(const std::vector<Positions>& q,
 }
 
 void CurveDeformer::retarget(const std::vector<std::vector<Polyline>>& frames,
-                             const std::function<void(std::size_t, const CurvePose&)>& each) const
+                             const std::function<void(std::size_t, const CurvePose&)>& each,
+                             CurveMatch match) const
 {
     detail::ProgressScope phase(progress_, Phase::Frames, static_cast<std::int64_t>(frames.size()));
     for (std::size_t k = 0; k < frames.size(); ++k)
     {
-        each(k, pose(frames[k]));
+        each(k, match == CurveMatch::Vertices ? pose_points(frames[k]) : pose(frames[k]));
         phase.advance(static_cast<double>(k + 1) / static_cast<double>(frames.size()));
     }
     phase.finish({{"frames", static_cast<double>(frames.size())}});

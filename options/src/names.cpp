@@ -66,6 +66,9 @@ constexpr Table<GraphEnergy, 2> graph_energy_names{
 constexpr Table<StrokePick, 2> stroke_pick_names{
     {{StrokePick::Thin, "thin", "one visible vertex a step along the stroke"},
      {StrokePick::Band, "band", "every visible vertex within the radius"}}};
+constexpr Table<CurveMatch, 2> curve_match_names{
+    {{CurveMatch::ArcLength, "arc-length", "a polyline of any length, resampled by arc length"},
+     {CurveMatch::Vertices, "vertices", "one point per curve vertex, as it is"}}};
 
 template <class Enum>
 constexpr auto& table();
@@ -95,6 +98,8 @@ template <>
 constexpr auto& table<GraphEnergy>() { return graph_energy_names; }
 template <>
 constexpr auto& table<StrokePick>() { return stroke_pick_names; }
+template <>
+constexpr auto& table<CurveMatch>() { return curve_match_names; }
 
 template <class Enum>
 std::string_view name_in_table(Enum value)
@@ -120,6 +125,7 @@ std::string_view to_string(Method value) { return name_in_table(value); }
 std::string_view to_string(GraphWeighting value) { return name_in_table(value); }
 std::string_view to_string(GraphEnergy value) { return name_in_table(value); }
 std::string_view to_string(StrokePick value) { return name_in_table(value); }
+std::string_view to_string(CurveMatch value) { return name_in_table(value); }
 
 template <class Enum>
 std::optional<Enum> from_string(std::string_view name)
@@ -161,6 +167,7 @@ template std::optional<Method> from_string<Method>(std::string_view);
 template std::optional<GraphWeighting> from_string<GraphWeighting>(std::string_view);
 template std::optional<GraphEnergy> from_string<GraphEnergy>(std::string_view);
 template std::optional<StrokePick> from_string<StrokePick>(std::string_view);
+template std::optional<CurveMatch> from_string<CurveMatch>(std::string_view);
 template std::string names_of<Weighting>();
 template std::string names_of<Normalization>();
 template std::string names_of<DegenerateTriangles>();
@@ -174,6 +181,7 @@ template std::string names_of<Method>();
 template std::string names_of<GraphWeighting>();
 template std::string names_of<GraphEnergy>();
 template std::string names_of<StrokePick>();
+template std::string names_of<CurveMatch>();
 template std::vector<EnumName> enum_names<Weighting>();
 template std::vector<EnumName> enum_names<Normalization>();
 template std::vector<EnumName> enum_names<DegenerateTriangles>();
@@ -187,5 +195,6 @@ template std::vector<EnumName> enum_names<Method>();
 template std::vector<EnumName> enum_names<GraphWeighting>();
 template std::vector<EnumName> enum_names<GraphEnergy>();
 template std::vector<EnumName> enum_names<StrokePick>();
+template std::vector<EnumName> enum_names<CurveMatch>();
 
 }  // namespace lapdeform

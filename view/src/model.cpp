@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <ostream>
 #include <sstream>
 #include <utility>
 
@@ -36,6 +38,29 @@ std::string Session::command_line(const std::string& output) const
     if (!translation.isZero())
         c << " --translate " << triple(translation);
     c << ' ' << option_flags(options);
+    return c.str();
+}
+
+std::string curve_target_path(const std::string& output)
+{
+    std::filesystem::path p(output);
+    p.replace_filename(p.stem().string() + "_target.txt");
+    return p.string();
+}
+
+std::string Model::command_line(const std::string& output) const
+{
+    if (curve_.empty())
+        return session_.command_line(output);
+    std::ostringstream c;
+    c << "lapdeform curve " << session_.input << " -o " << output << " --curve path:";
+    for (std::size_t k = 0; k < curve_.size(); ++k)
+        c << (k == 0 ? "" : ",") << curve_[k];
+    c << " --target " << curve_target_path(output) << " --match vertices --view "
+      << format_exact(curve_view_.azimuth) << ',' << format_exact(curve_view_.elevation);
+    for (const auto& f : session_.fixed)
+        c << " --fixed " << f;
+    c << ' ' << option_flags(session_.options);
     return c.str();
 }
 
@@ -384,9 +409,17 @@ void Model::save(const std::string& path) const
 {
     Outputs outputs(session_.input);
     outputs.add(path, "save", true);
+    const std::string targets = curve_target_path(path);
+    if (!curve_.empty())
+        outputs.add(targets, "save", false);
     Mesh result = file_.mesh;
     set_positions(result, current_);
     outputs.write(path, [&](const auto& to) { write_mesh(to, result, file_); });
+    if (!curve_.empty())
+        outputs.write_stream(targets, [&](std::ostream& out) {
+            for (Eigen::Index k = 0; k < targets_.rows(); ++k)
+                out << format_exact(targets_(k, 0)) << ' ' << format_exact(targets_(k, 1)) << '\n';
+        });
     outputs.commit();
 }
 

@@ -247,7 +247,7 @@ WindowRequest run_line(Model& model, const Script& script, const ScriptLine& lin
         void operator()(const SetCurveShape& c) { model.set_curve_shape(c.shape); }
         void operator()(const SetReach& c) { model.set_reach(c.reach); }
         void operator()(const Save& c) { model.save(c.path); }
-        void operator()(const Print&) { out << model.session().command_line("OUTPUT.obj") << '\n'; }
+        void operator()(const Print&) { out << model.command_line("OUTPUT.obj") << '\n'; }
         void operator()(const Screenshot& c) { request.screenshot = c.path; }
         void operator()(const MeasureFps& c) { request.fps_frames = c.frames; }
         void operator()(const Quit&) { request.quit = true; }

@@ -354,8 +354,8 @@ void controls(Model& model, Controls& ui)
     bool show_field = model.session().show_field;
     if (ImGui::Checkbox("strength field colours", &show_field))
         model.set_show_field(show_field);
-    if (ImGui::Button("print the deform command"))
-        std::cout << model.session().command_line(ui.save_path) << std::endl;
+    if (ImGui::Button("print the driver command"))
+        std::cout << model.command_line(ui.save_path) << std::endl;
     std::array<char, 512> path{};
     std::copy_n(ui.save_path.begin(), std::min(ui.save_path.size(), path.size() - 1), path.begin());
     if (ImGui::InputText("file", path.data(), path.size()))

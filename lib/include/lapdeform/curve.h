@@ -253,6 +253,13 @@ std::vector<Mat3> propagate_curve_transforms(const CurveField& field,
                                              Interpolation interpolation);
 
 /// Options of a curve edit.
+/// How a frame's targets meet their curve's vertices.
+enum class CurveMatch
+{
+    ArcLength, ///< a polyline of any number of points, resampled by arc length (`pose`); default
+    Vertices,  ///< one point per curve vertex, in the curve's order, as it is (`pose_points`)
+};
+
 struct CurveOptions
 {
     DeformationOptions deformation;   ///< the solve: method, weights, strength field (distance and
@@ -334,13 +341,15 @@ class CurveDeformer
     /// \throw InvalidOption as `Deformer::set_refinement`
     void set_refinement(int iterations, double tolerance);
 
-    /// Retargeting: `pose(frames[k])` for each frame in order, each handed to `each(k, pose)`
-    /// as soon as it is solved (so that a long animation is written as it goes, not kept), as
-    /// one `Phase::Frames` whose fraction is the frames done.
-    /// \throw as `pose` does for the first frame that fails (the frames before it were handed
-    ///        on), and what `each` throws.
+    /// Retargeting: `pose(frames[k])` (or `pose_points(frames[k])` when `match` is
+    /// `CurveMatch::Vertices`) for each frame in order, each handed to `each(k, pose)` as soon as
+    /// it is solved (so that a long animation is written as it goes, not kept), as one
+    /// `Phase::Frames` whose fraction is the frames done.
+    /// \throw as `pose` (or `pose_points`) does for the first frame that fails (the frames
+    ///        before it were handed on), and what `each` throws.
     void retarget(const std::vector<std::vector<Polyline>>& frames,
-                  const std::function<void(std::size_t, const CurvePose&)>& each) const;
+                  const std::function<void(std::size_t, const CurvePose&)>& each,
+                  CurveMatch match = CurveMatch::ArcLength) const;
 
     const std::vector<VertexIndices>& curves() const { return curves_; }
     const CurveField& field() const { return field_; }

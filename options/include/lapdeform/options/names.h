@@ -33,6 +33,7 @@ std::string_view to_string(Method value);
 std::string_view to_string(GraphWeighting value);
 std::string_view to_string(GraphEnergy value);
 std::string_view to_string(StrokePick value);
+std::string_view to_string(CurveMatch value);
 
 /// One value of an option enum as the driver spells it.
 struct EnumName

@@ -17,6 +17,10 @@ namespace lapdeform::view {
 /// The refinements a session takes at most: beyond, a typing slip.
 constexpr int kMaxRefinements = 1000;
 
+/// Where `Model::save(output)` writes a curve's targets: beside `output`, its stem followed by
+/// "_target.txt" ("out/pose.obj" gives "out/pose_target.txt").
+std::string curve_target_path(const std::string& output);
+
 /// Everything the user can change, in the words of the `deform` command line.
 struct Session
 {
@@ -128,8 +132,16 @@ class Model
     /// highlighted.
     Panel panel() const;
 
-    /// Writes the current pose to `path` (any mesh format), all or nothing.
-    /// \throw InvalidInput or IoError naming `path`, as `Outputs` does (never the input).
+    /// The driver command that writes what the model shows to `output`: the session's
+    /// `lapdeform deform` line, or in curve mode a `lapdeform curve` line with the curve's ids,
+    /// the fixed set, the curve's view and `--match vertices --target` the file `save` writes
+    /// beside `output` (`curve_target_path`).
+    std::string command_line(const std::string& output) const;
+
+    /// Writes the current pose to `path` (any mesh format), and in curve mode the curve's
+    /// targets (one "x y" line per curve vertex, in the curve's plane) to
+    /// `curve_target_path(path)`: all or nothing.
+    /// \throw InvalidInput or IoError naming the file, as `Outputs` does (never the input).
     void save(const std::string& path) const;
 
   private:

@@ -36,7 +36,7 @@ struct SetCurveTarget { int index; Eigen::Vector2d target; };  ///< curve-target
 struct SetCurveShape { Polyline shape; };                ///< curve-shape X Y X Y ... (k ≥ 2)
 struct SetReach { double reach; };                       ///< curve-reach R (R in [0, 1])
 struct Save { std::string path; };                       ///< save FILE (any mesh format)
-struct Print {};                                         ///< print: the deform command line
+struct Print {};                                         ///< print: the driver command line
 struct Screenshot { std::string path; };                 ///< screenshot FILE.png
 struct MeasureFps { int frames; };                       ///< fps N: N frames, each a new pose
 struct Quit {};                                          ///< quit
