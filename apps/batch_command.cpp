@@ -33,9 +33,9 @@ void run(const BatchArguments& a)
         // Checked before any edit runs, as every command checks its outputs.
         const std::filesystem::path report = std::filesystem::absolute(a.report);
         if (report.extension() != ".json")
-            throw InvalidInput("--report '" + a.report + "': the report is written as JSON (.json)");
+            throw InvalidInput("--report " + quote(a.report) + ": the report is written as JSON (.json)");
         if (!std::filesystem::is_directory(report.parent_path()))
-            throw InvalidInput("--report '" + a.report + "': the directory " + report.parent_path().string() +
+            throw InvalidInput("--report " + quote(a.report) + ": the directory " + report.parent_path().string() +
                                " does not exist");
     }
     const auto start = Clock::now();

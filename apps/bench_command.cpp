@@ -104,7 +104,7 @@ void print_figure(const char* name, double value) { print_figure(name, format_nu
 
 void run(const BenchArguments& a, const CLI::App& command)
 {
-    const Log log(a.edit.quiet);
+    Log log(a.edit.quiet);
     const DeformationOptions options = deformation_options(a.edit);
     if (a.poses < 1 || a.poses > kMaxPoses)
         throw InvalidInput("--poses: must be between 1 and " + std::to_string(kMaxPoses));
@@ -125,7 +125,7 @@ void run(const BenchArguments& a, const CLI::App& command)
     for (int r = 0; r < a.repetitions; ++r)
     {
         auto start = Clock::now();
-        Deformer deformer = new_session(a.edit, edit, options);
+        Deformer deformer = new_session(a.edit, edit, options, &log);
         try
         {
             deformer.set_constraints(edit.handle, edit.fixed, edit.region);
@@ -135,6 +135,7 @@ void run(const BenchArguments& a, const CLI::App& command)
             throw InvalidInput(std::string("--handle/--fixed: ") + e.what());
         }
         setup_ms.push_back(milliseconds_since(start));
+        deformer.set_progress(nullptr);  // the poses' times are the solves', with no line drawn
         for (int k = 1; k <= a.poses; ++k)
         {
             const HandleTransform pose = partial_transform(edit.transform, double(k) / a.poses);
@@ -213,8 +214,9 @@ void add_bench_command(CLI::App& app)
         "set_constraints: the setup) and poses it --poses times, the transform scaled by "
         "k/poses. Prints one line per figure on stdout: counts, the configuration, medians, "
         "minima and maxima of the setup and per-pose times, the peak resident memory (getrusage) "
-        "and its excess over the memory held once the mesh is loaded. Run one configuration per "
-        "process: the peak is the process's.\n"
+        "and its excess over the memory held once the mesh is loaded; on stderr, unless --quiet, "
+        "each setup's phases (graph, analysis, factorisation), never the timed poses'. Run one "
+        "configuration per process: the peak is the process's.\n"
         "Example: lapdeform bench tiger.obj --handle slab:longest,0.9,1 --fixed slab:longest,0,0.1 "
         "--rotate x:30 --pivot centroid --preset report");
     add_edit_options(*cmd, args->edit);

@@ -85,7 +85,7 @@ Rows plan_rows(const EditArguments& a, const DeformationOptions& options)
         else if (row.laplacian.clamp_negative)
             row.laplacian.weighting = Weighting::Cotangent;
         else
-            throw InvalidInput("--weights '" + weights + "': unknown scheme '" + name + "' (expected " +
+            throw InvalidInput("--weights " + quote(weights) + ": unknown scheme " + quote(name) + " (expected " +
                                names_of<Weighting>() + "|cotan-clamped)");
         for (Interpolation i : interps)
             for (Method m : methods)
@@ -118,7 +118,7 @@ void run(const CompareArguments& a, const CLI::App& command)
     {
         outputs.add(a.picture, "--picture", false);
         if (fs::path(a.picture).extension() != ".png")
-            throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
+            throw InvalidInput("--picture " + quote(a.picture) + ": the picture is written as PNG (.png)");
         check_picture(a.picture_arguments, "--picture");
     }
     // A row's scheme: its weights, interpolation and method, joined by `separator`.
@@ -133,7 +133,7 @@ void run(const CompareArguments& a, const CLI::App& command)
     {
         std::error_code ec;
         if (!fs::is_directory(a.out_dir, ec))
-            throw InvalidInput("--out-dir '" + a.out_dir + "': " +
+            throw InvalidInput("--out-dir " + quote(a.out_dir) + ": " +
                                (fs::exists(a.out_dir, ec) ? "is not a directory" : "no such directory"));
         for (std::size_t r = 0; r < rows.names.size(); ++r)
             outputs.add(mesh_path(r), "--out-dir", true);
@@ -151,7 +151,7 @@ void run(const CompareArguments& a, const CLI::App& command)
         }
         catch (const InvalidInput& e)
         {
-            throw InvalidInput("--method vgl: " + a.edit.input + ": " + e.what());
+            throw InvalidInput("--method vgl: " + printable(a.edit.input) + ": " + e.what());
         }
     }
     ComparisonOptions protocol;

@@ -58,9 +58,9 @@ VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const Scree
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput("--curve '" + a.curve + "': " + e.what());
+        throw InvalidInput("--curve " + quote(a.curve) + ": " + e.what());
     }
-    throw InvalidInput("--curve '" + a.curve + "': expected ids:FILE, path:I,J,K or stroke:FILE");
+    throw InvalidInput("--curve " + quote(a.curve) + ": expected ids:FILE, path:I,J,K or stroke:FILE");
 }
 
 // Every --target: a file, or a folder whose files are frames in name order.
@@ -79,7 +79,7 @@ std::vector<std::filesystem::path> target_files(const std::vector<std::string>& 
                     in_folder.push_back(entry.path());
         }
         if (in_folder.empty())
-            throw InvalidInput("--target '" + t + "': the folder has no file");
+            throw InvalidInput("--target " + quote(t) + ": the folder has no file");
         std::sort(in_folder.begin(), in_folder.end());
         files.insert(files.end(), in_folder.begin(), in_folder.end());
     }
@@ -93,14 +93,14 @@ CurveTransformOptions parse_scale(const std::string& text)
     if (text == "on" || text == "off")
         o.scaling = text == "on" ? CurveScaling::On : CurveScaling::Off;
     else if (text.rfind("clamped:", 0) != 0 || comma == std::string::npos)
-        throw InvalidInput("--scale '" + text + "': expected on, off or clamped:MIN,MAX");
+        throw InvalidInput("--scale " + quote(text) + ": expected on, off or clamped:MIN,MAX");
     else
     {
         o.scaling = CurveScaling::Clamped;
         o.min_scale = parse_number("--scale", text.substr(8, comma - 8));
         o.max_scale = parse_number("--scale", text.substr(comma + 1));
         if (!(o.min_scale > 0.0 && o.max_scale >= o.min_scale))
-            throw InvalidInput("--scale '" + text + "': expected 0 < MIN <= MAX");
+            throw InvalidInput("--scale " + quote(text) + ": expected 0 < MIN <= MAX");
     }
     return o;
 }
@@ -134,7 +134,7 @@ void run(const CurveArguments& a)
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput((session ? "--curve/--fixed: " : a.edit.input + ": ") + e.what());
+        throw InvalidInput((session ? "--curve/--fixed: " : printable(a.edit.input) + ": ") + e.what());
     }
     const double setup_ms = milliseconds_since(start);
     const Deformer& deformer = session->deformer();
@@ -174,7 +174,7 @@ void run(const CurveArguments& a)
     {
         if (done >= files.size())
             throw;
-        throw InvalidInput("--target '" + files[done].string() + "': " + e.what());
+        throw InvalidInput("--target " + quote(files[done].string()) + ": " + e.what());
     }
     if (!a.report.empty())
     {

@@ -66,13 +66,13 @@ void run(DeformArguments a, const CLI::App& command)
     {
         outputs.add(a.field_out, "--field-out", true);
         if (std::filesystem::path(a.field_out).extension() != ".ply")
-            throw InvalidInput("--field-out '" + a.field_out + "': the field is written as PLY (.ply)");
+            throw InvalidInput("--field-out " + quote(a.field_out) + ": the field is written as PLY (.ply)");
     }
     if (!a.picture.empty())
     {
         outputs.add(a.picture, "--picture", false);
         if (std::filesystem::path(a.picture).extension() != ".png")
-            throw InvalidInput("--picture '" + a.picture + "': the picture is written as PNG (.png)");
+            throw InvalidInput("--picture " + quote(a.picture) + ": the picture is written as PNG (.png)");
         check_picture(a.picture_arguments, "--picture");
     }
 

@@ -131,9 +131,13 @@ void naming_input(const std::string& input, const std::function<void()>& command
     {
         command();
     }
+    catch (const TooLargeError& e)
+    {
+        throw SolverError(printable(input) + ": " + options::too_large_message(e, options::Naming::Flag));
+    }
     catch (const SolverError& e)
     {
-        throw SolverError(input + ": " + e.what(), e.column());
+        throw SolverError(printable(input) + ": " + e.what(), e.column());
     }
 }
 
@@ -146,13 +150,13 @@ Deformer new_session(const EditArguments& a, const Edit& edit, const Deformation
     }
     catch (const InvalidOption& e)
     {
-        throw option_error(e, a.input + ": ");
+        throw option_error(e, printable(a.input) + ": ");
     }
     catch (const InvalidInput& e)
     {
         if (options.method != Method::Volumetric)
             throw;
-        throw InvalidInput("--method vgl: " + a.input + ": " + e.what());
+        throw InvalidInput("--method vgl: " + printable(a.input) + ": " + e.what());
     }
 }
 
@@ -190,7 +194,7 @@ Edit load_edit(const EditArguments& a, const Log& log)
     if (options.laplacian.clamp_negative && options.laplacian.weighting == Weighting::Uniform)
         Log::warning("--clamp: uniform weights are never negative, so there is nothing to clamp");
     log.line("load     " + std::to_string(edit.file.mesh.n_vertices()) + " vertices, " +
-             std::to_string(edit.file.mesh.n_faces()) + " faces from " + a.input + " in " +
+             std::to_string(edit.file.mesh.n_faces()) + " faces from " + printable(a.input) + " in " +
              format_ms(edit.load_ms) + "; " + std::to_string(edit.handle.size()) + " handle, " +
              std::to_string(edit.fixed.size()) + " fixed vertices");
     return edit;

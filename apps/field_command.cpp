@@ -37,7 +37,7 @@ void run(const FieldArguments& a)
     Outputs outputs(a.edit.input);
     outputs.add(a.output, "--output", true);
     if (!has_mesh_extension(a.output) || std::filesystem::path(a.output).extension() != ".ply")
-        throw InvalidInput("--output '" + a.output + "': the field is written as PLY (.ply)");
+        throw InvalidInput("--output " + quote(a.output) + ": the field is written as PLY (.ply)");
     const Edit edit = load_edit(a.edit, log);
     const auto start = Clock::now();
     const StrengthField field = strength_field(edit.file.mesh, edit.handle, options.strength, edit.fixed);

@@ -87,7 +87,7 @@ void run(const GraphArguments& a)
     Outputs outputs(a.input);
     outputs.add(a.output, "--output", true);
     if (std::filesystem::path(a.output).extension() != ".obj")
-        throw InvalidInput("--output '" + a.output + "': the graph is written as OBJ points and lines (.obj)");
+        throw InvalidInput("--output " + quote(a.output) + ": the graph is written as OBJ points and lines (.obj)");
     const auto start = Clock::now();
     const MeshFile file = read_mesh(a.input);
     const double load_ms = milliseconds_since(start);
@@ -98,11 +98,11 @@ void run(const GraphArguments& a)
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput(a.input + ": " + e.what());
+        throw InvalidInput(printable(a.input) + ": " + e.what());
     }
     // Printed only now, so that a refused mesh prints one line.
     log.line("load     " + std::to_string(file.mesh.n_vertices()) + " vertices, " +
-             std::to_string(file.mesh.n_faces()) + " faces from " + a.input + " in " + format_ms(load_ms));
+             std::to_string(file.mesh.n_faces()) + " faces from " + printable(a.input) + " in " + format_ms(load_ms));
     const GraphStatistics& s = graph.statistics;
     log.line("graph    " + graph_summary(s));
     log.line("inner    offset reached " + reached(s.inner) + "; " + std::to_string(s.undone_steps) +

@@ -5,11 +5,13 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
+#include <lapdeform/options/edit_table.h>
 #include <lapdeform/options/option_table.h>
 
 #include <iostream>
 #include <new>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #if defined(__GLIBC__)
@@ -31,6 +33,14 @@ void keep_freed_memory()
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
 #endif
+}
+
+// A message as the one line the driver promises. The library quotes what it was given through
+// lapdeform::printable; CLI11's messages quote the command line as it is, and this catches them
+// and any message that slipped through. Long enough never to cut a message of the library's.
+std::string one_line(std::string_view message)
+{
+    return lapdeform::printable(message, 4096);
 }
 
 // "; did you mean '--weights'?" for a mistyped flag of the subcommand that was parsed.
@@ -85,12 +95,18 @@ int main(int argc, char** argv)
     catch (const CLI::ParseError& e)
     {
         // One line, as for every other error (CLI11's default adds a second one).
-        std::cerr << "lapdeform: " << e.what() << suggestion(app) << " (see lapdeform --help)\n";
+        std::cerr << "lapdeform: " << one_line(e.what()) << suggestion(app) << " (see lapdeform --help)\n";
         return 2;
+    }
+    catch (const lapdeform::TooLargeError& e)
+    {
+        using lapdeform::options::Naming;
+        std::cerr << "lapdeform: " << one_line(lapdeform::options::too_large_message(e, Naming::Flag)) << '\n';
+        return 1;
     }
     catch (const lapdeform::Error& e)
     {
-        std::cerr << "lapdeform: " << e.what() << '\n';
+        std::cerr << "lapdeform: " << one_line(e.what()) << '\n';
         return 1;
     }
     catch (const std::bad_alloc&)
@@ -105,7 +121,7 @@ int main(int argc, char** argv)
     }
     catch (const std::exception& e)
     {
-        std::cerr << "lapdeform: internal error: " << e.what() << '\n';
+        std::cerr << "lapdeform: internal error: " << one_line(e.what()) << '\n';
         return 3;
     }
     return 0;

@@ -78,7 +78,7 @@ Outputs::~Outputs()
 
 void Outputs::add(const fs::path& target, const char* option, bool mesh)
 {
-    const std::string where = std::string(option) + " '" + target.string() + "'";
+    const std::string where = std::string(option) + " " + quote(target.string());
     std::error_code ec;
     const fs::path full = resolved(target);
     if (full == resolved(input_) || (fs::exists(target, ec) && fs::equivalent(target, input_, ec)))
@@ -87,7 +87,7 @@ void Outputs::add(const fs::path& target, const char* option, bool mesh)
         throw InvalidInput(where + ": is a directory");
     const fs::path directory = full.parent_path();
     if (!fs::is_directory(directory, ec))
-        throw InvalidInput(where + ": the directory " + directory.string() + " does not exist");
+        throw InvalidInput(where + ": the directory " + printable(directory.string()) + " does not exist");
     if (mesh && !has_mesh_extension(target))
         throw InvalidInput(where + ": unknown mesh extension (expected .obj, .off, .ply or .stl)");
     if (std::find(targets_.begin(), targets_.end(), full) != targets_.end())
@@ -153,7 +153,7 @@ void Outputs::commit()
         std::error_code ec;
         fs::rename(it->first, it->second, ec);
         if (ec)
-            throw IoError(it->second.string() + ": cannot write: " + ec.message());
+            throw IoError(printable(it->second.string()) + ": cannot write: " + ec.message());
         it = staged_.erase(it);
     }
 }

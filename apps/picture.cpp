@@ -43,7 +43,7 @@ RenderOptions render_options(const Picture& picture)
             o.height = parse_pixels(std::string_view(s).substr(comma + 1), ok);
         }
         if (!ok || o.width < 16 || o.height < 16 || o.width > 8192 || o.height > 8192)
-            throw InvalidInput("size '" + s + "': expected W,H in pixels, each in [16, 8192]");
+            throw InvalidInput("size " + quote(s) + ": expected W,H in pixels, each in [16, 8192]");
     }
     return o;
 }

@@ -55,7 +55,7 @@ std::pair<double, double> parse_range(const std::string& text)
         ok = error == std::errc() && ptr == end && std::isfinite(v[k]);
     }
     if (!ok || !(v[0] < v[1]))
-        throw InvalidInput("--range '" + text + "': expected LO,HI with LO < HI");
+        throw InvalidInput("--range " + quote(text) + ": expected LO,HI with LO < HI");
     return {v[0], v[1]};
 }
 
@@ -78,11 +78,11 @@ std::vector<std::vector<double>> scalars(const RenderArguments& a,
             else
                 values[k] = values[0];
             if (values[k].empty())
-                throw InvalidInput("--field '" + name + "': has no vertex property 'quality' (write "
+                throw InvalidInput("--field " + quote(name) + ": has no vertex property 'quality' (write "
                                    "one with lapdeform field or deform --field-out)");
             if (values[k].size() != meshes[k]->mesh.n_vertices())
-                throw InvalidInput("--field '" + name + "': has " + std::to_string(values[k].size()) +
-                                   " vertices, " + a.inputs[k] + " has " +
+                throw InvalidInput("--field " + quote(name) + ": has " + std::to_string(values[k].size()) +
+                                   " vertices, " + printable(a.inputs[k]) + " has " +
                                    std::to_string(meshes[k]->mesh.n_vertices()));
         }
         label = "strength";
@@ -92,7 +92,7 @@ std::vector<std::vector<double>> scalars(const RenderArguments& a,
         for (std::size_t k = 0; k < meshes.size(); ++k)
         {
             if (meshes[k]->quality.empty())
-                throw InvalidInput("--scalar quality: " + a.inputs[k] +
+                throw InvalidInput("--scalar quality: " + printable(a.inputs[k]) +
                                    " has no PLY vertex property 'quality'");
             values[k] = meshes[k]->quality;
         }
@@ -105,8 +105,8 @@ std::vector<std::vector<double>> scalars(const RenderArguments& a,
         {
             const Positions x = positions(meshes[k]->mesh);
             if (x.rows() != rest.rows())
-                throw InvalidInput("--scalar displacement: " + a.inputs[k] + " has " +
-                                   std::to_string(x.rows()) + " vertices, " + a.inputs.front() +
+                throw InvalidInput("--scalar displacement: " + printable(a.inputs[k]) + " has " +
+                                   std::to_string(x.rows()) + " vertices, " + printable(a.inputs.front()) +
                                    " has " + std::to_string(rest.rows()));
             const Eigen::VectorXd d = (x - rest).rowwise().norm();
             values[k].assign(d.data(), d.data() + d.size());
@@ -114,10 +114,10 @@ std::vector<std::vector<double>> scalars(const RenderArguments& a,
         label = "moved";
     }
     else if (!a.scalar.empty())
-        throw InvalidInput("--scalar '" + a.scalar + "': expected quality or displacement");
+        throw InvalidInput("--scalar " + quote(a.scalar) + ": expected quality or displacement");
     for (std::size_t k = 0; k < values.size(); ++k)
         if (std::any_of(values[k].begin(), values[k].end(), [](double v) { return !std::isfinite(v); }))
-            throw InvalidInput(a.inputs[k] + ": a scalar value is not finite");
+            throw InvalidInput(printable(a.inputs[k]) + ": a scalar value is not finite");
     return values;
 }
 
@@ -129,14 +129,14 @@ void run(const RenderArguments& a)
     Outputs outputs(a.inputs.front());
     outputs.add(a.output, "--output", false);
     if (std::filesystem::path(a.output).extension() != ".png")
-        throw InvalidInput("--output '" + a.output + "': the picture is written as PNG (.png)");
+        throw InvalidInput("--output " + quote(a.output) + ": the picture is written as PNG (.png)");
     for (const auto& input : a.inputs)
         if (std::filesystem::path(input).extension() == ".png")
-            throw InvalidInput(input + ": is a picture, not a mesh");
+            throw InvalidInput(printable(input) + ": is a picture, not a mesh");
     check_picture(a.picture, "--view/--size");
     const std::vector<std::string> titles = split_commas(a.titles);
     if (!a.titles.empty() && titles.size() != a.inputs.size())
-        throw InvalidInput("--titles '" + a.titles + "': " + std::to_string(titles.size()) +
+        throw InvalidInput("--titles " + quote(a.titles) + ": " + std::to_string(titles.size()) +
                            " titles for " + std::to_string(a.inputs.size()) + " meshes");
 
     const auto start = Clock::now();
@@ -161,7 +161,7 @@ void run(const RenderArguments& a)
             }
             catch (const Error& e)
             {
-                throw InvalidInput("--highlight: " + a.inputs[k] + ": " + e.what());
+                throw InvalidInput("--highlight: " + printable(a.inputs[k]) + ": " + e.what());
             }
         }
         panel.title = titles.empty() ? std::string() : titles[k];

@@ -27,15 +27,15 @@ struct ViewArguments
 
 void run(const ViewArguments& a)
 {
-    const Log log(a.edit.quiet);
+    Log log(a.edit.quiet);
     // The whole script is read before the mesh: a mistyped line costs no load and no window.
     std::optional<Script> script;
     if (!a.script.empty())
     {
         std::ifstream in(a.script);
         if (!in)
-            throw IoError(a.script + ": cannot open the script");
-        script = parse_script(in, a.script);
+            throw IoError(printable(a.script) + ": cannot open the script");
+        script = parse_script(in, printable(a.script));
     }
 
     Edit edit = load_edit(a.edit, log);  // parses the transform, checks the selections as deform does
@@ -49,7 +49,7 @@ void run(const ViewArguments& a)
     session.degrees = edit.rotation.degrees;
     session.translation = edit.translation;
     session.pivot = options::find_edit_key("pivot")->print(words);
-    Model model(std::move(edit.file), session, std::move(edit.handle), std::move(edit.fixed));
+    Model model(std::move(edit.file), session, std::move(edit.handle), std::move(edit.fixed), &log);
     if (!model.ok())
         throw InvalidInput("--handle/--fixed: " + model.status());
     log.line("setup    " + model.status());

@@ -1,5 +1,7 @@
 // libFuzzer target: the `ids:` file parser. The first two bytes give the vertex count.
 
+#include "one_line.h"
+
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
 
@@ -24,8 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             (!ids.empty() && (ids.front() < 0 || static_cast<std::size_t>(ids.back()) >= n_vertices)))
             std::abort();
     }
-    catch (const Error&)
+    catch (const Error& e)
     {
+        fuzz::check_one_line(e.what());
     }
     return 0;
 }

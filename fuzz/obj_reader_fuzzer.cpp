@@ -2,6 +2,7 @@
 // validation of whatever it accepts. Any exception other than lapdeform::Error is a bug.
 
 #include "fuzz_file.h"
+#include "one_line.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
@@ -27,8 +28,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (const auto& name : file.groups.names)
             (void)file.groups.vertices(file.mesh, name);
     }
-    catch (const Error&)
+    catch (const Error& e)
     {
+        fuzz::check_one_line(e.what());
     }
     return 0;
 }

@@ -2,6 +2,7 @@
 // picks the format; the rest is the file.
 
 #include "fuzz_file.h"
+#include "one_line.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
@@ -25,8 +26,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (validate_mesh(file).faces == 0)
             std::abort();
     }
-    catch (const Error&)
+    catch (const Error& e)
     {
+        fuzz::check_one_line(e.what());
     }
     return 0;
 }

@@ -5,6 +5,8 @@
 // the table writes (`option_flags`, `format_exact`, `falloff_name`); what does not must be an
 // InvalidInput of one line that names the option.
 
+#include "one_line.h"
+
 #include <lapdeform/errors.h>
 #include <lapdeform/options/option_table.h>
 
@@ -30,11 +32,11 @@ void check(bool condition)
         std::abort();
 }
 
-// A refusal names the option, on one line unless the text it quotes has a line break.
-void check_refusal(const Error& e, std::string_view option, const std::string& text)
+// A refusal names the option, on one line whatever the text it quotes holds.
+void check_refusal(const Error& e, std::string_view option)
 {
     const std::string message = e.what();
-    check(message.find('\n') == std::string::npos || text.find('\n') != std::string::npos);
+    fuzz::check_one_line(message);
     check(message.find(option) != std::string::npos);
 }
 
@@ -128,8 +130,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             }
             catch (const Error& e)
             {
-                check(std::string_view(e.what()).find('\n') == std::string_view::npos ||
-                      text.find('\n') != std::string::npos);
+                fuzz::check_one_line(e.what());
                 check(std::string_view(e.what()).rfind("--", 0) == 0); // starts with the flag
                 break;
             }
@@ -166,7 +167,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                                                      "--falloff", "--handle-weight"};
         const std::size_t parser = data[0] % 7;
         check(parser < std::size(names));
-        check_refusal(e, names[parser], text);
+        check_refusal(e, names[parser]);
     }
     return 0;
 }

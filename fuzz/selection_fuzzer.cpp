@@ -1,6 +1,8 @@
 // libFuzzer target: the selection parser (`group:`, `ids:`, `sphere:`, `box:`, `slab:`, `all`)
 // and the resolution of what it accepts (except ids:, which reads a file) on a small mesh.
 
+#include "one_line.h"
+
 #include <lapdeform/errors.h>
 #include <lapdeform/selection.h>
 #include <lapdeform/shapes.h>
@@ -21,8 +23,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (!std::holds_alternative<IdsSelection>(selection))
             (void)select_vertices(selection, bar.mesh, bar.groups);
     }
-    catch (const Error&)
+    catch (const Error& e)
     {
+        fuzz::check_one_line(e.what());
     }
     return 0;
 }

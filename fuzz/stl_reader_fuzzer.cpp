@@ -2,6 +2,7 @@
 // and validation of whatever it accepts. Any exception other than lapdeform::Error is a bug.
 
 #include "fuzz_file.h"
+#include "one_line.h"
 
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
@@ -29,8 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (file.mesh.is_isolated(v) && static_cast<std::size_t>(v.idx()) >= file.file_vertices)
                 std::abort();
     }
-    catch (const Error&)
+    catch (const Error& e)
     {
+        fuzz::check_one_line(e.what());
     }
     return 0;
 }

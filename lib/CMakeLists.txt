@@ -1,5 +1,6 @@
 include(GNUInstallDirs)
 add_library(lapdeform
+  src/errors.cpp
   src/types.cpp
   src/arrays.cpp
   src/io/atomic_file.cpp

@@ -37,6 +37,7 @@ add_executable(lapdeform_tests
   curve_test.cpp
   curve_driver_test.cpp
   sel_driver_test.cpp
+  errors_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 # Some units below the public headers (lib/src/detail) have tests of their own.

@@ -53,16 +53,16 @@ TEST(Arrays, BadArraysAreRefusedNamingTheRow)
     };
     Faces out_of_range = F;
     out_of_range(3, 1) = static_cast<int>(V.rows());
-    EXPECT_EQ(refused(V, out_of_range), "mesh_from_arrays: row 3 of F has the index 12, outside [0, 12)");
+    EXPECT_EQ(refused(V, out_of_range), "row 3 of F has the index 12, outside [0, 12)");
     Faces repeated = F;
     repeated(2, 2) = repeated(2, 0);
-    EXPECT_EQ(refused(V, repeated), "mesh_from_arrays: row 2 of F repeats a vertex");
+    EXPECT_EQ(refused(V, repeated), "row 2 of F repeats a vertex");
     Faces twice(F.rows() + 1, 3);
     twice << F, F.row(0);
     EXPECT_NE(refused(V, twice).find("row 20 of F would make an edge or a vertex non-manifold"), std::string::npos);
     Positions nan = V;
     nan(5, 1) = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_EQ(refused(nan, F), "mesh_from_arrays: row 5 of V has a NaN or infinite coordinate");
+    EXPECT_EQ(refused(nan, F), "row 5 of V has a NaN or infinite coordinate");
 }
 
 }  // namespace

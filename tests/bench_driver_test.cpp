@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace lapdeform {
 namespace {
@@ -166,6 +168,41 @@ TEST_F(BenchDriver, BadArgumentsAreRefusedWithOneLine)
         EXPECT_TRUE(r.out.empty()) << r.out;
     }
     EXPECT_TRUE(fs::exists(creature_));
+}
+
+// A volumetric setup tells of its phases on stderr as deform's does (the graph, the
+// factorisation); the poses run with no sink, and stdout keeps its table of figures.
+TEST_F(BenchDriver, ReportsTheSetupsProgressAndKeepsItsTable)
+{
+    const Outcome r = run(kEdit + " --method vgl --poses 2 --repetitions 1");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::vector<std::string> lines;
+    std::istringstream err(r.err);
+    for (std::string line; std::getline(err, line);)
+        lines.push_back(line);
+    const auto first = [&](const std::string& prefix) {
+        for (std::size_t k = 0; k < lines.size(); ++k)
+            if (lines[k].rfind(prefix, 0) == 0)
+                return k;
+        return lines.size();
+    };
+    const std::size_t graph = first("graph    "), factor = first("factor   "), done = first("bench    repetition 1/1");
+    ASSERT_LT(graph, lines.size()) << r.err;
+    ASSERT_LT(factor, lines.size()) << r.err;
+    ASSERT_LT(done, lines.size()) << r.err;
+    EXPECT_LT(graph, factor) << r.err;
+    EXPECT_LT(factor, done) << r.err;
+    EXPECT_EQ(done + 1, lines.size()) << "a line after the setup's: " << r.err;
+
+    const auto f = figures(r.out);
+    EXPECT_EQ(f.size(), 19u) << r.out;
+    for (const char* name : {"setup_median_ms", "pose_median_ms", "peak_rss_mib"})
+        EXPECT_EQ(f.count(name), 1u) << name;
+    EXPECT_NE(f.at("configuration").find("--method vgl"), std::string::npos) << r.out;
+
+    const Outcome quiet = run(kEdit + " --method vgl --poses 2 --repetitions 1 --quiet");
+    ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+    EXPECT_TRUE(quiet.err.empty()) << quiet.err;
 }
 
 }  // namespace

@@ -527,6 +527,16 @@ TEST_F(Driver, FullDiskIsOneLineAndLosesNothing)
             << "left behind: " << entry.path();
 }
 
+// A selection with a line break and a control byte: one stderr line, the text escaped.
+TEST_F(Driver, QuotedTextKeepsTheRefusalOnOneLine)
+{
+    const Outcome r = run("deform creature.obj --handle \"$(printf 'group:he\\nad\\001')\" --rotate x:10 -o out.obj");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("he\\nad\\x01'"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out.obj"));
+}
+
 TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
 {
 #if defined(__SANITIZE_ADDRESS__)
@@ -552,6 +562,9 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
             EXPECT_EQ(r.err.rfind("lapdeform: bar.ply: the Cholesky factor", 0), 0u) << r.err;
             EXPECT_NE(r.err.find("needs an estimated"), std::string::npos) << r.err;
             EXPECT_EQ(r.err.find('\n') + 1, r.err.size()) << r.err;
+            // The changes that shrink it, as the driver spells them (a surface edit: no graph).
+            EXPECT_NE(r.err.find("; it shrinks with --constraints hard or --roi SEL\n"), std::string::npos)
+                << r.err;
         }
         else
         {

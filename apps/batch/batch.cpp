@@ -94,7 +94,7 @@ void read_options(const nlohmann::json& object, EditRequest& r)
         else if (options::find_key(key) != nullptr)
             r.given[key] = spelled(key, value);
         else
-            throw InvalidInput("options: unknown option '" + key + "'" + options::did_you_mean(key, every_key()));
+            throw InvalidInput("options: unknown option " + quote(key) + options::did_you_mean(key, every_key()));
     }
     r.edit = options::edit_words_from(r.words, "deform", options::Naming::Key);
     r.options = options::options_from(r.given, "deform", options::Naming::Key);
@@ -123,7 +123,7 @@ std::string group_key(const EditRequest& r)
 // Why `target` cannot be an output of an edit of `input`, or nothing (the driver's checks).
 std::optional<std::string> refused_output(const fs::path& target, const fs::path& input)
 {
-    const std::string where = "output '" + target.string() + "'";
+    const std::string where = "output " + quote(target.string());
     std::error_code ec;
     if (resolved(target) == resolved(input) || (fs::exists(target, ec) && fs::equivalent(target, input, ec)))
         return where + ": is the input file; lapdeform never overwrites its input";
@@ -131,7 +131,7 @@ std::optional<std::string> refused_output(const fs::path& target, const fs::path
         return where + ": is a directory";
     const fs::path directory = resolved(target).parent_path();
     if (!fs::is_directory(directory, ec))
-        return where + ": the directory " + directory.string() + " does not exist";
+        return where + ": the directory " + printable(directory.string()) + " does not exist";
     if (!has_mesh_extension(target))
         return where + ": unknown mesh extension (expected .obj, .off, .ply or .stl)";
     return std::nullopt;
@@ -193,13 +193,13 @@ Deformer new_session(const MeshFile& file, const EditRequest& r)
     }
     catch (const InvalidOption& e)
     {
-        throw options::option_error(e, options::Naming::Key, r.input.string() + ": ");
+        throw options::option_error(e, options::Naming::Key, printable(r.input.string()) + ": ");
     }
     catch (const InvalidInput& e)
     {
         if (r.options.method != Method::Volumetric)
             throw;
-        throw InvalidInput("method vgl: " + r.input.string() + ": " + e.what());
+        throw InvalidInput("method vgl: " + printable(r.input.string()) + ": " + e.what());
     }
 }
 
@@ -225,7 +225,7 @@ EditRequest parse_edit(std::string_view text, std::size_t line, const fs::path& 
             throw InvalidInput("expected an object {\"input\": …, \"output\": …, \"options\": {…}}");
         for (const auto& [key, value] : j.items())
             if (key != "input" && key != "output" && key != "options")
-                throw InvalidInput("unknown key '" + key + "' (an edit has input, output and options)" +
+                throw InvalidInput("unknown key " + quote(key) + " (an edit has input, output and options)" +
                                    options::did_you_mean(key, {"input", "output", "options"}));
         for (const char* key : {"input", "output"})
             if (!j.contains(key) || !j[key].is_string() || j[key].get<std::string>().empty())
@@ -275,12 +275,12 @@ Manifest parse_manifest(std::istream& in, const fs::path& folder)
             const fs::path full = resolved(p);
             if (const auto earlier = written.find(full); earlier != written.end())
             {
-                r.error = "output '" + p.string() + "': is also the output of line " + std::to_string(earlier->second);
+                r.error = "output " + quote(p.string()) + ": is also the output of line " + std::to_string(earlier->second);
                 break;
             }
             if (inputs.count(full) != 0)
             {
-                r.error = "output '" + p.string() + "': is the input of an edit; lapdeform never overwrites an input";
+                r.error = "output " + quote(p.string()) + ": is the input of an edit; lapdeform never overwrites an input";
                 break;
             }
             written.emplace(full, r.line);
@@ -293,10 +293,10 @@ Manifest read_manifest(const fs::path& path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        throw IoError(path.string() + ": cannot read the manifest");
+        throw IoError(printable(path.string()) + ": cannot read the manifest");
     Manifest m = parse_manifest(in, path.parent_path());
     if (in.bad())
-        throw IoError(path.string() + ": cannot read the manifest");
+        throw IoError(printable(path.string()) + ": cannot read the manifest");
     return m;
 }
 
@@ -319,7 +319,7 @@ std::vector<std::vector<std::size_t>> group_edits(const Manifest& manifest)
 Shard parse_shard(std::string_view option, std::string_view text)
 {
     const auto fail = [&] {
-        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': expected I/N with 0 <= I < N");
+        throw InvalidInput(std::string(option) + " " + quote(text) + ": expected I/N with 0 <= I < N");
     };
     const std::size_t slash = text.find('/');
     if (slash == std::string_view::npos)

@@ -43,8 +43,9 @@ Model::Model(MeshFile file, Session session) : file_(std::move(file)), session_(
     rebuild(session_);
 }
 
-Model::Model(MeshFile file, Session session, VertexIndices handle, VertexIndices fixed)
-    : file_(std::move(file)), session_(std::move(session))
+Model::Model(MeshFile file, Session session, VertexIndices handle, VertexIndices fixed,
+             ProgressSink* progress)
+    : file_(std::move(file)), session_(std::move(session)), progress_(progress)
 {
     faces_ = triangles(file_.mesh);
     rest_ = positions(file_.mesh);
@@ -444,7 +445,7 @@ void Model::rebuild(const Session& candidate)
 void Model::build(const Session& candidate, Sets sets)
 {
     const auto start = Clock::now();
-    auto deformer = std::make_unique<Deformer>(file_.mesh, candidate.options);
+    auto deformer = std::make_unique<Deformer>(file_.mesh, candidate.options, progress_);
     ++sessions_built_;
     if (!sets.handle.empty())
         deformer->set_constraints(sets.handle, sets.fixed);

@@ -48,8 +48,10 @@ class Model
     Model(MeshFile file, Session session);
 
     /// Loads `session` on `file` with its selection words already resolved to `handle` and
-    /// `fixed` (as `load_edit` resolves them), so that they are not resolved twice.
-    Model(MeshFile file, Session session, VertexIndices handle, VertexIndices fixed);
+    /// `fixed` (as `load_edit` resolves them), so that they are not resolved twice. Every
+    /// session it builds tells `progress` of its phases (nullptr: none).
+    Model(MeshFile file, Session session, VertexIndices handle, VertexIndices fixed,
+          ProgressSink* progress = nullptr);
 
     const Session& session() const { return session_; }
     const MeshFile& file() const { return file_; }
@@ -156,6 +158,7 @@ class Model
     Triangles faces_;
     Positions rest_, current_;
     VertexIndices handle_;
+    ProgressSink* progress_ = nullptr;
     std::unique_ptr<Deformer> deformer_;
     std::unique_ptr<CurveDeformer> curve_session_;
     VertexIndices curve_;

@@ -21,7 +21,7 @@ int whole_number(const std::string& command, const std::string& text, int lo, in
 {
     const double n = parse_number(command, text);
     if (n != std::floor(n) || n < lo || n > hi)
-        throw InvalidInput(command + " '" + text + "': expected a whole number in [" +
+        throw InvalidInput(command + " " + quote(text) + ": expected a whole number in [" +
                            std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return static_cast<int>(n);
 }
@@ -34,7 +34,7 @@ Polyline parse_points(const std::string& command, const std::string& value)
     for (std::string w; words >> w;)
         numbers.push_back(parse_number(command, w));
     if (numbers.size() < 4 || numbers.size() % 2 != 0)
-        throw InvalidInput(command + " '" + value + "': expected X Y X Y ... (at least 2 points)");
+        throw InvalidInput(command + " " + quote(value) + ": expected X Y X Y ... (at least 2 points)");
     Polyline points(static_cast<Eigen::Index>(numbers.size() / 2), 2);
     for (std::size_t k = 0; k < numbers.size(); ++k)
         points(static_cast<Eigen::Index>(k / 2), static_cast<Eigen::Index>(k % 2)) = numbers[k];
@@ -46,7 +46,7 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
     using namespace script;
     const auto no_value = [&](ScriptCommand command) {
         if (!value.empty())
-            throw InvalidInput(word + " takes no value, not '" + value + "'");
+            throw InvalidInput(word + " takes no value, not " + quote(value));
         return command;
     };
     if (word == "rotate")
@@ -86,16 +86,16 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
         std::string iterations, tolerance, extra;
         words >> iterations >> tolerance >> extra;
         if (!extra.empty())
-            throw InvalidInput("refine '" + value + "': expected N [TOLERANCE]");
+            throw InvalidInput("refine " + quote(value) + ": expected N [TOLERANCE]");
         const double t = tolerance.empty() ? 0.0 : parse_number("refine", tolerance);
         if (t < 0.0)
-            throw InvalidInput("refine '" + value + "': the tolerance must be ≥ 0");
+            throw InvalidInput("refine " + quote(value) + ": the tolerance must be ≥ 0");
         return SetRefinement{whole_number("refine", iterations, 0, kMaxRefinements), t};
     }
     if (word == "field")
     {
         if (value != "on" && value != "off")
-            throw InvalidInput("field '" + value + "': expected on or off");
+            throw InvalidInput("field " + quote(value) + ": expected on or off");
         return SetField{value == "on"};
     }
     if (word == "view")
@@ -110,7 +110,7 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
         std::string index, x, y, extra;
         words >> index >> x >> y >> extra;
         if (y.empty() || !extra.empty())
-            throw InvalidInput("curve-target '" + value + "': expected I X Y");
+            throw InvalidInput("curve-target " + quote(value) + ": expected I X Y");
         return SetCurveTarget{whole_number("curve-target", index, 0, std::numeric_limits<int>::max()),
                               {parse_number("curve-target", x), parse_number("curve-target", y)}};
     }
@@ -118,8 +118,8 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
     {
         const double reach = parse_number("curve-reach", value);
         if (reach < 0.0 || reach > 1.0)
-            throw InvalidInput("curve-reach '" + value +
-                               "': expected a share of the curve's length in [0, 1]");
+            throw InvalidInput("curve-reach " + quote(value) +
+                               ": expected a share of the curve's length in [0, 1]");
         return SetReach{reach};
     }
     if (word == "stroke-pick")
@@ -129,13 +129,13 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
         words >> pick >> radius >> extra;
         const std::optional<StrokePick> kind = from_string<StrokePick>(pick);
         if (!kind || !extra.empty())
-            throw InvalidInput("stroke-pick '" + value + "': expected " + names_of<StrokePick>() +
+            throw InvalidInput("stroke-pick " + quote(value) + ": expected " + names_of<StrokePick>() +
                                ", then a radius");
         StrokeOptions o;
         o.pick = *kind;
         o.radius = radius.empty() ? 0.0 : parse_number("stroke-pick", radius);
         if (o.radius < 0.0)
-            throw InvalidInput("stroke-pick '" + value + "': the radius must be ≥ 0 (0: the default)");
+            throw InvalidInput("stroke-pick " + quote(value) + ": the radius must be ≥ 0 (0: the default)");
         return SetStrokePick{o};
     }
     if (word == "save")
@@ -149,14 +149,14 @@ ScriptCommand parse_command(const std::string& word, const std::string& value)
     if (word == "screenshot")
     {
         if (std::filesystem::path(value).extension() != ".png")
-            throw InvalidInput("screenshot '" + value + "': the screenshot is written as PNG (.png)");
+            throw InvalidInput("screenshot " + quote(value) + ": the screenshot is written as PNG (.png)");
         return Screenshot{value};
     }
     if (word == "fps")
         return MeasureFps{whole_number("fps", value, 1, kMaxFpsFrames)};
     if (word == "quit")
         return no_value(Quit{});
-    throw InvalidInput("unknown command '" + word + "'");
+    throw InvalidInput("unknown command " + quote(word));
 }
 
 std::string where(const std::string& file, int line)

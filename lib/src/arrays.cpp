@@ -19,7 +19,7 @@ Mesh mesh_from_arrays(const Positions& V, const Faces& F)
     for (Eigen::Index i = 0; i < V.rows(); ++i)
     {
         if (!V.row(i).allFinite())
-            throw InvalidInput("mesh_from_arrays: row " + std::to_string(i) +
+            throw InvalidInput("row " + std::to_string(i) +
                                " of V has a NaN or infinite coordinate");
         vertices.push_back(mesh.add_vertex(Mesh::Point(V(i, 0), V(i, 1), V(i, 2))));
     }
@@ -27,7 +27,7 @@ Mesh mesh_from_arrays(const Positions& V, const Faces& F)
     const detail::SilenceOmerr silence;
     for (Eigen::Index f = 0; f < F.rows(); ++f)
     {
-        const std::string row = "mesh_from_arrays: row " + std::to_string(f) + " of F";
+        const std::string row = "row " + std::to_string(f) + " of F";
         for (int c = 0; c < 3; ++c)
             if (F(f, c) < 0 || F(f, c) >= n)
                 throw InvalidInput(row + " has the index " + std::to_string(F(f, c)) +

@@ -29,10 +29,10 @@ View parse_view(std::string_view text)
     View view;
     if (comma == std::string_view::npos || !detail::parse_finite(text.substr(0, comma), view.azimuth) ||
         !detail::parse_finite(text.substr(comma + 1), view.elevation))
-        throw InvalidInput("view '" + std::string(text) +
-                           "': expected front, side, top or AZ,EL in degrees");
+        throw InvalidInput("view " + quote(text) +
+                           ": expected front, side, top or AZ,EL in degrees");
     if (view.elevation < -90.0 || view.elevation > 90.0)
-        throw InvalidInput("view '" + std::string(text) + "': the elevation must be in [-90, 90]");
+        throw InvalidInput("view " + quote(text) + ": the elevation must be in [-90, 90]");
     return view;
 }
 

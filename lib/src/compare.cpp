@@ -32,29 +32,29 @@ void check(const Mesh& mesh, const ComparisonEdit& edit,
            const std::vector<DeformationOptions>& schemes, const ComparisonOptions& o)
 {
     if (schemes.empty())
-        throw InvalidInput("compare: no scheme to compare");
+        throw InvalidInput("no scheme to compare");
     const DeformationOptions& first = schemes.front();
     for (const DeformationOptions& s : schemes)
         if (s.handle_weight != first.handle_weight || s.fixed_weight != first.fixed_weight)
-            throw InvalidInput("compare: the schemes' soft-constraint weights differ; every scheme "
+            throw InvalidInput("the schemes' soft-constraint weights differ; every scheme "
                                "starts from the same handle and fixed weights");
     if (edit.handle.empty())
-        throw InvalidInput("compare: the handle is empty");
+        throw InvalidInput("the handle is empty");
     for (int i : edit.handle)
         if (i < 0 || static_cast<std::size_t>(i) >= mesh.n_vertices())
-            throw InvalidInput("compare: handle vertex " + std::to_string(i) + " is out of range");
+            throw InvalidInput("handle vertex " + std::to_string(i) + " is out of range");
     VertexIndices distinct = edit.handle;
     std::sort(distinct.begin(), distinct.end());
     if (std::unique(distinct.begin(), distinct.end()) - distinct.begin() ==
         static_cast<std::ptrdiff_t>(mesh.n_vertices()))
-        throw InvalidInput("compare: the handle covers every vertex, so every scheme returns the "
+        throw InvalidInput("the handle covers every vertex, so every scheme returns the "
                            "rigid motion; there is nothing to compare");
     if (!(o.agreement >= 0.0) || !std::isfinite(o.agreement))
-        throw InvalidInput("compare: the agreement tolerance must be finite and ≥ 0");
+        throw InvalidInput("the agreement tolerance must be finite and ≥ 0");
     if (!(o.weight_factor > 1.0) || !std::isfinite(o.weight_factor))
-        throw InvalidInput("compare: the weight factor must be finite and > 1");
+        throw InvalidInput("the weight factor must be finite and > 1");
     if (o.timed_poses < 1)
-        throw InvalidInput("compare: at least one pose must be timed");
+        throw InvalidInput("at least one pose must be timed");
 }
 
 // The graph each scheme deforms on: the one given, or its own built once (the rounds only

@@ -107,8 +107,7 @@ Polyline read_polyline(std::istream& in, std::string_view source)
         {
             double v = 0.0;
             if (!detail::parse_finite(word, v))
-                throw InvalidInput(at(source, line) + "'" + std::string(word) +
-                                   "' is not a finite number");
+                throw InvalidInput(at(source, line) + quote(word) + " is not a finite number");
             point.push_back(v);
         },
         [&](int line)
@@ -147,8 +146,8 @@ VertexIndices read_curve_ids(std::istream& in, std::string_view source)
             int id = -1;
             const auto [ptr, ec] = std::from_chars(word.data(), word.data() + word.size(), id);
             if (ec != std::errc() || ptr != word.data() + word.size() || id < 0)
-                throw InvalidInput(at(source, line) + "'" + std::string(word) +
-                                   "' is not a vertex id (a non-negative integer)");
+                throw InvalidInput(at(source, line) + quote(word) +
+                                   " is not a vertex id (a non-negative integer)");
             ids.push_back(id);
         },
         [](int) {});
@@ -161,7 +160,7 @@ std::ifstream open_text(const std::filesystem::path& file)
 {
     std::ifstream in(file);
     if (!in)
-        throw IoError(file.string() + ": cannot open the file");
+        throw IoError(printable(file.string()) + ": cannot open the file");
     return in;
 }
 
@@ -170,19 +169,19 @@ std::ifstream open_text(const std::filesystem::path& file)
 Polyline read_polyline(const std::filesystem::path& file)
 {
     std::ifstream in = open_text(file);
-    return read_polyline(in, file.string());
+    return read_polyline(in, printable(file.string()));
 }
 
 VertexIndices read_curve_ids(const std::filesystem::path& file)
 {
     std::ifstream in = open_text(file);
-    return read_curve_ids(in, file.string());
+    return read_curve_ids(in, printable(file.string()));
 }
 
 VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAdjacency adjacency)
 {
     if (ids.size() < 2)
-        throw InvalidInput("curve_from_ids: a curve needs at least 2 vertices, got " +
+        throw InvalidInput("a curve needs at least 2 vertices, got " +
                            std::to_string(ids.size()));
     std::vector<char> seen(mesh.n_vertices(), 0);
     for (std::size_t k = 0; k < ids.size(); ++k)
@@ -190,10 +189,10 @@ VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAd
         const int i = ids[k];
         check_vertex(mesh, i, "curve_from_ids", "curve");
         if (seen[i])
-            throw InvalidInput("curve_from_ids: vertex " + std::to_string(i) + " is repeated");
+            throw InvalidInput("vertex " + std::to_string(i) + " is repeated");
         seen[i] = 1;
         if (adjacency == CurveAdjacency::Path && k > 0 && !adjacent(mesh, ids[k - 1], i))
-            throw InvalidInput("curve_from_ids: vertices " + std::to_string(ids[k - 1]) + " and " +
+            throw InvalidInput("vertices " + std::to_string(ids[k - 1]) + " and " +
                                std::to_string(i) + " (positions " + std::to_string(k - 1) +
                                " and " + std::to_string(k) + ") share no edge");
     }
@@ -203,7 +202,7 @@ VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAd
 VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoints)
 {
     if (waypoints.size() < 2)
-        throw InvalidInput("curve_from_waypoints: a curve needs at least 2 waypoints, got " +
+        throw InvalidInput("a curve needs at least 2 waypoints, got " +
                            std::to_string(waypoints.size()));
     for (int w : waypoints)
         check_vertex(mesh, w, "curve_from_waypoints", "waypoint");
@@ -215,12 +214,12 @@ VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoi
         const int a = waypoints[k - 1];
         const int b = waypoints[k];
         if (a == b)
-            throw InvalidInput("curve_from_waypoints: waypoint " + std::to_string(a) +
+            throw InvalidInput("waypoint " + std::to_string(a) +
                                " follows itself");
         const detail::PathTree tree =
             detail::shortest_paths(mesh, {a}, kInfinity, b);
         if (tree.parent[b] < 0)
-            throw InvalidInput("curve_from_waypoints: no path over the mesh joins waypoints " +
+            throw InvalidInput("no path over the mesh joins waypoints " +
                                std::to_string(a) + " and " + std::to_string(b));
         VertexIndices path;
         for (int v = b; v != a; v = tree.parent[v])
@@ -228,7 +227,7 @@ VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoi
         for (auto it = path.rbegin(); it != path.rend(); ++it)
         {
             if (seen[*it])
-                throw InvalidInput("curve_from_waypoints: the path from waypoint " +
+                throw InvalidInput("the path from waypoint " +
                                    std::to_string(a) + " to " + std::to_string(b) +
                                    " meets the curve again at vertex " + std::to_string(*it));
             seen[*it] = 1;
@@ -252,12 +251,12 @@ VertexIndices curve_from_stroke(const Mesh& mesh, const ScreenPlane& view, const
 {
     if (stroke.rows() < 2 || stroke.cols() != 2)
         throw InvalidInput(
-            "curve_from_stroke: a stroke needs at least 2 screen points (k x 2), got " +
+            "a stroke needs at least 2 screen points (k x 2), got " +
             std::to_string(stroke.rows()) + " x " + std::to_string(stroke.cols()));
     if (!stroke.allFinite())
-        throw InvalidInput("curve_from_stroke: a stroke point is not finite");
+        throw InvalidInput("a stroke point is not finite");
     if (!(options.radius >= 0.0) || !std::isfinite(options.radius))
-        throw InvalidInput("curve_from_stroke: the radius must be finite and non-negative");
+        throw InvalidInput("the radius must be finite and non-negative");
     const double edge = mean_edge_length(mesh);
     const bool thin = options.pick == StrokePick::Thin;
     const double radius = options.radius > 0.0 ? options.radius : (thin ? edge : 0.5 * edge);
@@ -303,7 +302,7 @@ VertexIndices curve_from_stroke(const Mesh& mesh, const ScreenPlane& view, const
                          candidates.end());
     }
     if (candidates.size() < 2)
-        throw InvalidInput("curve_from_stroke: the stroke picks " +
+        throw InvalidInput("the stroke picks " +
                            std::to_string(candidates.size()) + " visible vertices within " +
                            std::to_string(radius) + " of it (a curve needs 2)");
     VertexIndices curve;
@@ -350,7 +349,7 @@ VertexIndices curve_from_stroke(const Mesh& mesh, const ScreenPlane& view, const
         curve.push_back(candidates[hint].vertex);
     }
     if (curve.size() < 2)
-        throw InvalidInput("curve_from_stroke: the stroke's samples find " +
+        throw InvalidInput("the stroke's samples find " +
                            std::to_string(curve.size()) + " visible vertices within " +
                            std::to_string(radius) + " of them (a curve needs 2)");
     return curve;
@@ -371,7 +370,7 @@ CurveField detail::curve_labels(const Mesh& mesh, const std::vector<VertexIndice
                                 const VertexIndices& fixed)
 {
     if (curves.empty())
-        throw InvalidInput("curve_field: no curve");
+        throw InvalidInput("no curve");
     const std::size_t n = mesh.n_vertices();
     // Every curve vertex's curve and position: the labels the shortest paths carry outwards.
     std::vector<int> curve_of(n, -1), position_of(n, -1);
@@ -379,13 +378,13 @@ CurveField detail::curve_labels(const Mesh& mesh, const std::vector<VertexIndice
     for (std::size_t c = 0; c < curves.size(); ++c)
     {
         if (curves[c].empty())
-            throw InvalidInput("curve_field: curve " + std::to_string(c) + " is empty");
+            throw InvalidInput("curve " + std::to_string(c) + " is empty");
         for (std::size_t k = 0; k < curves[c].size(); ++k)
         {
             const int i = curves[c][k];
             check_vertex(mesh, i, "curve_field", "curve");
             if (curve_of[i] >= 0)
-                throw InvalidInput("curve_field: vertex " + std::to_string(i) + " is on curve " +
+                throw InvalidInput("vertex " + std::to_string(i) + " is on curve " +
                                    std::to_string(curve_of[i]) + " and again on curve " +
                                    std::to_string(c));
             curve_of[i] = static_cast<int>(c);
@@ -399,7 +398,7 @@ CurveField detail::curve_labels(const Mesh& mesh, const std::vector<VertexIndice
     {
         check_vertex(mesh, i, "curve_field", "fixed");
         if (curve_of[i] >= 0)
-            throw InvalidInput("curve_field: fixed vertex " + std::to_string(i) + " is on curve " +
+            throw InvalidInput("fixed vertex " + std::to_string(i) + " is on curve " +
                                std::to_string(curve_of[i]));
         field.fixed[i] = 1;
     }

@@ -57,17 +57,17 @@ std::vector<double> arc_lengths(const Polyline& polyline)
 Polyline resample_by_arc_length(const Polyline& polyline, const std::vector<double>& s)
 {
     if (polyline.rows() < 2)
-        throw InvalidInput("resample_by_arc_length: a polyline needs at least 2 points, got " +
+        throw InvalidInput("a polyline needs at least 2 points, got " +
                            std::to_string(polyline.rows()));
     if (!polyline.allFinite())
-        throw InvalidInput("resample_by_arc_length: a polyline point is not finite");
+        throw InvalidInput("a polyline point is not finite");
     const std::vector<double> length = arc_lengths(polyline);
     const double total = length.back();
     Polyline out(static_cast<Eigen::Index>(s.size()), polyline.cols());
     for (std::size_t k = 0; k < s.size(); ++k)
     {
         if (!std::isfinite(s[k]))
-            throw InvalidInput("resample_by_arc_length: arc length " + std::to_string(k) +
+            throw InvalidInput("arc length " + std::to_string(k) +
                                " is not finite");
         const double sk = std::clamp(s[k], 0.0, total);
         // The first segment of positive length that ends at or beyond sk.
@@ -99,15 +99,15 @@ Positions curve_targets(const Positions& rest, const Polyline& target, const Scr
 {
     if (target.rows() < 2 || (target.cols() != 2 && target.cols() != 3))
         throw InvalidInput(
-            "curve_targets: a target needs at least 2 points of 2 or 3 coordinates, got " +
+            "a target needs at least 2 points of 2 or 3 coordinates, got " +
             shape(target));
     if (!target.allFinite())
         for (Eigen::Index j = 0; j < target.rows(); ++j)
             if (!target.row(j).allFinite())
-                throw InvalidInput("curve_targets: target point " + std::to_string(j) +
+                throw InvalidInput("target point " + std::to_string(j) +
                                    " is not finite");
     if (rest.rows() < 2)
-        throw InvalidInput("curve_targets: a curve needs at least 2 vertices, got " +
+        throw InvalidInput("a curve needs at least 2 vertices, got " +
                            std::to_string(rest.rows()));
     const bool screen = target.cols() == 2;
     Eigen::MatrixXd seen(rest.rows(), target.cols()); // the rest curve where the target lives
@@ -117,11 +117,11 @@ Positions curve_targets(const Positions& rest, const Polyline& target, const Scr
     const std::vector<double> s = arc_lengths(seen);
     const double target_length = arc_lengths(target).back();
     if (!(s.back() > 0.0))
-        throw InvalidInput(screen ? "curve_targets: the curve has zero length in the view's plane "
+        throw InvalidInput(screen ? "the curve has zero length in the view's plane "
                                     "(seen end-on); a 2D target cannot be matched to it"
-                                  : "curve_targets: the curve has zero length");
+                                  : "the curve has zero length");
     if (!(target_length > 0.0))
-        throw InvalidInput("curve_targets: the target has zero length");
+        throw InvalidInput("the target has zero length");
     std::vector<double> along(s.size());
     for (std::size_t i = 0; i < s.size(); ++i)
         along[i] = s[i] / s.back() * target_length;
@@ -136,13 +136,13 @@ std::vector<HandleTransform> curve_transforms(const Positions& rest, const Posit
                                               const CurveTransformOptions& options)
 {
     if (rest.rows() != targets.rows() || rest.rows() < 2)
-        throw InvalidInput("curve_transforms: " + std::to_string(rest.rows()) +
+        throw InvalidInput(std::to_string(rest.rows()) +
                            " curve points and " + std::to_string(targets.rows()) +
                            " targets (at least 2 each, as many)");
     if (!(options.min_scale > 0.0) || !(options.max_scale >= options.min_scale) ||
         !std::isfinite(options.max_scale))
         throw InvalidInput(
-            "curve_transforms: the scale range must satisfy 0 < min_scale <= max_scale "
+            "the scale range must satisfy 0 < min_scale <= max_scale "
             "(finite)");
     const Eigen::Index n = rest.rows();
     Eigen::MatrixXd p(n, screen ? 2 : 3), q(n, screen ? 2 : 3);
@@ -205,7 +205,7 @@ std::vector<Mat3> propagate_curve_transforms(const CurveField& field,
             continue;
         if (static_cast<std::size_t>(c) >= blends.size() ||
             static_cast<std::size_t>(field.position[i]) >= blends[c].size())
-            throw InvalidInput("propagate_curve_transforms: no local transform for position " +
+            throw InvalidInput("no local transform for position " +
                                std::to_string(field.position[i]) + " of curve " +
                                std::to_string(c));
         out[i] = blends[c][field.position[i]](field.strength.strength[i]);

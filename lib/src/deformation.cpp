@@ -573,7 +573,14 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
         {
             detail::ProgressScope phase(d.progress, Phase::Analysis, blocks.unknown.nonZeros());
             fresh.emplace(d.options.solver, d.options.ordering);
-            fresh->analyze(blocks.unknown);
+            try
+            {
+                fresh->analyze(blocks.unknown);
+            }
+            catch (const TooLargeError& e)
+            {
+                throw TooLargeError(e.problem(), detail::shrinking_changes(d.options));
+            }
             phase.finish({{"unknowns", static_cast<double>(blocks.unknown.rows())}});
         }
     }

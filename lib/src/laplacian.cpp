@@ -198,7 +198,7 @@ HalfedgeWeights halfedge_weights(const Mesh& mesh, const LaplacianOptions& optio
         if (is_degenerate_triangle(p[0], p[1], p[2], options.degenerate_tolerance))
         {
             if (options.degenerate == DegenerateTriangles::Error)
-                throw InvalidInput("laplacian_matrix: triangle " + std::to_string(f.idx()) +
+                throw InvalidInput("triangle " + std::to_string(f.idx()) +
                                    " is degenerate (vertices " +
                                    std::to_string(mesh.from_vertex_handle(h[0]).idx()) + ", " +
                                    std::to_string(mesh.from_vertex_handle(h[1]).idx()) + ", " +
@@ -270,7 +270,7 @@ HalfedgeWeights intrinsic_weights(const IntrinsicTriangulation& t, const Laplaci
         if (degenerate)
         {
             if (options.degenerate == DegenerateTriangles::Error)
-                throw InvalidInput("laplacian_matrix: intrinsic triangle " + std::to_string(f.idx()) +
+                throw InvalidInput("intrinsic triangle " + std::to_string(f.idx()) +
                                    " is degenerate");
             ++result.degenerate_triangles;
             continue;

@@ -206,19 +206,19 @@ DeformationMetrics measure_deformation(const Mesh& rest, const Positions& deform
 {
     check_rows("measure_deformation", rest, deformed);
     if (handle_targets.rows() != static_cast<Eigen::Index>(handle.size()))
-        throw InvalidInput("measure_deformation: " + std::to_string(handle_targets.rows()) +
+        throw InvalidInput(std::to_string(handle_targets.rows()) +
                            " handle targets for " + std::to_string(handle.size()) +
                            " handle vertices");
     const int n = static_cast<int>(rest.n_vertices());
     for (int v : handle)
         if (v < 0 || v >= n)
-            throw InvalidInput("measure_deformation: handle vertex " + std::to_string(v) +
+            throw InvalidInput("handle vertex " + std::to_string(v) +
                                " is out of range (the mesh has " + std::to_string(n) +
                                " vertices)");
     const Positions P = positions(rest);
     const double diagonal = n > 0 ? (P.colwise().maxCoeff() - P.colwise().minCoeff()).norm() : 0.0;
     if (!(diagonal > 0.0))
-        throw InvalidInput("measure_deformation: the rest mesh's bounding box has a zero diagonal, "
+        throw InvalidInput("the rest mesh's bounding box has a zero diagonal, "
                            "so errors relative to it are undefined");
 
     DeformationMetrics m;

@@ -20,7 +20,7 @@ namespace {
 
 [[noreturn]] void fail(std::string_view spec, const std::string& what)
 {
-    throw InvalidInput("selection '" + std::string(spec) + "': " + what);
+    throw InvalidInput("selection " + quote(spec) + ": " + what);
 }
 
 // Parses exactly `count` finite comma-separated numbers.
@@ -36,9 +36,9 @@ std::vector<double> parse_numbers(std::string_view spec, std::string_view text, 
         double value = 0.0;
         const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (token.empty() || error != std::errc() || end != token.data() + token.size())
-            fail(spec, "'" + std::string(token) + "' is not a number");
+            fail(spec, "" + quote(token) + " is not a number");
         if (!std::isfinite(value))
-            fail(spec, "'" + std::string(token) + "' is not finite");
+            fail(spec, "" + quote(token) + " is not finite");
         values.push_back(value);
         if (comma == std::string_view::npos)
             break;
@@ -145,7 +145,7 @@ Selection parse_selection(std::string_view spec)
         const std::string_view axis_name = rest.substr(0, comma);
         const auto* name = std::find(std::begin(kSlabAxisNames), std::end(kSlabAxisNames), axis_name);
         if (name == std::end(kSlabAxisNames))
-            fail(spec, "the axis '" + std::string(axis_name) + "' is not x, y, z or longest");
+            fail(spec, "the axis " + quote(axis_name) + " is not x, y, z or longest");
         if (comma == std::string_view::npos)
             fail(spec, "expected slab:AXIS,T0,T1");
         const auto t = parse_numbers(spec, rest.substr(comma + 1), 2);
@@ -155,8 +155,8 @@ Selection parse_selection(std::string_view spec)
             fail(spec, "the slab's lower fraction exceeds its upper one");
         return SlabSelection{static_cast<SlabAxis>(name - std::begin(kSlabAxisNames)), t[0], t[1]};
     }
-    fail(spec, "unknown kind '" + std::string(kind) +
-                   "' (expected group, ids, sphere, box, slab or all)");
+    fail(spec, "unknown kind " + quote(kind) +
+                   " (expected group, ids, sphere, box, slab or all)");
 }
 
 VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::size_t n_vertices)
@@ -181,7 +181,7 @@ VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::si
                 throw InvalidInput(where + ": vertex index " + token + " out of range (" +
                                    std::to_string(n_vertices) + " vertices)");
             if (error != std::errc() || end != token.data() + token.size())
-                throw InvalidInput(where + ": '" + token + "' is not a vertex index");
+                throw InvalidInput(where + ": " + quote(token) + " is not a vertex index");
             if (id >= n_vertices)
                 throw InvalidInput(where + ": vertex index " + token + " out of range (" +
                                    std::to_string(n_vertices) + " vertices)");
@@ -218,7 +218,7 @@ VertexIndices read_dmat_ids(std::istream& in, std::string_view source, std::size
     unsigned long long cols = 0, rows = 0;
     if (!(header >> cols_token >> rows_token) || (header >> extra) ||
         !whole_unsigned(cols_token, cols) || !whole_unsigned(rows_token, rows))
-        throw InvalidInput(where() + ": '" + line + "' is not a .dmat header 'COLS ROWS'");
+        throw InvalidInput(where() + ": " + quote(line) + " is not a .dmat header 'COLS ROWS'");
     if (cols == 0 && rows == 0)
         throw InvalidInput(where() + ": binary .dmat files are not read (write it as ASCII)");
     if (cols != 1)
@@ -231,12 +231,12 @@ VertexIndices read_dmat_ids(std::istream& in, std::string_view source, std::size
         std::string token;
         tokens >> token;
         if (tokens >> extra)
-            throw InvalidInput(where() + ": one value per line expected, found '" + line + "'");
+            throw InvalidInput(where() + ": one value per line expected, found " + quote(line));
         double value = 0.0;
         const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (error != std::errc() || end != token.data() + token.size() || !(value >= 0.0) ||
             value != std::floor(value))
-            throw InvalidInput(where() + ": '" + token + "' is not a vertex index");
+            throw InvalidInput(where() + ": " + quote(token) + " is not a vertex index");
         if (value >= static_cast<double>(n_vertices))
             throw InvalidInput(where() + ": vertex index " + token + " out of range (" +
                                std::to_string(n_vertices) + " vertices)");
@@ -269,8 +269,8 @@ SelRoles read_sel(std::istream& in, std::string_view source, std::size_t n_verti
         const std::string value = line.substr(start, end + 1 - start);
         const std::string where = std::string(source) + ": line " + std::to_string(line_number);
         if (value != "0" && value != "1" && value != "2")
-            throw InvalidInput(where + ": '" + value +
-                               "' is not a role (0 fixed, 1 free, 2 handle)");
+            throw InvalidInput(where + ": " + quote(value) +
+                               " is not a role (0 fixed, 1 free, 2 handle)");
         if (vertex == n_vertices)
             throw InvalidInput(where + ": more values than the mesh's " +
                                std::to_string(n_vertices) + " vertices");
@@ -297,8 +297,8 @@ SelRoles read_sel_file(const std::filesystem::path& path, std::size_t n_vertices
 {
     std::ifstream in(path);
     if (!in)
-        throw IoError(path.string() + ": cannot open the selection file");
-    return read_sel(in, path.string(), n_vertices);
+        throw IoError(printable(path.string()) + ": cannot open the selection file");
+    return read_sel(in, printable(path.string()), n_vertices);
 }
 
 VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, const FaceGroups& groups)
@@ -312,7 +312,7 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
     if (const auto* s = std::get_if<GroupSelection>(&selection))
     {
         if (groups.empty())
-            throw InvalidInput("selection 'group:" + s->name + "': the mesh has no groups "
+            throw InvalidInput("selection " + quote("group:" + s->name) + ": the mesh has no groups "
                                "(only OBJ files carry them)");
         result = groups.vertices(mesh, s->name);
     }
@@ -320,14 +320,14 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
     {
         const std::string extension = io::lower(s->file.extension().string());
         if (extension == ".sel")
-            throw InvalidInput(s->file.string() +
+            throw InvalidInput(printable(s->file.string()) +
                                ": a .sel file gives the handle, fixed and region sets together, "
                                "not one set of ids");
         std::ifstream in(s->file);
         if (!in)
-            throw IoError(s->file.string() + ": cannot open the vertex id file");
-        result = extension == ".dmat" ? read_dmat_ids(in, s->file.string(), mesh.n_vertices())
-                                      : read_vertex_ids(in, s->file.string(), mesh.n_vertices());
+            throw IoError(printable(s->file.string()) + ": cannot open the vertex id file");
+        result = extension == ".dmat" ? read_dmat_ids(in, printable(s->file.string()), mesh.n_vertices())
+                                      : read_vertex_ids(in, printable(s->file.string()), mesh.n_vertices());
     }
     else if (const auto* s = std::get_if<SphereSelection>(&selection))
         pick([&](const Vec3& p) { return (p - s->center).squaredNorm() <= s->radius * s->radius; });
@@ -350,7 +350,7 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
         pick([](const Vec3&) { return true; });
 
     if (result.empty())
-        throw InvalidInput("selection '" + describe(selection) + "' matches no vertex");
+        throw InvalidInput("selection " + quote(describe(selection)) + " matches no vertex");
     return result;
 }
 

@@ -403,13 +403,13 @@ bool in_middle_band(int band, int bands) { return band >= (bands - 1) / 2 && ban
 Shape make_bar(double length, double width, int segments, int segments_across)
 {
     require(segments >= 2,
-            "make_bar: segments must be at least 2, got " + std::to_string(segments));
-    require(segments_across >= 2, "make_bar: segments_across must be at least 2, got " +
+            "segments must be at least 2, got " + std::to_string(segments));
+    require(segments_across >= 2, "segments_across must be at least 2, got " +
                                       std::to_string(segments_across));
     require(std::isfinite(length) && length > 0.0,
-            "make_bar: length must be positive and finite, got " + std::to_string(length));
+            "length must be positive and finite, got " + std::to_string(length));
     require(std::isfinite(width) && width > 0.0,
-            "make_bar: width must be positive and finite, got " + std::to_string(width));
+            "width must be positive and finite, got " + std::to_string(width));
 
     const std::vector<double> across = linspace(-0.5 * width, 0.5 * width, segments_across);
     std::vector<BoxCell> cells;
@@ -440,12 +440,12 @@ Shape make_bar(double length, double width, int segments, int segments_across)
 
 Shape make_round_bar(double length, double width, int segments, int sides)
 {
-    require(segments >= 2, "make_round_bar: segments must be at least 2, got " + std::to_string(segments));
-    require(sides >= 3, "make_round_bar: sides must be at least 3, got " + std::to_string(sides));
+    require(segments >= 2, "segments must be at least 2, got " + std::to_string(segments));
+    require(sides >= 3, "sides must be at least 3, got " + std::to_string(sides));
     require(std::isfinite(length) && length > 0.0,
-            "make_round_bar: length must be positive and finite, got " + std::to_string(length));
+            "length must be positive and finite, got " + std::to_string(length));
     require(std::isfinite(width) && width > 0.0,
-            "make_round_bar: width must be positive and finite, got " + std::to_string(width));
+            "width must be positive and finite, got " + std::to_string(width));
 
     constexpr double kTwoPi = 2.0 * pi;
     const double radius = 0.5 * width;
@@ -534,7 +534,7 @@ Shape make_round_bar(double length, double width, int segments, int sides)
 Mesh make_icosphere(int subdivisions)
 {
     require(subdivisions >= 0 && subdivisions <= 10,
-            "make_icosphere: subdivisions must be in [0, 10], got " + std::to_string(subdivisions));
+            "subdivisions must be in [0, 10], got " + std::to_string(subdivisions));
 
     const double t = (1.0 + std::sqrt(5.0)) / 2.0;
     std::vector<Vec3> points = {
@@ -562,10 +562,10 @@ Mesh make_icosphere(int subdivisions)
 
 Mesh make_grid(int nx, int ny, double h)
 {
-    require(nx >= 1 && ny >= 1, "make_grid: nx and ny must be at least 1, got " +
+    require(nx >= 1 && ny >= 1, "nx and ny must be at least 1, got " +
                                     std::to_string(nx) + " by " + std::to_string(ny));
     require(std::isfinite(h) && h > 0.0,
-            "make_grid: h must be positive and finite, got " + std::to_string(h));
+            "h must be positive and finite, got " + std::to_string(h));
 
     std::vector<Vec3> points;
     for (int j = 0; j <= ny; ++j)

@@ -81,7 +81,7 @@ std::vector<double> harmonic_field(const Mesh& mesh, const VertexIndices& ones,
                                    const VertexIndices& zeros)
 {
     if (ones.empty())
-        throw InvalidInput("harmonic_field: no vertex has the value 1");
+        throw InvalidInput("no vertex has the value 1");
     check_seeds(mesh, ones, "harmonic_field");
     check_seeds(mesh, zeros, "harmonic_field");
     const int n = static_cast<int>(mesh.n_vertices());
@@ -96,7 +96,7 @@ std::vector<double> harmonic_field(const Mesh& mesh, const VertexIndices& ones,
     for (int i : ones)
     {
         if (h[i] == 0.0 && std::isfinite(reach[i]))
-            throw InvalidInput("harmonic_field: vertex " + std::to_string(i) +
+            throw InvalidInput("vertex " + std::to_string(i) +
                                " is in both the ones and the zeros");
         h[i] = 1.0;
     }
@@ -170,9 +170,9 @@ StrengthField strength_field(const Mesh& mesh, const VertexIndices& handle,
                              const StrengthOptions& options, const VertexIndices& fixed)
 {
     if (handle.empty())
-        throw InvalidInput("strength_field: the handle is empty");
+        throw InvalidInput("the handle is empty");
     if (options.falloff.kind == FalloffKind::Sigmoid && !(options.falloff.sigmoid_slope > 0.0))
-        throw InvalidInput("strength_field: the sigmoid's slope must be positive (it would "
+        throw InvalidInput("the sigmoid's slope must be positive (it would "
                            "strengthen away from the handle)");
     StrengthField field;
     switch (options.distance)

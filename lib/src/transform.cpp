@@ -74,7 +74,7 @@ std::vector<Mat3> fit_rotations(const RotationWeights& weights, const Positions&
 {
     const Eigen::Index n = weights.rows();
     if (weights.cols() != n || rest.rows() != n || current.rows() != n)
-        throw InvalidInput("fit_rotations: " + std::to_string(weights.rows()) + " × " +
+        throw InvalidInput(std::to_string(weights.rows()) + " × " +
                            std::to_string(weights.cols()) + " weights for " +
                            std::to_string(rest.rows()) + " rest and " +
                            std::to_string(current.rows()) + " current positions");

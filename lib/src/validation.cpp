@@ -177,7 +177,7 @@ MeshReport validate(const Mesh& mesh, std::size_t n_file, const std::vector<int>
         for (const auto v : f.vertices())
         {
             if (c == 3)
-                throw InvalidInput("validate_mesh: face " + std::to_string(f.idx()) +
+                throw InvalidInput("face " + std::to_string(f.idx()) +
                                    " is not a triangle");
             referenced[v.idx()] = 1;
             p[c] = point(mesh, v);
@@ -503,13 +503,13 @@ MeshReport validate_mesh(const MeshFile& file, const ValidationOptions& options)
     const std::size_t n = file.mesh.n_vertices();
     const std::size_t copies = file.split_from.size();
     if (copies > n || (file.file_vertices != 0 && file.file_vertices + copies != n))
-        throw InvalidInput("validate_mesh: " + std::to_string(copies) + " split vertices and " +
+        throw InvalidInput(std::to_string(copies) + " split vertices and " +
                            std::to_string(file.file_vertices) + " file vertices do not add up to " +
                            std::to_string(n) + " vertices");
     const std::size_t n_file = n - copies;
     for (int from : file.split_from)
         if (from < 0 || static_cast<std::size_t>(from) >= n_file)
-            throw InvalidInput("validate_mesh: split vertex copies vertex " + std::to_string(from) +
+            throw InvalidInput("split vertex copies vertex " + std::to_string(from) +
                                ", which is not one of the file's " + std::to_string(n_file));
     MeshReport report = validate(file.mesh, n_file, file.split_from, options);
     if (file.groups.of_face.size() == file.mesh.n_faces())

@@ -41,20 +41,20 @@ double signed_volume_of(const Positions& x, const std::vector<Triangle>& triangl
 std::vector<Part> closed_parts(const Mesh& mesh, const Positions& p, const std::vector<Triangle>& triangles)
 {
     if (mesh.n_vertices() == 0 || mesh.n_faces() == 0)
-        throw InvalidInput("volumetric_graph: the mesh is empty");
+        throw InvalidInput("the mesh is empty");
     if (!p.allFinite())
-        throw InvalidInput("volumetric_graph: the mesh has a non-finite coordinate");
+        throw InvalidInput("the mesh has a non-finite coordinate");
     int boundary = 0, boundary_vertex = -1;
     for (const auto h : mesh.halfedges())
         if (mesh.is_boundary(h) && boundary++ == 0)
             boundary_vertex = mesh.to_vertex_handle(h).idx();
     if (boundary > 0)
-        throw InvalidInput("volumetric_graph: the mesh is open (" + std::to_string(boundary) +
+        throw InvalidInput("the mesh is open (" + std::to_string(boundary) +
                            " boundary edges, one at vertex " + std::to_string(boundary_vertex) +
                            "): the graph needs a closed surface");
     for (const auto v : mesh.vertices())
         if (mesh.is_isolated(v))
-            throw InvalidInput("volumetric_graph: vertex " + std::to_string(v.idx()) + " is on no face");
+            throw InvalidInput("vertex " + std::to_string(v.idx()) + " is on no face");
 
     const int n = static_cast<int>(mesh.n_vertices());
     detail::DisjointSets sets(n);
@@ -86,7 +86,7 @@ std::vector<Part> closed_parts(const Mesh& mesh, const Positions& p, const std::
         const double volume = signed_volume_of(p, triangles, part.faces);
         // A closed surface of zero volume (flat, or folded onto itself) has no inside.
         if (!(std::abs(volume) > 1e-12 * std::pow(part.diagonal, 3)))
-            throw InvalidInput("volumetric_graph: the component of vertex " + std::to_string(part.vertices.front()) +
+            throw InvalidInput("the component of vertex " + std::to_string(part.vertices.front()) +
                                " encloses no volume");
         part.orientation = volume > 0.0 ? 1 : -1;
     }

@@ -133,7 +133,7 @@ std::vector<EditWordSpec> make_table()
         const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
         if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < 1 ||
             value > kMaxFrames)
-            throw InvalidInput(std::string(name) + " '" + std::string(text) + "': must be a whole number between 1 and " +
+            throw InvalidInput(std::string(name) + " " + quote(text) + ": must be a whole number between 1 and " +
                                std::to_string(kMaxFrames));
         w.frames = value;
     };
@@ -151,7 +151,7 @@ std::vector<EditWordSpec> make_table()
     non_manifold.choices = {"split", "refuse"};
     non_manifold.apply = [](EditWords& w, std::string_view name, std::string_view text) {
         if (text != "split" && text != "refuse")
-            throw InvalidInput(std::string(name) + " '" + std::string(text) + "': expected split|refuse");
+            throw InvalidInput(std::string(name) + " " + quote(text) + ": expected split|refuse");
         w.non_manifold = text == "split" ? NonManifoldPolicy::Split : NonManifoldPolicy::Refuse;
     };
     non_manifold.print = [](const EditWords& w) {
@@ -215,7 +215,7 @@ EditWords edit_words_from(const EditTexts& given, std::string_view command, Nami
             for (const EditWordSpec& known : edit_table())
                 if (takes(known))
                     names.push_back(name_of(known, naming));
-            throw InvalidInput("unknown edit word '" + key + "'" +
+            throw InvalidInput("unknown edit word " + quote(key) +
                                (command.empty() ? std::string() : " of " + std::string(command)) +
                                did_you_mean(key, names));
         }
@@ -268,7 +268,7 @@ ResolvedEdit resolve_edit(const EditWords& words, const MeshFile& file, const De
     edit.report = validate_mesh(file, validation);
     for (const Finding& f : edit.report.findings)
         if (f.severity == Severity::Error)
-            throw InvalidInput(input + ": " + f.message);
+            throw InvalidInput(printable(input) + ": " + f.message);
     // What the options ask of the mesh, before the selections: the Deformer's own check, early.
     try
     {
@@ -276,7 +276,7 @@ ResolvedEdit resolve_edit(const EditWords& words, const MeshFile& file, const De
     }
     catch (const InvalidOption& e)
     {
-        throw option_error(e, naming, input + ": ");
+        throw option_error(e, naming, printable(input) + ": ");
     }
 
     const auto name = [&](std::string_view key) { return name_of(*find_edit_key(key), naming); };
@@ -330,6 +330,40 @@ std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& outp
         paths.push_back(p);
     }
     return paths;
+}
+
+std::string shrinking_text(const std::vector<OptionChange>& changes, Naming naming)
+{
+    std::string text;
+    for (std::size_t k = 0; k < changes.size(); ++k)
+    {
+        const OptionChange& c = changes[k];
+        text += k == 0 ? "; it shrinks with " : k + 1 == changes.size() ? " or " : ", ";
+        std::string name = c.field, value_name = "VALUE";
+        if (const OptionSpec* option = find_field(c.field))
+        {
+            name = name_of(*option, naming);
+            value_name = std::string(option->value_name);
+        }
+        else if (const EditWordSpec* word = find_edit_key(c.field))
+        {
+            name = name_of(*word, naming);
+            value_name = std::string(word->value_name);
+        }
+        const char* assign = naming == Naming::Flag ? " " : "=";
+        if (!c.value.empty())
+            text += name + assign + (naming == Naming::Flag ? c.value : "'" + c.value + "'");
+        else if (find_edit_key(c.field) != nullptr)  // a selection: the user's to make
+            text += name + assign + value_name;
+        else
+            text += "a smaller " + name + (naming == Naming::Flag ? " " + value_name : "");
+    }
+    return text;
+}
+
+std::string too_large_message(const TooLargeError& error, Naming naming)
+{
+    return error.problem() + shrinking_text(error.suggestions(), naming);
 }
 
 }  // namespace lapdeform::options

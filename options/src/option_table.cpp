@@ -83,7 +83,7 @@ OptionSpec integer(const Head& h, double min, double max, Member member)
         int value = 0;
         const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
         if (text.empty() || error != std::errc() || end != text.data() + text.size())
-            throw InvalidInput(std::string(flag) + " '" + std::string(text) + "': not a whole number");
+            throw InvalidInput(std::string(flag) + " " + quote(text) + ": not a whole number");
         member(o) = value;
     };
     s.print = [member](const DeformationOptions& o) { return std::to_string(member(o)); };
@@ -96,7 +96,7 @@ OptionSpec on_off(const Head& h, Member member)
     OptionSpec s = from_head(h, ValueKind::Switch);
     s.apply = [member](DeformationOptions& o, std::string_view flag, std::string_view text) {
         if (text != "true" && text != "false")
-            throw InvalidInput(std::string(flag) + " '" + std::string(text) + "': expected true|false");
+            throw InvalidInput(std::string(flag) + " " + quote(text) + ": expected true|false");
         member(o) = text == "true";
     };
     s.print = [member](const DeformationOptions& o) { return std::string(member(o) ? "true" : "false"); };
@@ -150,7 +150,7 @@ std::vector<OptionSpec> make_table()
     preset.choices = {{"report", "the report's system: uniform, hops, linear, blend, LU"}};
     preset.apply = [](DeformationOptions& o, std::string_view flag, std::string_view text) {
         if (text != "report")
-            throw InvalidInput(std::string(flag) + " '" + std::string(text) + "': expected report");
+            throw InvalidInput(std::string(flag) + " " + quote(text) + ": expected report");
         o = DeformationOptions::report();
     };
     preset.spelled = [](const DeformationOptions&) { return false; };
@@ -430,9 +430,9 @@ double parse_number(std::string_view option, std::string_view text)
     double value = 0.0;
     const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
     if (text.empty() || error != std::errc() || end != text.data() + text.size())
-        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': not a number");
+        throw InvalidInput(std::string(option) + " " + quote(text) + ": not a number");
     if (!std::isfinite(value))
-        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': not finite");
+        throw InvalidInput(std::string(option) + " " + quote(text) + ": not finite");
     return value;
 }
 
@@ -440,7 +440,7 @@ namespace {
 
 [[noreturn]] void refuse(std::string_view option, std::string_view text, const std::string& what)
 {
-    throw InvalidInput(std::string(option) + " '" + std::string(text) + "': " + what);
+    throw InvalidInput(std::string(option) + " " + quote(text) + ": " + what);
 }
 
 // Comma-separated finite numbers; a token that is not one is refused quoting the whole text.
@@ -455,7 +455,7 @@ std::vector<double> parse_list(std::string_view option, std::string_view whole, 
         double value = 0.0;
         const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (token.empty() || error != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
-            refuse(option, whole, "'" + std::string(token) + "' is not a finite number");
+            refuse(option, whole, "" + quote(token) + " is not a finite number");
         values.push_back(value);
         if (comma == std::string_view::npos)
             return values;
@@ -506,7 +506,7 @@ Rotation parse_rotation(std::string_view option, std::string_view text)
     else if (axis == "z" || axis == "Z")
         r.axis = Vec3::UnitZ();
     else if (axis.find(',') == std::string_view::npos)
-        refuse(option, text, "the axis '" + std::string(axis) + "' is not x, y, z or three numbers AX,AY,AZ");
+        refuse(option, text, "the axis " + quote(axis) + " is not x, y, z or three numbers AX,AY,AZ");
     else
     {
         const auto v = parse_list(option, text, axis);
@@ -544,7 +544,7 @@ DeformationOptions options_from(const std::map<std::string, std::string, std::le
             std::vector<std::string> names;
             for (const OptionSpec& s : option_table())
                 names.push_back(name_of(s, naming));
-            throw InvalidInput("unknown option '" + entry.first + "'" + did_you_mean(entry.first, names));
+            throw InvalidInput("unknown option " + quote(entry.first) + did_you_mean(entry.first, names));
         }
     const unsigned bit = command_bit(command);
     DeformationOptions o;
@@ -558,7 +558,7 @@ DeformationOptions options_from(const std::map<std::string, std::string, std::le
         {
             if ((s.lists & bit) != 0)
                 continue;  // a list: the command reads it
-            throw InvalidInput(name_of(s, naming) + " '" + text + "': " +
+            throw InvalidInput(name_of(s, naming) + " " + quote(text) + ": " +
                                (command.empty() ? std::string("one value") : std::string(command) + " takes one value") +
                                " (compare takes several)");
         }
@@ -613,7 +613,7 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
             best_distance = d;
         }
     }
-    return best == nullptr ? "" : "; did you mean '" + *best + "'?";
+    return best == nullptr ? "" : "; did you mean " + quote(*best) + "?";
 }
 
 Falloff parse_falloff(std::string_view option, std::string_view text)
@@ -624,7 +624,7 @@ Falloff parse_falloff(std::string_view option, std::string_view text)
     if (colon == std::string_view::npos)
         return f;
     const auto fail = [&](const char* what) {
-        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': " + what);
+        throw InvalidInput(std::string(option) + " " + quote(text) + ": " + what);
     };
     if (f.kind != FalloffKind::Sigmoid)
         fail("only sigmoid takes constants (sigmoid:A,B)");

@@ -507,6 +507,10 @@ PYBIND11_MODULE(_lapdeform, m)
         {
             PyErr_SetString(PyExc_OSError, e.what());
         }
+        catch (const TooLargeError& e)
+        {
+            PyErr_SetString(PyExc_MemoryError, options::too_large_message(e, options::Naming::Key).c_str());
+        }
         catch (const SolverError& e)
         {
             PyErr_SetString(PyExc_ArithmeticError, e.what());

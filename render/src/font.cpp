@@ -113,7 +113,7 @@ struct Font::Face
 
 Font::Font(const std::filesystem::path& file) : face_(std::make_unique<Face>()), file_(file)
 {
-    const std::string name = "render: font '" + file.string() + "'";
+    const std::string name = "the font " + quote(file.string());
     std::error_code ec;
     if (!std::filesystem::is_regular_file(file, ec))
         throw IoError(name + ": no such file (titles and colour bars are drawn with it; Debian "

@@ -20,18 +20,18 @@ constexpr int kMaxSize = 8192;
 void validate(const Scene& scene, const RenderOptions& options)
 {
     if (scene.panels.empty())
-        throw InvalidInput("render: the scene has no panel");
+        throw InvalidInput("the picture has no panel");
     if (options.width < kMinSize || options.width > kMaxSize || options.height < kMinSize ||
         options.height > kMaxSize)
-        throw InvalidInput("render: the size " + std::to_string(options.width) + "x" +
+        throw InvalidInput("the picture size " + std::to_string(options.width) + "x" +
                            std::to_string(options.height) + " is not within [16, 8192]");
     if (!(options.margin >= 0.0 && options.margin < 0.5))
-        throw InvalidInput("render: the margin must be in [0, 0.5)");
+        throw InvalidInput("the picture margin must be in [0, 0.5)");
     bool scalars = false;
     for (std::size_t k = 0; k < scene.panels.size(); ++k)
     {
         const Panel& p = scene.panels[k];
-        const std::string name = "render: panel " + std::to_string(k);
+        const std::string name = "panel " + std::to_string(k);
         const Eigen::Index n = p.positions.rows();
         if (n == 0 || p.faces.rows() == 0)
             throw InvalidInput(name + " has no vertex or no triangle");
@@ -50,7 +50,7 @@ void validate(const Scene& scene, const RenderOptions& options)
     }
     if (scalars && !(std::isfinite(scene.legend.lo) && std::isfinite(scene.legend.hi) &&
                      scene.legend.lo < scene.legend.hi))
-        throw InvalidInput("render: the legend range must be finite and increasing");
+        throw InvalidInput("the legend range must be finite and increasing");
 }
 
 } // namespace
@@ -64,7 +64,7 @@ Framing framing(const Scene& scene, const RenderOptions& options)
     Framing f;
     f.plot_width = options.width - (has_legend ? detail::kLegendWidth : 0);
     if (f.plot_width < columns * kMinSize)
-        throw InvalidInput("render: " + std::to_string(options.width) +
+        throw InvalidInput(std::to_string(options.width) +
                            " pixels are too narrow for " + std::to_string(columns) + " panels");
     f.column_width = static_cast<double>(f.plot_width) / columns;
     f.height = options.height;

@@ -16,7 +16,7 @@ void write_png(const std::filesystem::path& path, const Image& image)
 {
     const std::size_t pixels = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != pixels * 4)
-        throw InvalidInput("write_png: the image is empty or its buffer is not width x height x 4 bytes");
+        throw InvalidInput("the image is empty or its buffer is not width x height x 4 bytes");
     // Pictures are opaque: RGB takes a quarter less space than RGBA.
     std::vector<std::uint8_t> rgb(pixels * 3);
     for (std::size_t k = 0; k < pixels; ++k)
@@ -29,10 +29,10 @@ void write_png(const std::filesystem::path& path, const Image& image)
     png.format = PNG_FORMAT_RGB;
     png_alloc_size_t size = 0;
     if (!png_image_write_to_memory(&png, nullptr, &size, 0, rgb.data(), 0, nullptr))
-        throw IoError(path.string() + ": cannot encode PNG (" + png.message + ")");
+        throw IoError(printable(path.string()) + ": cannot encode PNG (" + png.message + ")");
     std::vector<char> bytes(size);
     if (!png_image_write_to_memory(&png, bytes.data(), &size, 0, rgb.data(), 0, nullptr))
-        throw IoError(path.string() + ": cannot encode PNG (" + png.message + ")");
+        throw IoError(printable(path.string()) + ": cannot encode PNG (" + png.message + ")");
     write_atomically(path, [&](std::ostream& out) {
         out.write(bytes.data(), static_cast<std::streamsize>(size));
     });
@@ -43,7 +43,7 @@ Image read_png(const std::filesystem::path& path)
     png_image png{};
     png.version = PNG_IMAGE_VERSION;
     if (!png_image_begin_read_from_file(&png, path.c_str()))
-        throw IoError(path.string() + ": cannot read PNG (" + png.message + ")");
+        throw IoError(printable(path.string()) + ": cannot read PNG (" + png.message + ")");
     png.format = PNG_FORMAT_RGBA;
     Image image;
     image.width = static_cast<int>(png.width);
@@ -53,7 +53,7 @@ Image read_png(const std::filesystem::path& path)
     {
         const std::string message = png.message;
         png_image_free(&png);
-        throw IoError(path.string() + ": cannot read PNG (" + message + ")");
+        throw IoError(printable(path.string()) + ": cannot read PNG (" + message + ")");
     }
     return image;
 }

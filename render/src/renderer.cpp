@@ -24,7 +24,9 @@ namespace {
 // Devices tried at most; Mesa offers a software device and one per DRM node.
 constexpr int kMaxDevices = 16;
 
-[[noreturn]] void fail(const std::string& what) { throw RenderError("render: " + what); }
+constexpr const char* kCannotDraw = "cannot draw the picture: ";
+
+[[noreturn]] void fail(const std::string& what) { throw RenderError(kCannotDraw + what); }
 
 const char* egl_error_name(EGLint code)
 {
@@ -344,7 +346,7 @@ struct Renderer::Impl
         if (has_extension(client, "EGL_MESA_platform_surfaceless") &&
             attempt(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, "EGL surfaceless platform"))
             return;
-        throw RenderError(reason.rfind("render: ", 0) == 0 ? reason : "render: " + reason +
+        throw RenderError(reason.rfind(kCannotDraw, 0) == 0 ? reason : kCannotDraw + reason +
                           "; install Mesa's libegl-mesa0 and libgl1-mesa-dri");
     }
 

@@ -207,3 +207,39 @@ def test_compare_measures_every_scheme_as_the_session_does(bar):
             row["metrics"]["handle_error_rms"], rel=1e-9, abs=EXACT * diagonal(V))
     with pytest.raises(ValueError, match="schemes"):
         lapdeform.compare(V, F, groups["right_end"], schemes=["uniform"])
+
+
+# Run in a child under an address-space limit of what it has mapped once the bar is read, and
+# argv[2] MiB more. The factor of this 65k-vertex bar needs about 110 MiB; how much address
+# space the system takes before the analysis (threads' stacks and arenas included) depends on
+# the machine, so the test tries a range of limits: the low ones fail as they build the system,
+# the high ones fit, and those between refuse at the analysis.
+_REFUSAL = """
+import resource, sys
+import lapdeform
+V, F, groups = lapdeform.read_mesh(sys.argv[1])
+with open("/proc/self/statm") as statm:
+    mapped = int(statm.read().split()[0]) * resource.getpagesize()
+resource.setrlimit(resource.RLIMIT_AS, (mapped + int(sys.argv[2]) * 2**20, resource.RLIM_INFINITY))
+try:
+    lapdeform.deform(V, F, "slab:longest,0.9,1", fixed="slab:longest,0,0.1", rotate="z:30")
+except MemoryError as e:
+    print(e)
+"""
+
+
+def test_a_factor_too_large_names_the_keywords(driver, tmp_path):
+    bar = tmp_path / "bar.ply"
+    subprocess.run([str(driver), "generate", "bar", "--segments", "400", "--segments-across", "40",
+                    "-o", str(bar), "--quiet"], check=True)
+    refusals = []
+    for extra_mib in range(50, 650, 50):
+        child = subprocess.run([sys.executable, "-c", _REFUSAL, str(bar), str(extra_mib)],
+                               capture_output=True, text=True, env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+        assert child.returncode == 0, child.stderr + child.stdout
+        if "needs an estimated" in child.stdout:
+            refusals.append(child.stdout.strip())
+    assert refusals, "no limit between failing to build and fitting made the analysis refuse"
+    for message in refusals:
+        assert message.endswith("; it shrinks with constraints='hard' or roi=SEL"), message
+        assert "--" not in message, "names a driver flag: " + message

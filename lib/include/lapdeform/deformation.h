@@ -198,6 +198,8 @@ class Deformer
     /// \throw InvalidInput when the handle is empty, an index is out of range or repeated, the
     ///        handle and fixed sets overlap, or a connected part of the mesh has no constrained
     ///        vertex (the system would be singular).
+    /// \throw TooLargeError, before factoring, when the factor would not fit in the memory
+    ///        available, with the option changes that shrink it.
     /// \throw SolverError when the factorisation fails; the session then has no constraints
     ///        until the next successful call.
     void set_constraints(const VertexIndices& handle, const VertexIndices& fixed = {},

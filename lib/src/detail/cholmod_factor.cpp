@@ -381,11 +381,10 @@ Ordering CholmodFactor::analyze(const Eigen::SparseMatrix<double>& A)
     {
         const double bytes = s.bytes, lnz = s.lnz;
         s.release();
-        throw SolverError("the Cholesky factor (" +
-                          std::to_string(static_cast<long long>(lnz)) + " non-zeros) needs an estimated " +
-                          memory(bytes) + ", more than the " + memory(available) +
-                          " of memory available; hard constraints, a region of interest, the graph's "
-                          "edge energy or a smaller graph shrink it");
+        throw TooLargeError("the Cholesky factor (" + std::to_string(static_cast<long long>(lnz)) +
+                                " non-zeros) needs an estimated " + memory(bytes) + ", more than the " +
+                                memory(available) + " of memory available",
+                            {});
     }
     return used;
 }

@@ -34,8 +34,9 @@ class CholmodFactor
 
     /// Symbolic analysis of A's lower triangle (A stored in full; the upper triangle is ignored).
     /// \return the ordering used (AMD or METIS; for `Ordering::Auto` the one chosen)
-    /// \throw SolverError, stating the estimate, when the factorisation would need more memory
-    ///        than `available_memory()` (the analysis is then undone)
+    /// \throw TooLargeError, stating the estimate (without suggestions: the caller knows the
+    ///        options), when the factorisation would need more memory than `available_memory()`
+    ///        (the analysis is then undone)
     Ordering analyze(const Eigen::SparseMatrix<double>& A);
     /// \throw SolverError naming the failing column when A is not positive definite.
     void factorize(const Eigen::SparseMatrix<double>& A);

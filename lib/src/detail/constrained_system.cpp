@@ -153,4 +153,20 @@ std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
            "; likely cause: " + cause + " [" + e.what() + "]";
 }
 
+std::vector<OptionChange> shrinking_changes(const DeformationOptions& options)
+{
+    std::vector<OptionChange> changes;
+    if (options.constraints == ConstraintMode::Soft)
+        changes.push_back({"constraints", "hard"});
+    // The region and the shell's size are the user's to choose: no value is suggested.
+    changes.push_back({"roi", ""});
+    if (options.method == Method::Volumetric)
+    {
+        if (options.graph_energy == GraphEnergy::Laplacian)
+            changes.push_back({"graph_energy", "edges"});
+        changes.push_back({"graph.max_shell_vertices", ""});
+    }
+    return changes;
+}
+
 }  // namespace lapdeform::detail

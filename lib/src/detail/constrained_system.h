@@ -50,4 +50,9 @@ void check_every_part_constrained(const Eigen::SparseMatrix<double>& K,
 std::string explain_failure(const SolverError& e, const VertexIndices& unknowns,
                             const LaplacianMatrix& laplacian, const DeformationOptions& options);
 
+/// The option changes that shrink a system whose factor does not fit, for `TooLargeError`:
+/// hard constraints (eliminated, when soft), a (smaller) region of interest, and for the
+/// volumetric method the graph's edge energy (when the Laplacian's) and fewer shell vertices.
+std::vector<OptionChange> shrinking_changes(const DeformationOptions& options);
+
 }  // namespace lapdeform::detail

@@ -230,7 +230,7 @@ class TempFile
             {
                 const fs::path dir =
                     target.parent_path().empty() ? fs::path(".") : target.parent_path();
-                throw IoError(name_ + ": cannot write: cannot create a file in " + dir.string() +
+                throw IoError(name_ + ": cannot write: cannot create a file in " + printable(dir.string()) +
                               ": " + errno_message(error));
             }
         }

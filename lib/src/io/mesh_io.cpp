@@ -19,7 +19,7 @@ VertexIndices FaceGroups::vertices(const Mesh& mesh, std::string_view name) cons
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end())
     {
-        std::string message = "no group '" + std::string(name) + "'";
+        std::string message = "no group " + quote(name);
         if (names.empty())
             message += "; there are no groups";
         else
@@ -30,7 +30,7 @@ VertexIndices FaceGroups::vertices(const Mesh& mesh, std::string_view name) cons
             {
                 if (k > 0)
                     message += ", ";
-                message += names[k];
+                message += printable(names[k]);
             }
             if (names.size() > listed)
                 message += " and " + std::to_string(names.size() - listed) + " more";
@@ -60,7 +60,7 @@ bool has_mesh_extension(const std::filesystem::path& path)
 
 MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options)
 {
-    const std::string name = path.string();
+    const std::string name = printable(path.string());
     const std::string extension = lower(path.extension().string());
     // The parsers add the vertices to the mesh at once (a Mesh cannot be moved, only copied);
     // the file's text is released before the faces are added.
@@ -75,8 +75,8 @@ MeshFile read_mesh(const std::filesystem::path& path, const ReadOptions& options
     else if (extension == ".stl")
         faces = io::parse_stl(name, io::FileText(path, name).view(), result.mesh);
     else
-        fail(name, "unknown extension '" + path.extension().string() +
-                       "' (expected .obj, .off, .ply or .stl)");
+        fail(name, "unknown extension " + quote(path.extension().string()) +
+                       " (expected .obj, .off, .ply or .stl)");
     io::add_faces(name, faces, options, result);
     for (const int original : result.split_from)
     {
@@ -94,11 +94,11 @@ namespace {
 void write_mesh_as(const std::filesystem::path& path, const Mesh& mesh, const FaceGroups& groups,
                    const ObjAttributes& obj, const PlyAttributes& ply)
 {
-    const std::string name = path.string();
+    const std::string name = printable(path.string());
     const std::string extension = lower(path.extension().string());
     if (!has_mesh_extension(path))
-        fail(name, "cannot write: unknown extension '" + path.extension().string() +
-                       "' (expected .obj, .off, .ply or .stl)");
+        fail(name, "cannot write: unknown extension " + quote(path.extension().string()) +
+                       " (expected .obj, .off, .ply or .stl)");
     if (extension == ".obj")
     {
         io::check_groups(mesh, groups, name);
@@ -137,7 +137,7 @@ void write_mesh(const std::filesystem::path& path, const Mesh& mesh, const MeshF
 void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,
                            const VertexField& field)
 {
-    const std::string name = path.string();
+    const std::string name = printable(path.string());
     if (lower(path.extension().string()) != ".ply")
         fail(name, "cannot write: vertex fields are written as PLY (expected .ply)");
     const std::size_t n = mesh.n_vertices();
@@ -162,7 +162,7 @@ void write_mesh_with_field(const std::filesystem::path& path, const Mesh& mesh,
 void write_atomically(const std::filesystem::path& path,
                       const std::function<void(std::ostream&)>& write)
 {
-    io::write_file_atomically(path, path.string(), write);
+    io::write_file_atomically(path, printable(path.string()), write);
 }
 
 }  // namespace lapdeform

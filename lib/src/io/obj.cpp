@@ -49,12 +49,12 @@ void report_skipped(const std::string& name, const std::map<std::string, Keyword
     {
         std::string list;
         for (const auto& [key, count] : skipped)
-            list += (list.empty() ? "" : ", ") + std::to_string(count.lines) + " '" + key + "'";
+            list += (list.empty() ? "" : ", ") + std::to_string(count.lines) + " " + quote(key);
         notices.push_back(name + ": skipped statements the mesh does not keep: " + list);
     }
     for (const auto& [key, count] : unknown)
         notices.push_back(name + ": line " + std::to_string(count.first_line) +
-                          ": unknown statement '" + key + "' skipped" +
+                          ": unknown statement " + quote(key) + " skipped" +
                           (count.lines > 1
                                ? " (" + std::to_string(count.lines) + " lines in all)"
                                : std::string()));
@@ -74,7 +74,7 @@ int texture_index(const std::string& name, const TextCursor& in, std::string_vie
         return -1;
     std::int64_t t = 0;
     if (!parse_integer(token.substr(slash + 1), t, true))
-        fail_at(name, in.line(), "cannot parse texture index in '" + std::string(token) + "'");
+        fail_at(name, in.line(), "cannot parse texture index in " + quote(token));
     if (t == 0)
         fail_at(name, in.line(), "texture index 0 (OBJ counts 'vt' lines from 1)");
     if (t < 0 && textures_so_far + t < 0)
@@ -146,7 +146,7 @@ RawFaces parse_obj(const std::string& name, std::string_view text, MeshFile& fil
                 std::int64_t index = 0;
                 if (!parse_integer(token, index, true))
                     fail_at(name, in.line(),
-                            "cannot parse face index '" + std::string(token) + "'");
+                            "cannot parse face index " + quote(token));
                 if (index == 0)
                     fail_at(name, in.line(), "face index 0 (OBJ counts vertices from 1)");
                 if (index < 0 && so_far + index < 0)
@@ -230,12 +230,12 @@ void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string&
     if (groups.of_face.empty())
         return;
     if (groups.of_face.size() != mesh.n_faces())
-        throw InvalidInput("write_mesh: " + name + ": groups.of_face has " +
+        throw InvalidInput(name + ": groups.of_face has " +
                            std::to_string(groups.of_face.size()) + " entries for " +
                            std::to_string(mesh.n_faces()) + " faces");
     for (const int g : groups.of_face)
         if (g < -1 || g >= static_cast<int>(groups.names.size()))
-            throw InvalidInput("write_mesh: " + name + ": groups.of_face holds " +
+            throw InvalidInput(name + ": groups.of_face holds " +
                                std::to_string(g) + " but there are " +
                                counted(groups.names.size(), "group name", "group names"));
     // read_mesh trims a `g` line and stops it at '#': other names would come back changed.
@@ -250,15 +250,15 @@ void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string&
                      });
     if (unreadable != groups.names.end())
         throw InvalidInput(
-            "write_mesh: " + name + ": group name '" + *unreadable +
-            "' would not read back (empty, '#', line break or white space at an end)");
+            "" + name + ": group name " + quote(*unreadable) +
+            " would not read back (empty, '#', line break or white space at an end)");
 }
 
 
 void check_obj_attributes(const Mesh& mesh, const ObjAttributes& obj, const std::string& name)
 {
     const auto refuse = [&](const std::string& what)
-    { throw InvalidInput("write_mesh: " + name + ": " + what); };
+    { throw InvalidInput(name + ": " + what); };
     const auto per_face = [&](std::size_t size, const char* what)
     {
         if (size != 0 && size != mesh.n_faces())
@@ -290,8 +290,8 @@ void check_obj_attributes(const Mesh& mesh, const ObjAttributes& obj, const std:
           std::tuple{&obj.materials, "material name", false}})
         for (const auto& s : *texts)
             if (unreadable(s, may_be_empty))
-                refuse(std::string(what) + " '" + s +
-                       "' would not read back (empty, '#', line break or white space at an end)");
+                refuse(std::string(what) + " " + quote(s) +
+                       " would not read back (empty, '#', line break or white space at an end)");
 }
 
 void write_obj(Output& out, const Mesh& mesh, const FaceGroups& groups, const ObjAttributes& obj,

@@ -23,7 +23,7 @@ std::uint64_t off_count(TextCursor& in, const std::string& name, const char* wha
     std::int64_t count = 0;
     if (!parse_integer(token, count) || count < 0)
         fail_at(name, in.line(),
-                std::string("bad ") + what + " count '" + std::string(token) + "' in OFF header");
+                std::string("bad ") + what + " count " + quote(token) + " in OFF header");
     return static_cast<std::uint64_t>(count);
 }
 
@@ -37,8 +37,8 @@ RawFaces parse_off(const std::string& name, std::string_view text, Mesh& mesh)
     if (!is_off_keyword(keyword))
     {
         if (keyword.size() >= 3 && keyword.substr(keyword.size() - 3) == "OFF")
-            fail(name, "unsupported OFF variant '" + std::string(keyword) +
-                           "' (only 3-D OFF with optional ST, C, N prefixes)");
+            fail(name, "unsupported OFF variant " + quote(keyword) +
+                           " (only 3-D OFF with optional ST, C, N prefixes)");
         fail(name, "not an OFF file (no OFF keyword)");
     }
     // The counts may follow the keyword on its line or start a later one.
@@ -83,7 +83,7 @@ RawFaces parse_off(const std::string& name, std::string_view text, Mesh& mesh)
         const std::string_view size_token = in.token_in_line();
         std::int64_t size = 0;
         if (!parse_integer(size_token, size) || size < 0)
-            fail_at(name, line, "bad face vertex count '" + std::string(size_token) + "'");
+            fail_at(name, line, "bad face vertex count " + quote(size_token));
         raw.begin_face();
         for (std::int64_t j = 0; j < size; ++j)
         {
@@ -93,7 +93,7 @@ RawFaces parse_off(const std::string& name, std::string_view text, Mesh& mesh)
                 fail_at(name, line,
                         "face has fewer indices than its count " + std::to_string(size));
             if (!parse_integer(token, index))
-                fail_at(name, line, "cannot parse face index '" + std::string(token) + "'");
+                fail_at(name, line, "cannot parse face index " + quote(token));
             raw.add_index(index);
         }
         raw.end_face();

@@ -339,7 +339,7 @@ PlyHeader parse_ply_header(const std::string& name, TextCursor& in)
             else if (format == "binary_big_endian")
                 header.format = PlyFormat::BinaryBigEndian;
             else
-                fail_at(name, line, "unknown PLY format '" + std::string(format) + "'");
+                fail_at(name, line, "unknown PLY format " + quote(format));
             have_format = true;
         }
         else if (key == "element")
@@ -365,13 +365,13 @@ PlyHeader parse_ply_header(const std::string& name, TextCursor& in)
                 property.count_type = scalar_named(count_type);
                 if (!property.count_type || !is_integer(*property.count_type))
                     fail_at(name, line,
-                            "list count type '" + std::string(count_type) +
-                                "' is not an integer type");
+                            "list count type " + quote(count_type) +
+                                " is not an integer type");
                 type = in.token_in_line();
             }
             const auto scalar = scalar_named(type);
             if (!scalar)
-                fail_at(name, line, "unknown property type '" + std::string(type) + "'");
+                fail_at(name, line, "unknown property type " + quote(type));
             property.type = *scalar;
             property.name = std::string(in.token_in_line());
             if (property.name.empty())
@@ -386,7 +386,7 @@ PlyHeader parse_ply_header(const std::string& name, TextCursor& in)
             return header;
         }
         else if (key != "comment" && key != "obj_info")
-            fail_at(name, line, "unexpected '" + std::string(key) + "' in PLY header");
+            fail_at(name, line, "unexpected " + quote(key) + " in PLY header");
     }
     fail(name, "PLY header has no end_header");
 }
@@ -474,8 +474,8 @@ PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
 
 [[noreturn]] void fail_truncated(const std::string& name, const PlyElement& e, std::uint64_t k)
 {
-    fail(name, "truncated: only " + std::to_string(k) + " of " + std::to_string(e.count) + " '" +
-                   e.name + "' elements");
+    fail(name, "truncated: only " + std::to_string(k) + " of " + std::to_string(e.count) + " " +
+                   quote(e.name) + " elements");
 }
 
 void read_ply_binary(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
@@ -557,7 +557,7 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
                 for (const auto& p : e.properties)
                     in.skip(p);
             if (!in.ok())
-                fail(name, "truncated: the file ends in the '" + e.name + "' elements");
+                fail(name, "truncated: the file ends in the " + quote(e.name) + " elements");
         }
     }
 }
@@ -570,7 +570,7 @@ double ascii_real(const std::string& name, TextCursor& in, const PlyElement& e, 
         fail_truncated(name, e, k);
     double value = 0.0;
     if (parse_double(token, value) != std::errc())
-        fail_at(name, in.line(), "cannot parse number '" + std::string(token) + "'");
+        fail_at(name, in.line(), "cannot parse number " + quote(token));
     return value;
 }
 
@@ -582,7 +582,7 @@ std::int64_t ascii_integer(const std::string& name, TextCursor& in, const PlyEle
         fail_truncated(name, e, k);
     std::int64_t value = 0;
     if (!parse_integer(token, value))
-        fail_at(name, in.line(), "cannot parse integer '" + std::string(token) + "'");
+        fail_at(name, in.line(), "cannot parse integer " + quote(token));
     return value;
 }
 
@@ -603,7 +603,7 @@ double copy_ascii_value(const std::string& name, TextCursor& in, const PlyElemen
 {
     const auto refuse = [&](const std::string& value) {
         fail_at(name, in.line(),
-                value + " does not fit property '" + p.name + "' (" + std::string(name_of(type)) + ")");
+                value + " does not fit property " + quote(p.name) + " (" + std::string(name_of(type)) + ")");
     };
     double value = 0.0;
     if (is_integer(type))

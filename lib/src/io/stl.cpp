@@ -127,10 +127,10 @@ void expect(TextCursor& in, const std::string& name, std::string_view expected,
     const std::string_view token = in.token();
     if (token.empty())
         fail(name, "truncated: the file ends in facet " + std::to_string(facet) +
-                       " (expected '" + std::string(expected) + "')");
+                       " (expected " + quote(expected) + ")");
     if (token != expected)
         fail_at(name, in.line(),
-                "expected '" + std::string(expected) + "', found '" + std::string(token) + "'");
+                "expected " + quote(expected) + ", found " + quote(token));
 }
 
 RawFaces parse_ascii(const std::string& name, std::string_view text, Mesh& mesh)
@@ -142,7 +142,7 @@ RawFaces parse_ascii(const std::string& name, std::string_view text, Mesh& mesh)
     for (std::string_view token = in.token(); !token.empty(); token = in.token())
     {
         if (token != "solid")
-            fail_at(name, in.line(), "expected 'solid', found '" + std::string(token) + "'");
+            fail_at(name, in.line(), "expected 'solid', found " + quote(token));
         ++solids;
         in.rest_of_line();  // the solid's name
         for (;;)
@@ -158,7 +158,7 @@ RawFaces parse_ascii(const std::string& name, std::string_view text, Mesh& mesh)
             }
             if (token != "facet")
                 fail_at(name, in.line(),
-                        "expected 'facet' or 'endsolid', found '" + std::string(token) + "'");
+                        "expected 'facet' or 'endsolid', found " + quote(token));
             const std::size_t facet = raw.n_faces;
             const std::size_t line = in.line();
             in.rest_of_line();  // "normal nx ny nz": recomputed from the corners when written
@@ -178,7 +178,7 @@ RawFaces parse_ascii(const std::string& name, std::string_view text, Mesh& mesh)
                 fail(name, "truncated: the file ends in facet " + std::to_string(facet));
             if (token != "endloop")
                 fail_at(name, in.line(),
-                        "expected 'vertex' or 'endloop', found '" + std::string(token) + "'");
+                        "expected 'vertex' or 'endloop', found " + quote(token));
             expect(in, name, "endfacet", facet);
         }
     }

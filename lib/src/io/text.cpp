@@ -98,9 +98,9 @@ double line_coordinate(TextCursor& in, const std::string& name)
     const std::errc ec = parse_double(token, value);
     if (ec == std::errc::result_out_of_range)
         fail_at(name, in.line(),
-                "coordinate '" + std::string(token) + "' is out of the range of double");
+                "coordinate " + quote(token) + " is out of the range of double");
     if (ec != std::errc())
-        fail_at(name, in.line(), "cannot parse coordinate '" + std::string(token) + "'");
+        fail_at(name, in.line(), "cannot parse coordinate " + quote(token));
     if (!std::isfinite(value))
         fail_at(name, in.line(), "non-finite coordinate");
     return value;

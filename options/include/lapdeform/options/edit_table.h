@@ -107,4 +107,13 @@ ResolvedEdit resolve_edit(const EditWords& words, const MeshFile& file, const De
 /// "name_0007.ext" with as many digits as N − 1 needs (at least three).
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& output, int frames);
 
+/// `TooLargeError::suggestions()` as a front end's users spell them, each field through the
+/// option or edit table: "; it shrinks with --constraints hard, --roi SEL, --graph-energy edges
+/// or a smaller --shell-vertices N" (`Naming::Flag`) or "…constraints='hard', roi=SEL, …"
+/// (`Naming::Key`); "" without suggestions.
+std::string shrinking_text(const std::vector<OptionChange>& changes, Naming naming);
+
+/// `error`'s problem followed by its suggestions, as `naming` spells them.
+std::string too_large_message(const TooLargeError& error, Naming naming);
+
 }  // namespace lapdeform::options

@@ -142,7 +142,7 @@ Enum parse_enum(std::string_view option, std::string_view text)
 {
     if (const auto value = from_string<Enum>(text))
         return *value;
-    throw InvalidInput(std::string(option) + " '" + std::string(text) + "': expected " + names_of<Enum>());
+    throw InvalidInput(std::string(option) + " " + quote(text) + ": expected " + names_of<Enum>());
 }
 
 /// "X,Y,Z" → vector.
