@@ -141,7 +141,7 @@ class AddressSpaceLimit
 };
 
 // With less address space left than the factor needs, the analysis refuses, in one line stating
-// the estimate and what shrinks the system, and without factoring; with the limit lifted the same
+// the estimate, and without factoring; with the limit lifted the same
 // system factors.
 TEST(CholmodFactor, RefusesAFactorThatDoesNotFitInTheAddressSpace)
 {
@@ -164,16 +164,18 @@ TEST(CholmodFactor, RefusesAFactorThatDoesNotFitInTheAddressSpace)
             limited.analyze(A);
             ADD_FAILURE() << "a factor of " << needed << " bytes passed the analysis";
         }
-        catch (const SolverError& e)
+        catch (const TooLargeError& e)
         {
             message = e.what();
+            // The factor does not know the options: the Deformer adds the changes.
+            EXPECT_TRUE(e.suggestions().empty());
+            EXPECT_EQ(e.problem(), message);
         }
         EXPECT_EQ(limited.factor_nonzeros(), 0.0);
     }
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_NE(message.find("needs an estimated"), std::string::npos) << message;
     EXPECT_NE(message.find("MiB"), std::string::npos) << message;
-    EXPECT_NE(message.find("region of interest"), std::string::npos) << message;
     unlimited.factorize(A);
 #endif
 }

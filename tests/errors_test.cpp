@@ -15,6 +15,7 @@
 
 #include <fstream>
 #include <functional>
+#include <sstream>
 #include <string>
 
 namespace {
@@ -94,6 +95,13 @@ TEST(OneLine, ASelectionQuotedInARefusal)
     const std::string group = refusal([&] { (void)select_vertices("group:" + kHostile, bar.mesh, bar.groups); });
     EXPECT_TRUE(one_line(group)) << group;
     EXPECT_NE(group.find("no group 'a\\nb\\rc\\x01d'"), std::string::npos) << group;
+
+    // An id file's token, too large for an index and ending in a control byte (found by fuzz_ids).
+    std::istringstream ids("99999999999999999999999\x0e\n");
+    const std::string id = refusal([&] { (void)read_vertex_ids(ids, "ids.txt", 10); });
+    EXPECT_TRUE(one_line(id)) << id;
+    EXPECT_NE(id.find("ids.txt: line 1: vertex index 99999999999999999999999\\x0E out of range"),
+              std::string::npos) << id;
 }
 
 TEST(OneLine, AnOptionValueQuotedInARefusal)

@@ -345,19 +345,23 @@ TEST(Metrics, RejectsMismatchedSizes)
 {
     const Mesh grid = make_grid(2, 2);
     const Positions P = positions(grid);
-    const auto throws_naming = [](const std::function<void()>& f, const std::string& name) {
+    // Each message says what does not match, never the function's name.
+    const auto throws_naming = [](const std::function<void()>& f, const std::string& what) {
         const std::string message = message_of(f);
-        EXPECT_EQ(message.rfind(name + ":", 0), 0u) << message;
+        EXPECT_NE(message.find(what), std::string::npos) << message;
+        EXPECT_EQ(message.find("_"), std::string::npos) << "names a function: " << message;
     };
-    throws_naming([&] { measure(grid, P.topRows(5)); }, "measure_deformation");
+    const std::string five_rows = "the deformed positions have 5 rows, the mesh has 9 vertices";
+    throws_naming([&] { measure(grid, P.topRows(5)); }, five_rows);
     throws_naming([&] { measure_deformation(grid, P, {0, 1}, P.topRows(1)); },
-                  "measure_deformation");
-    throws_naming([&] { measure_deformation(grid, P, {9}, P.topRows(1)); }, "measure_deformation");
-    throws_naming([&] { measure(Mesh(), Positions(0, 3)); }, "measure_deformation");
-    throws_naming([&] { arap_energy(grid, P.topRows(5)); }, "arap_energy");
-    throws_naming([&] { signed_volume(grid, P.topRows(5)); }, "signed_volume");
-    throws_naming([&] { swept_volumes(grid, P, P.topRows(5)); }, "swept_volumes");
-    throws_naming([&] { swept_volumes(grid, P.topRows(5), P); }, "swept_volumes");
+                  "1 handle targets for 2 handle vertices");
+    throws_naming([&] { measure_deformation(grid, P, {9}, P.topRows(1)); },
+                  "handle vertex 9 is out of range");
+    throws_naming([&] { measure(Mesh(), Positions(0, 3)); }, "zero diagonal");
+    throws_naming([&] { arap_energy(grid, P.topRows(5)); }, five_rows);
+    throws_naming([&] { signed_volume(grid, P.topRows(5)); }, five_rows);
+    throws_naming([&] { swept_volumes(grid, P, P.topRows(5)); }, five_rows);
+    throws_naming([&] { swept_volumes(grid, P.topRows(5), P); }, five_rows);
 }
 
 }  // namespace

@@ -495,7 +495,7 @@ TEST(VolumetricGraph, RefusesOpenMeshesAndBadOptions)
     catch (const InvalidInput& e)
     {
         EXPECT_NE(std::string(e.what()).find("open"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("volumetric_graph"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("needs a closed surface"), std::string::npos) << e.what();
     }
     VolumetricGraphOptions options;
     options.inner_thickness_fraction = -0.1;

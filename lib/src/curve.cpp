@@ -29,10 +29,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // At most this many samples of a stroke (a thin pick): beyond, the step grows with the stroke.
 constexpr double kMaxStrokeSamples = 1e6;
 
-void check_vertex(const Mesh& mesh, int i, const char* function, const char* what)
+void check_vertex(const Mesh& mesh, int i, const char* what)
 {
     if (i < 0 || i >= static_cast<int>(mesh.n_vertices()))
-        throw InvalidInput(std::string(function) + ": " + what + " vertex " + std::to_string(i) +
+        throw InvalidInput(std::string(what) + " vertex " + std::to_string(i) +
                            " out of range (" + std::to_string(mesh.n_vertices()) + " vertices)");
 }
 
@@ -187,7 +187,7 @@ VertexIndices curve_from_ids(const Mesh& mesh, const VertexIndices& ids, CurveAd
     for (std::size_t k = 0; k < ids.size(); ++k)
     {
         const int i = ids[k];
-        check_vertex(mesh, i, "curve_from_ids", "curve");
+        check_vertex(mesh, i, "curve");
         if (seen[i])
             throw InvalidInput("vertex " + std::to_string(i) + " is repeated");
         seen[i] = 1;
@@ -205,7 +205,7 @@ VertexIndices curve_from_waypoints(const Mesh& mesh, const VertexIndices& waypoi
         throw InvalidInput("a curve needs at least 2 waypoints, got " +
                            std::to_string(waypoints.size()));
     for (int w : waypoints)
-        check_vertex(mesh, w, "curve_from_waypoints", "waypoint");
+        check_vertex(mesh, w, "waypoint");
     VertexIndices curve{waypoints.front()};
     std::vector<char> seen(mesh.n_vertices(), 0);
     seen[waypoints.front()] = 1;
@@ -382,7 +382,7 @@ CurveField detail::curve_labels(const Mesh& mesh, const std::vector<VertexIndice
         for (std::size_t k = 0; k < curves[c].size(); ++k)
         {
             const int i = curves[c][k];
-            check_vertex(mesh, i, "curve_field", "curve");
+            check_vertex(mesh, i, "curve");
             if (curve_of[i] >= 0)
                 throw InvalidInput("vertex " + std::to_string(i) + " is on curve " +
                                    std::to_string(curve_of[i]) + " and again on curve " +
@@ -396,7 +396,7 @@ CurveField detail::curve_labels(const Mesh& mesh, const std::vector<VertexIndice
     field.fixed.assign(n, 0);
     for (int i : fixed)
     {
-        check_vertex(mesh, i, "curve_field", "fixed");
+        check_vertex(mesh, i, "fixed");
         if (curve_of[i] >= 0)
             throw InvalidInput("fixed vertex " + std::to_string(i) + " is on curve " +
                                std::to_string(curve_of[i]));

@@ -30,10 +30,10 @@ std::array<int, 3> face_vertices(const Mesh& mesh, Mesh::FaceHandle f)
     return v;
 }
 
-void check_rows(const char* function, const Mesh& rest, const Positions& deformed)
+void check_rows(const Mesh& rest, const Positions& deformed)
 {
     if (deformed.rows() != static_cast<Eigen::Index>(rest.n_vertices()))
-        throw InvalidInput(std::string(function) + ": the deformed positions have " +
+        throw InvalidInput("the deformed positions have " +
                            std::to_string(deformed.rows()) + " rows, the mesh has " +
                            std::to_string(rest.n_vertices()) + " vertices");
 }
@@ -152,7 +152,7 @@ bool is_closed(const Mesh& mesh)
 
 double signed_volume(const Mesh& mesh, const Positions& x)
 {
-    check_rows("signed_volume", mesh, x);
+    check_rows(mesh, x);
     return volume(mesh, x);
 }
 
@@ -160,8 +160,8 @@ double signed_volume(const Mesh& mesh) { return volume(mesh, positions(mesh)); }
 
 Eigen::VectorXd swept_volumes(const Mesh& mesh, const Positions& before, const Positions& after)
 {
-    check_rows("swept_volumes", mesh, before);
-    check_rows("swept_volumes", mesh, after);
+    check_rows(mesh, before);
+    check_rows(mesh, after);
     Eigen::VectorXd swept(static_cast<Eigen::Index>(mesh.n_faces()));
     for (auto f : mesh.faces())
     {
@@ -189,13 +189,13 @@ double negative_cotangent_share(const Mesh& mesh, const MetricsOptions& options)
 std::vector<Mat3> arap_rotations(const Mesh& rest, const Positions& deformed,
                                  const MetricsOptions& options)
 {
-    check_rows("arap_rotations", rest, deformed);
+    check_rows(rest, deformed);
     return fit_reference_rotations(reference_laplacian(rest, options).L, positions(rest), deformed).rotations;
 }
 
 double arap_energy(const Mesh& rest, const Positions& deformed, const MetricsOptions& options)
 {
-    check_rows("arap_energy", rest, deformed);
+    check_rows(rest, deformed);
     return fit_reference_rotations(reference_laplacian(rest, options).L, positions(rest), deformed)
         .arap_energy;
 }
@@ -204,7 +204,7 @@ DeformationMetrics measure_deformation(const Mesh& rest, const Positions& deform
                                        const VertexIndices& handle, const Positions& handle_targets,
                                        const MetricsOptions& options)
 {
-    check_rows("measure_deformation", rest, deformed);
+    check_rows(rest, deformed);
     if (handle_targets.rows() != static_cast<Eigen::Index>(handle.size()))
         throw InvalidInput(std::to_string(handle_targets.rows()) +
                            " handle targets for " + std::to_string(handle.size()) +

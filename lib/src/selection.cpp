@@ -36,9 +36,9 @@ std::vector<double> parse_numbers(std::string_view spec, std::string_view text, 
         double value = 0.0;
         const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (token.empty() || error != std::errc() || end != token.data() + token.size())
-            fail(spec, "" + quote(token) + " is not a number");
+            fail(spec, quote(token) + " is not a number");
         if (!std::isfinite(value))
-            fail(spec, "" + quote(token) + " is not finite");
+            fail(spec, quote(token) + " is not finite");
         values.push_back(value);
         if (comma == std::string_view::npos)
             break;
@@ -178,12 +178,12 @@ VertexIndices read_vertex_ids(std::istream& in, std::string_view source, std::si
             const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), id);
             const std::string where = std::string(source) + ": line " + std::to_string(line_number);
             if (error == std::errc::result_out_of_range)
-                throw InvalidInput(where + ": vertex index " + token + " out of range (" +
+                throw InvalidInput(where + ": vertex index " + printable(token) + " out of range (" +
                                    std::to_string(n_vertices) + " vertices)");
             if (error != std::errc() || end != token.data() + token.size())
                 throw InvalidInput(where + ": " + quote(token) + " is not a vertex index");
             if (id >= n_vertices)
-                throw InvalidInput(where + ": vertex index " + token + " out of range (" +
+                throw InvalidInput(where + ": vertex index " + printable(token) + " out of range (" +
                                    std::to_string(n_vertices) + " vertices)");
             ids.push_back(static_cast<int>(id));
         }
@@ -238,7 +238,7 @@ VertexIndices read_dmat_ids(std::istream& in, std::string_view source, std::size
             value != std::floor(value))
             throw InvalidInput(where() + ": " + quote(token) + " is not a vertex index");
         if (value >= static_cast<double>(n_vertices))
-            throw InvalidInput(where() + ": vertex index " + token + " out of range (" +
+            throw InvalidInput(where() + ": vertex index " + printable(token) + " out of range (" +
                                std::to_string(n_vertices) + " vertices)");
         if (ids.size() == rows)
             throw InvalidInput(where() + ": more values than the header's " +

@@ -33,11 +33,11 @@ double falloff(const Falloff& falloff, double t)
 
 namespace {
 
-void check_seeds(const Mesh& mesh, const VertexIndices& seeds, const char* function)
+void check_seeds(const Mesh& mesh, const VertexIndices& seeds)
 {
     for (int s : seeds)
         if (s < 0 || s >= static_cast<int>(mesh.n_vertices()))
-            throw InvalidInput(std::string(function) + ": seed vertex " + std::to_string(s) +
+            throw InvalidInput("seed vertex " + std::to_string(s) +
                                " out of range (" + std::to_string(mesh.n_vertices()) + " vertices)");
 }
 
@@ -45,7 +45,7 @@ void check_seeds(const Mesh& mesh, const VertexIndices& seeds, const char* funct
 
 std::vector<double> bfs_hops(const Mesh& mesh, const VertexIndices& seeds, double max_hops)
 {
-    check_seeds(mesh, seeds, "bfs_hops");
+    check_seeds(mesh, seeds);
     std::vector<double> d(mesh.n_vertices(), std::numeric_limits<double>::infinity());
     std::deque<int> queue;
     for (int s : seeds)
@@ -73,7 +73,7 @@ std::vector<double> bfs_hops(const Mesh& mesh, const VertexIndices& seeds, doubl
 std::vector<double> dijkstra_distances(const Mesh& mesh, const VertexIndices& seeds,
                                        double max_distance)
 {
-    check_seeds(mesh, seeds, "dijkstra_distances");
+    check_seeds(mesh, seeds);
     return detail::shortest_paths(mesh, seeds, max_distance).distance;
 }
 
@@ -82,8 +82,8 @@ std::vector<double> harmonic_field(const Mesh& mesh, const VertexIndices& ones,
 {
     if (ones.empty())
         throw InvalidInput("no vertex has the value 1");
-    check_seeds(mesh, ones, "harmonic_field");
-    check_seeds(mesh, zeros, "harmonic_field");
+    check_seeds(mesh, ones);
+    check_seeds(mesh, zeros);
     const int n = static_cast<int>(mesh.n_vertices());
     // Dirichlet values: 1, 0, or free (NaN); parts of the mesh the ones cannot reach stay 0.
     std::vector<double> h(n, std::numeric_limits<double>::quiet_NaN());

@@ -455,7 +455,7 @@ std::vector<double> parse_list(std::string_view option, std::string_view whole, 
         double value = 0.0;
         const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
         if (token.empty() || error != std::errc() || end != token.data() + token.size() || !std::isfinite(value))
-            refuse(option, whole, "" + quote(token) + " is not a finite number");
+            refuse(option, whole, quote(token) + " is not a finite number");
         values.push_back(value);
         if (comma == std::string_view::npos)
             return values;

@@ -14,7 +14,9 @@ option is one of the driver's options, by the same table: ``weights="cotan"``,
 batch``) on a dask.distributed cluster, one task per factorisation.
 
 Errors are ``ValueError`` for bad input, ``OSError`` for files, ``ArithmeticError`` when a
-factorisation or solve fails, each with the library's one-line message.
+factorisation or solve fails, ``MemoryError`` when a factor would not fit (naming the keywords
+that shrink it: ``constraints='hard'``, ``roi=``, ``graph_energy='edges'``, a smaller
+``shell_vertices``), each with the library's one-line message.
 """
 
 from ._batch import batch

@@ -250,7 +250,7 @@ void check_groups(const Mesh& mesh, const FaceGroups& groups, const std::string&
                      });
     if (unreadable != groups.names.end())
         throw InvalidInput(
-            "" + name + ": group name " + quote(*unreadable) +
+            name + ": group name " + quote(*unreadable) +
             " would not read back (empty, '#', line break or white space at an end)");
 }
 
