@@ -3,6 +3,7 @@
 // hold what the language promises (finite numbers, a nonzero axis, fps ≥ 1, a .png screenshot)
 // or is refused by an InvalidInput of one line naming the file and the line.
 
+#include "one_line.h"
 #include "view/view_script.h"
 
 #include <lapdeform/errors.h>
@@ -76,7 +77,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     {
         const std::string message = e.what();
         check(message.rfind("edit.txt line ", 0) == 0);
-        check(message.find('\n') == std::string::npos);
+        fuzz::check_one_line(message);  // whatever the script's words hold
     }
     return 0;
 }
