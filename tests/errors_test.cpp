@@ -4,6 +4,8 @@
 
 #include "temp_dir.h"
 
+#include "detail/constrained_system.h"
+
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/options/edit_table.h>
@@ -17,6 +19,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -174,6 +177,32 @@ TEST(TooLarge, NamesTheChangesInEachFrontEndsSpelling)
               "the Cholesky factor needs an estimated 2 GiB; it shrinks with constraints='hard', roi=SEL, "
               "graph_energy='edges' or a smaller shell_vertices");
     EXPECT_EQ(options::too_large_message(TooLargeError("too large", {}), options::Naming::Flag), "too large");
+}
+
+// What the Deformer suggests for a factor that does not fit follows its options, and every
+// field it names is one the option or edit table can spell.
+TEST(TooLarge, SuggestsWhatTheOptionsLeaveToChange)
+{
+    const auto fields = [](const DeformationOptions& o) {
+        std::vector<std::string> named;
+        for (const OptionChange& c : detail::shrinking_changes(o))
+        {
+            named.push_back(c.field + (c.value.empty() ? "" : "=" + c.value));
+            EXPECT_TRUE(options::find_field(c.field) != nullptr || options::find_edit_key(c.field) != nullptr)
+                << c.field;
+        }
+        return named;
+    };
+    DeformationOptions o;
+    o.constraints = ConstraintMode::Soft;
+    o.method = Method::Surface;
+    EXPECT_EQ(fields(o), (std::vector<std::string>{"constraints=hard", "roi"}));
+    o.constraints = ConstraintMode::Hard;
+    o.method = Method::Volumetric;
+    o.graph_energy = GraphEnergy::Laplacian;
+    EXPECT_EQ(fields(o), (std::vector<std::string>{"roi", "graph_energy=edges", "graph.max_shell_vertices"}));
+    o.graph_energy = GraphEnergy::Edges;
+    EXPECT_EQ(fields(o), (std::vector<std::string>{"roi", "graph.max_shell_vertices"}));
 }
 
 }  // namespace
