@@ -72,9 +72,9 @@ VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const Scree
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput("--curve '" + a.curve + "': " + e.what());
+        throw InvalidInput("--curve " + quote(a.curve) + ": " + e.what());
     }
-    throw InvalidInput("--curve '" + a.curve + "': expected ids:FILE, path:I,J,K or stroke:FILE");
+    throw InvalidInput("--curve " + quote(a.curve) + ": expected ids:FILE, path:I,J,K or stroke:FILE");
 }
 
 // Every --target: a file, or a folder whose files are frames in name order.
@@ -93,7 +93,7 @@ std::vector<std::filesystem::path> target_files(const std::vector<std::string>& 
                     in_folder.push_back(entry.path());
         }
         if (in_folder.empty())
-            throw InvalidInput("--target '" + t + "': the folder has no file");
+            throw InvalidInput("--target " + quote(t) + ": the folder has no file");
         std::sort(in_folder.begin(), in_folder.end());
         files.insert(files.end(), in_folder.begin(), in_folder.end());
     }
@@ -129,7 +129,7 @@ void run(const CurveArguments& a)
     }
     catch (const InvalidInput& e)
     {
-        throw InvalidInput((session ? "--curve/--fixed: " : a.edit.input + ": ") + e.what());
+        throw InvalidInput((session ? "--curve/--fixed: " : printable(a.edit.input) + ": ") + e.what());
     }
     const double setup_ms = milliseconds_since(start);
     const Deformer& deformer = session->deformer();
@@ -169,7 +169,7 @@ void run(const CurveArguments& a)
     {
         if (done >= files.size())
             throw;
-        throw InvalidInput("--target '" + files[done].string() + "': " + e.what());
+        throw InvalidInput("--target " + quote(files[done].string()) + ": " + e.what());
     }
     if (!a.report.empty())
     {

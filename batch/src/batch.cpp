@@ -78,7 +78,7 @@ void read_options(const nlohmann::json& object, EditRequest& r)
         else if (options::find_key(key) != nullptr)
             r.given[key] = spelled(key, value);
         else
-            throw InvalidInput("options: unknown option '" + key + "'" + options::did_you_mean(key, every_key()));
+            throw InvalidInput("options: unknown option " + quote(key) + options::did_you_mean(key, every_key()));
     }
     r.edit = options::edit_words_from(r.words, "deform", options::Naming::Key);
     r.options = options::options_from(r.given, "deform", options::Naming::Key);
@@ -127,6 +127,10 @@ std::string reason(const std::exception_ptr& thrown)
     {
         std::rethrow_exception(thrown);
     }
+    catch (const TooLargeError& e)
+    {
+        return options::too_large_message(e, options::Naming::Key);  // the manifest's keys
+    }
     catch (const Error& e)
     {
         return e.what();
@@ -161,13 +165,13 @@ Deformer new_session(const MeshFile& file, const EditRequest& r)
     }
     catch (const InvalidOption& e)
     {
-        throw options::option_error(e, options::Naming::Key, r.input.string() + ": ");
+        throw options::option_error(e, options::Naming::Key, printable(r.input.string()) + ": ");
     }
     catch (const InvalidInput& e)
     {
         if (r.options.method != Method::Volumetric)
             throw;
-        throw InvalidInput("method vgl: " + r.input.string() + ": " + e.what());
+        throw InvalidInput("method vgl: " + printable(r.input.string()) + ": " + e.what());
     }
 }
 
@@ -193,7 +197,7 @@ EditRequest parse_edit(std::string_view text, std::size_t line, const fs::path& 
             throw InvalidInput("expected an object {\"input\": …, \"output\": …, \"options\": {…}}");
         for (const auto& [key, value] : j.items())
             if (key != "input" && key != "output" && key != "options")
-                throw InvalidInput("unknown key '" + key + "' (an edit has input, output and options)" +
+                throw InvalidInput("unknown key " + quote(key) + " (an edit has input, output and options)" +
                                    options::did_you_mean(key, {"input", "output", "options"}));
         for (const char* key : {"input", "output"})
             if (!j.contains(key) || !j[key].is_string() || j[key].get<std::string>().empty())
@@ -243,12 +247,12 @@ Manifest parse_manifest(std::istream& in, const fs::path& folder)
             const fs::path full = resolved_path(p);
             if (const auto earlier = written.find(full); earlier != written.end())
             {
-                r.error = "output '" + p.string() + "': is also the output of line " + std::to_string(earlier->second);
+                r.error = "output " + quote(p.string()) + ": is also the output of line " + std::to_string(earlier->second);
                 break;
             }
             if (inputs.count(full) != 0)
             {
-                r.error = "output '" + p.string() + "': is the input of an edit; lapdeform never overwrites an input";
+                r.error = "output " + quote(p.string()) + ": is the input of an edit; lapdeform never overwrites an input";
                 break;
             }
             written.emplace(full, r.line);
@@ -261,10 +265,10 @@ Manifest read_manifest(const fs::path& path)
 {
     std::ifstream in(path, std::ios::binary);
     if (!in)
-        throw IoError(path.string() + ": cannot read the manifest");
+        throw IoError(printable(path.string()) + ": cannot read the manifest");
     Manifest m = parse_manifest(in, path.parent_path());
     if (in.bad())
-        throw IoError(path.string() + ": cannot read the manifest");
+        throw IoError(printable(path.string()) + ": cannot read the manifest");
     return m;
 }
 
@@ -287,7 +291,7 @@ std::vector<std::vector<std::size_t>> group_edits(const Manifest& manifest)
 Shard parse_shard(std::string_view option, std::string_view text)
 {
     const auto fail = [&] {
-        throw InvalidInput(std::string(option) + " '" + std::string(text) + "': expected I/N with 0 <= I < N");
+        throw InvalidInput(std::string(option) + " " + quote(text) + ": expected I/N with 0 <= I < N");
     };
     const std::size_t slash = text.find('/');
     if (slash == std::string_view::npos)

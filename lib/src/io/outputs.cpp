@@ -31,7 +31,7 @@ Outputs::~Outputs()
 std::optional<std::string> output_refusal(const fs::path& target, const fs::path& input, bool mesh,
                                           const std::string& what)
 {
-    const std::string where = what + " '" + target.string() + "'";
+    const std::string where = what + " " + quote(target.string());
     std::error_code ec;
     const fs::path full = resolved_path(target);
     if (full == resolved_path(input) || (fs::exists(target, ec) && fs::equivalent(target, input, ec)))
@@ -40,7 +40,7 @@ std::optional<std::string> output_refusal(const fs::path& target, const fs::path
         return where + ": is a directory";
     const fs::path directory = full.parent_path();
     if (!fs::is_directory(directory, ec))
-        return where + ": the directory " + directory.string() + " does not exist";
+        return where + ": the directory " + printable(directory.string()) + " does not exist";
     if (mesh && !has_mesh_extension(target))
         return where + ": unknown mesh extension (expected .obj, .off, .ply or .stl)";
     return std::nullopt;
@@ -52,7 +52,7 @@ void Outputs::add(const fs::path& target, const char* option, bool mesh)
         throw InvalidInput(*refused);
     const fs::path full = resolved_path(target);
     if (std::find(targets_.begin(), targets_.end(), full) != targets_.end())
-        throw InvalidInput(std::string(option) + " '" + target.string() + "': is also another output of this command");
+        throw InvalidInput(std::string(option) + " " + quote(target.string()) + ": is also another output of this command");
     targets_.push_back(full);
 }
 
@@ -109,7 +109,7 @@ void Outputs::commit()
         std::error_code ec;
         fs::rename(it->first, it->second, ec);
         if (ec)
-            throw IoError(it->second.string() + ": cannot write: " + ec.message());
+            throw IoError(printable(it->second.string()) + ": cannot write: " + ec.message());
         it = staged_.erase(it);
     }
 }
