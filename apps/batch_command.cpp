@@ -31,12 +31,10 @@ void run(const BatchArguments& a)
     if (!a.report.empty())
     {
         // Checked before any edit runs, as every command checks its outputs.
-        const std::filesystem::path report = std::filesystem::absolute(a.report);
-        if (report.extension() != ".json")
+        if (std::filesystem::path(a.report).extension() != ".json")
             throw InvalidInput("--report " + quote(a.report) + ": the report is written as JSON (.json)");
-        if (!std::filesystem::is_directory(report.parent_path()))
-            throw InvalidInput("--report " + quote(a.report) + ": the directory " + report.parent_path().string() +
-                               " does not exist");
+        if (const auto refused = output_refusal(a.report, a.manifest, false, "--report"))
+            throw InvalidInput(*refused);
     }
     const auto start = Clock::now();
     const batch::Manifest manifest = batch::read_manifest(a.manifest);
@@ -44,7 +42,7 @@ void run(const BatchArguments& a)
     std::size_t counts[3] = {0, 0, 0};
     const auto results = batch::run_manifest(manifest, shard, [&](const batch::EditResult& r) {
         ++counts[static_cast<int>(r.status)];
-        const std::string where = a.manifest + ":" + std::to_string(r.line);
+        const std::string where = printable(a.manifest) + ":" + std::to_string(r.line);
         if (r.status == batch::Status::Error)
             std::cerr << "error    " << where << ": " << r.error << '\n';
         else if (!a.quiet)

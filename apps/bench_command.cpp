@@ -125,7 +125,7 @@ void run(const BenchArguments& a, const CLI::App& command)
     for (int r = 0; r < a.repetitions; ++r)
     {
         auto start = Clock::now();
-        Deformer deformer = new_session(a.edit, edit, options, &log);
+        Deformer deformer = options::open_session(edit.file.mesh, options, a.edit.input, options::Naming::Flag, &log);
         try
         {
             deformer.set_constraints(edit.handle, edit.fixed, edit.region);

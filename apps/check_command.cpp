@@ -182,7 +182,7 @@ void run(const CheckArguments& a)
                   << " boundary loop(s)\n";
         std::cout << "bounds   " << bounds_text(report) << '\n';
         for (const GroupSummary& g : report.groups)
-            std::cout << "group    " << g.name << ": " << g.vertices << " vertices, " << g.faces
+            std::cout << "group    " << printable(g.name) << ": " << g.vertices << " vertices, " << g.faces
                       << " faces\n";
         for (const auto& notice : file.notices)
             std::cout << "read     " << notice << '\n';

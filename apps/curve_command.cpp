@@ -49,7 +49,7 @@ void add_enum_option(CLI::App& cmd, const std::string& flag, std::string& value,
     cmd.add_option(flag, value, what)->check(CLI::IsMember(names))->capture_default_str();
 }
 
-// `ids:FILE`, `path:I,J,K` or `stroke:FILE`, as a curve of `mesh`.
+// `ids:FILE`, `sequence:FILE`, `path:I,J,K` or `stroke:FILE`, as a curve of `mesh`.
 VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const ScreenPlane& view)
 {
     const std::size_t colon = a.curve.find(':');
@@ -57,8 +57,9 @@ VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const Scree
     const std::string value = colon == std::string::npos ? "" : a.curve.substr(colon + 1);
     try
     {
-        if (kind == "ids")
-            return curve_from_ids(mesh, read_curve_ids(std::filesystem::path(value)));
+        if (kind == "ids" || kind == "sequence")
+            return curve_from_ids(mesh, read_curve_ids(std::filesystem::path(value)),
+                                  kind == "ids" ? CurveAdjacency::Path : CurveAdjacency::Sequence);
         if (kind == "path")
         {
             std::string spaced = value;
@@ -74,7 +75,8 @@ VertexIndices parse_curve(const CurveArguments& a, const Mesh& mesh, const Scree
     {
         throw InvalidInput("--curve " + quote(a.curve) + ": " + e.what());
     }
-    throw InvalidInput("--curve " + quote(a.curve) + ": expected ids:FILE, path:I,J,K or stroke:FILE");
+    throw InvalidInput("--curve " + quote(a.curve) +
+                       ": expected ids:FILE, sequence:FILE, path:I,J,K or stroke:FILE");
 }
 
 // Every --target: a file, or a folder whose files are frames in name order.
@@ -107,8 +109,6 @@ void run(const CurveArguments& a)
     options.deformation = deformation_options(a.edit);
     options.view = parse_screen_plane(a.view);
     options.transforms = options::parse_curve_scale("--scale", a.scale);
-    if (!a.edit.edit_words().roi.empty())
-        throw InvalidInput("--roi: curve moves the whole mesh (use --fixed to hold a part)");
     // Every target is read and every path checked before the mesh is loaded.
     const std::vector<std::filesystem::path> files = target_files(a.targets);
     std::vector<Polyline> targets;
@@ -199,7 +199,8 @@ void add_curve_command(CLI::App& app)
     CLI::App* cmd = app.add_subcommand(
         "curve", "Deform a mesh by a control curve driven to target polylines, one mesh a target.");
     cmd->footer(
-        "Curves: ids:FILE (vertex ids in order along mesh edges, '#' comments), path:I,J,K "
+        "Curves: ids:FILE (vertex ids in order along mesh edges, '#' comments), sequence:FILE "
+        "(the same, neighbours not required: a stroke's picked vertices), path:I,J,K "
         "(waypoints joined by shortest paths), stroke:FILE (x y points in --view: one visible "
         "vertex a step along it, or with --stroke-pick band every one within --stroke-radius).\n"
         "Targets: one point a line, x y in --view's plane (front: x right, y up; the curve keeps "
@@ -211,7 +212,7 @@ void add_curve_command(CLI::App& app)
     add_edit_options(*cmd, args->edit);
     cmd->add_option("-o,--output", args->output, "Output mesh (frames: numbered)")
         ->required();
-    cmd->add_option("--curve", args->curve, "Control curve: ids:FILE, path:I,J,K or stroke:FILE")
+    cmd->add_option("--curve", args->curve, "Control curve: ids:FILE, sequence:FILE, path:I,J,K or stroke:FILE")
         ->required();
     cmd->add_option("--target", args->targets, "Target polyline file or folder (frames)")
         ->required();

@@ -85,7 +85,7 @@ void run(DeformArguments a, const CLI::App& command)
         a.picture_arguments.view = view_of_edit(edit.transform);
 
     auto start = Clock::now();
-    Deformer deformer = new_session(a.edit, edit, options, &log);
+    Deformer deformer = options::open_session(edit.file.mesh, options, a.edit.input, options::Naming::Flag, &log);
     try
     {
         deformer.set_constraints(edit.handle, edit.fixed, edit.region);

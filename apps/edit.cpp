@@ -141,25 +141,6 @@ void naming_input(const std::string& input, const std::function<void()>& command
     }
 }
 
-Deformer new_session(const EditArguments& a, const Edit& edit, const DeformationOptions& options,
-                     ProgressSink* progress)
-{
-    try
-    {
-        return Deformer(edit.file.mesh, options, progress);
-    }
-    catch (const InvalidOption& e)
-    {
-        throw option_error(e, printable(a.input) + ": ");
-    }
-    catch (const InvalidInput& e)
-    {
-        if (options.method != Method::Volumetric)
-            throw;
-        throw InvalidInput("--method vgl: " + printable(a.input) + ": " + e.what());
-    }
-}
-
 Edit load_edit(const EditArguments& a, const Log& log)
 {
     // The words first: a typo costs no load.

@@ -77,11 +77,6 @@ Edit load_edit(const EditArguments& arguments, const Log& log);
 /// the driver on which mesh): "INPUT: REASON".
 void naming_input(const std::string& input, const std::function<void()>& command);
 
-/// A session on the edit's mesh (for vgl its graph built), telling `progress` of its phases.
-/// \throw InvalidInput naming `--method vgl` and the input file when the graph refuses the mesh.
-Deformer new_session(const EditArguments& arguments, const Edit& edit, const DeformationOptions& options,
-                     ProgressSink* progress = nullptr);
-
 /// Adds an editing command's files to `outputs`, before any work: the meshes of `output`'s
 /// `frame_paths` (under `--output`), then the JSON report `report` (`--report`) if it is given.
 /// \return the frame paths, in pose order

@@ -163,6 +163,15 @@ TEST(Batch, RelativePathsResolveAgainstTheManifestsFolder)
     ASSERT_TRUE(m.edits[0].error.empty()) << m.edits[0].error;
     EXPECT_EQ(m.edits[0].input, fs::path("/data/m/in/a.obj"));
     EXPECT_EQ(m.edits[0].output, fs::path("/abs/b.obj"));
+    // So do the files the selections name.
+    const batch::Manifest files = manifest_of(
+        line("a.obj", "b.obj", R"({"handle": ["ids:h.txt", "group:g"], "fixed": "ids:/abs/f.txt"})") +
+            line("a.obj", "c.obj", R"({"sel": "s/e.sel"})"),
+        "/data/m");
+    ASSERT_TRUE(files.edits[0].error.empty()) << files.edits[0].error;
+    EXPECT_EQ(files.edits[0].edit.handle, (std::vector<std::string>{"ids:/data/m/h.txt", "group:g"}));
+    EXPECT_EQ(files.edits[0].edit.fixed, (std::vector<std::string>{"ids:/abs/f.txt"}));
+    EXPECT_EQ(files.edits[1].edit.sel, "/data/m/s/e.sel");
 }
 
 TEST(Batch, EditsShareAGroupExactlyWhenOneFactorisationServesThem)
@@ -176,13 +185,15 @@ TEST(Batch, EditsShareAGroupExactlyWhenOneFactorisationServesThem)
             line("b.obj", "6.obj", R"({"handle": ["group:h", "group:g"]})") +
             line("a.obj", "7.obj", R"({"handle": ["group:h", "group:g"], "preset": "report", "weights": "cotan"})") +
             line("a.obj", "8.obj", R"({"handle": ["group:h", "group:g"], "fixed": "group:f"})") +
-            line("a.obj", "9.obj", R"({"handle": ["group:h", "group:g"], "frames": 3})"),
+            line("a.obj", "9.obj", R"({"handle": ["group:h", "group:g"], "frames": 3})") +
+            line("a.obj", "10.obj", R"({"sel": "one.sel"})") + line("a.obj", "11.obj", R"({"sel": "two.sel"})") +
+            line("a.obj", "12.obj", R"({"sel": "one.sel", "rotate": "x:5"})"),
         "");
     for (const auto& r : m.edits)
         ASSERT_TRUE(r.error.empty()) << r.line << ": " << r.error;
     // Poses, pivots, frames and the selections' order or spelled defaults share a factorisation;
     // another selection, option, mesh or constraint set does not.
-    const std::vector<std::vector<std::size_t>> expected = {{0, 1, 3, 8}, {2}, {4}, {5}, {6}, {7}};
+    const std::vector<std::vector<std::size_t>> expected = {{0, 1, 3, 8}, {2}, {4}, {5}, {6}, {7}, {9, 11}, {10}};
     EXPECT_EQ(batch::group_edits(m), expected);
 }
 

@@ -130,6 +130,7 @@ TEST_F(CurveDriver, BadInputGetsOneLineAndWritesNothing)
 {
     write_arc("bend.txt", 1.0);
     test::write_text(dir_ / "one.txt", "1 2\n");
+    test::write_text(dir_ / "three.txt", "0 0\n1 0\n2 0\n");  // not one point per curve vertex
     test::write_text(dir_ / "nan.txt", "0 0\n1 nan\n");
     test::write_text(dir_ / "gap.txt", "0\n2\n");
     test::write_text(dir_ / "far.txt", "100 100\n101 100\n");
@@ -142,7 +143,8 @@ TEST_F(CurveDriver, BadInputGetsOneLineAndWritesNothing)
         {"--curve stroke:far.txt --target bend.txt", "picks 0 visible vertices"},
         {"--curve " + path_ + " --target bend.txt --view top,1", "view 'top,1'"},
         {"--curve " + path_ + " --target bend.txt --scale clamped:2,1", "--scale 'clamped:2,1'"},
-        {"--curve wiggle:1 --target bend.txt", "expected ids:FILE, path:I,J,K or stroke:FILE"},
+        {"--curve wiggle:1 --target bend.txt", "expected ids:FILE, sequence:FILE, path:I,J,K or stroke:FILE"},
+        {"--curve " + path_ + " --target three.txt --match vertices", "--target 'three.txt': curve 0 has "},
     };
     for (const auto& [args, message] : cases)
     {

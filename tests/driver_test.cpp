@@ -559,7 +559,7 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
         EXPECT_EQ(r.exit_code, 1) << r.err;
         if (std::string(limit_kb) == "300000")
         {
-            EXPECT_EQ(r.err.rfind("lapdeform: bar.ply: the Cholesky factor", 0), 0u) << r.err;
+            EXPECT_EQ(r.err.rfind("lapdeform: bar.ply: the surface system: the Cholesky factor", 0), 0u) << r.err;
             EXPECT_NE(r.err.find("needs an estimated"), std::string::npos) << r.err;
             EXPECT_EQ(r.err.find('\n') + 1, r.err.size()) << r.err;
             // The changes that shrink it, as the driver spells them (a surface edit: no graph).
@@ -572,6 +572,30 @@ TEST_F(Driver, OutOfMemoryIsOneLineAndLosesNothing)
         }
         EXPECT_EQ(read_text(dir_ / "out.ply"), "previous result\n");
     }
+#endif
+}
+
+TEST_F(Driver, AGraphTooLargeIsRefusedNamingTheMethodAndTheGraphsOptions)
+{
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer reserves more address space than the limit this test sets";
+#else
+    if (!solver_available(SolverKind::Cholmod))
+        GTEST_SKIP() << "the estimate is CHOLMOD's symbolic analysis";
+    // The creature's volumetric graph factors into about 120 MiB: at 350 MB of address space the
+    // analysis finds about 80 MiB left and refuses, before any numeric work.
+    const Outcome r = deform_under_limit("creature.obj --handle group:head --fixed group:body --rotate x:-15 "
+                                         "--method vgl",
+                                         "out.obj", "350000");
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(r.stderr_lines(), 1) << r.err;
+    EXPECT_EQ(r.err.rfind("lapdeform: creature.obj: the volumetric graph's system: the Cholesky factor", 0), 0u)
+        << r.err;
+    EXPECT_NE(r.err.find("; it shrinks with --constraints hard, --roi SEL, --graph-energy edges or a smaller "
+                         "--shell-vertices N\n"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(read_text(dir_ / "out.obj"), "previous result\n");
 #endif
 }
 

@@ -30,11 +30,16 @@ using lapdeform::test::TempDir;
 const std::string kHostile = std::string("a\nb\rc") + '\x01' + "d";
 
 // Whether `message` is one line of printable text: no byte below 0x20, no DEL.
+// No ASCII control byte, no C1 control, no U+2028 or U+2029: what `printable` escapes.
 bool one_line(const std::string& message)
 {
-    for (const char c : message)
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+    for (std::size_t k = 0; k < message.size(); ++k)
+    {
+        const auto byte = [&](std::size_t i) { return i < message.size() ? static_cast<unsigned char>(message[i]) : 0u; };
+        if (byte(k) < 0x20 || byte(k) == 0x7f || (byte(k) == 0xc2 && byte(k + 1) >= 0x80 && byte(k + 1) < 0xa0) ||
+            (byte(k) == 0xe2 && byte(k + 1) == 0x80 && (byte(k + 2) == 0xa8 || byte(k + 2) == 0xa9)))
             return false;
+    }
     return true;
 }
 
@@ -71,6 +76,10 @@ TEST(Printable, KeepsValidUtf8AndEscapesEveryInvalidByte)
     EXPECT_EQ(printable("\xE2\x82"), "\\xE2\\x82");        // a sequence cut short
     EXPECT_EQ(printable("\xED\xA0\x80"), "\\xED\\xA0\\x80"); // a UTF-16 surrogate
     EXPECT_EQ(printable("\xF4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80"); // beyond U+10FFFF
+    // Valid, but line breaks to some readers: NEL, another C1 control, U+2028 and U+2029.
+    EXPECT_EQ(printable("a\xC2\x85" "b\xC2\x9F"), "a\\u0085b\\u009F");
+    EXPECT_EQ(printable("\xE2\x80\xA8|\xE2\x80\xA9"), "\\u2028|\\u2029");
+    EXPECT_EQ(printable("\xC2\xA0\xE2\x80\xA6"), "\xC2\xA0\xE2\x80\xA6");  // a no-break space, an ellipsis
 }
 
 TEST(Printable, CutsLongTextAtACharacterWithAnEllipsis)

@@ -440,21 +440,30 @@ TEST_F(ViewModelCurve, PrintedCommandWritesWhatTheModelSaved)
 #ifndef LAPDEFORM_DRIVER
     GTEST_SKIP() << "the driver is not built";
 #else
-    // After a drag, `save` writes the pose and the curve's targets; the printed `lapdeform
-    // curve` line, run in the same folder, writes the same pose from them.
+    // After a drag, `save` writes the pose, the curve and its targets; the printed `lapdeform
+    // curve` line, run in the same folder, writes the same pose from them. The curve is a band
+    // stroke's, whose consecutive vertices need not be neighbours.
     test::TempDir dir;
     write_mesh(dir / "bar.obj", bar_.mesh, bar_.groups);
-    Model m = curve_model();
+    Model m = model();
+    m.set_view(View{0.0, 0.0});
+    m.set_stroke({0.55, StrokePick::Band});
+    m.pick_curve(points({{1.1, 0.0}, {8.9, 0.0}}));
     ASSERT_TRUE(m.ok()) << m.status();
-    m.set_curve_target(static_cast<int>(front_row_.size()) - 1, Eigen::Vector2d(8.5, 2.0));
+    bool apart = false;  // some consecutive curve vertices share no edge
+    for (std::size_t k = 1; k < m.curve().size(); ++k)
+        apart = apart || !bar_.mesh
+                              .find_halfedge(Mesh::VertexHandle(m.curve()[k - 1]), Mesh::VertexHandle(m.curve()[k]))
+                              .is_valid();
+    ASSERT_TRUE(apart) << "the band's curve is a path: the test would not tell sequence from path";
+    m.set_curve_target(static_cast<int>(m.curve().size()) - 1, Eigen::Vector2d(8.5, 2.0));
     ASSERT_TRUE(m.ok()) << m.status();
     m.save((dir / "saved.obj").string());
-    EXPECT_TRUE(std::filesystem::exists(dir / "saved_target.txt"));
     std::string line = m.command_line("saved.obj");
-    const std::string start = "lapdeform curve bar.obj -o saved.obj --curve path:";
-    ASSERT_EQ(line.rfind(start, 0), 0u) << line;
-    EXPECT_NE(line.find(" --target saved_target.txt --match vertices "), std::string::npos) << line;
-    line.replace(0, start.size(), "curve bar.obj -o driven.obj --curve path:");
+    const std::string start = "lapdeform curve bar.obj -o saved.obj ";
+    ASSERT_EQ(line.rfind(start + "--curve sequence:saved_curve.txt --target saved_target.txt --match vertices ", 0), 0u)
+        << line;
+    line.replace(0, start.size(), "curve bar.obj -o driven.obj ");
     const test::Outcome run = test::run_driver(dir / ".", line + " --quiet");
     ASSERT_EQ(run.exit_code, 0) << line << "\n" << run.err;
     const Positions saved = positions(read_mesh(dir / "saved.obj").mesh);

@@ -84,6 +84,18 @@ void read_options(const nlohmann::json& object, EditRequest& r)
     r.options = options::options_from(r.given, "deform", options::Naming::Key);
 }
 
+// The files an edit's selections name (`ids:FILE`, the `sel` file) resolve against the manifest's
+// folder, as its input and output do.
+void root_selection_files(const fs::path& folder, options::EditWords& edit)
+{
+    for (std::vector<std::string>* selections : {&edit.handle, &edit.fixed, &edit.roi})
+        for (std::string& s : *selections)
+            if (s.rfind("ids:", 0) == 0)
+                s = "ids:" + against(folder, s.substr(4)).string();
+    if (!edit.sel.empty())
+        edit.sel = against(folder, edit.sel).string();
+}
+
 std::string sorted_join(std::vector<std::string> texts)
 {
     std::sort(texts.begin(), texts.end());
@@ -101,7 +113,8 @@ std::string group_key(const EditRequest& r)
     const char separator = '\x1f';
     return resolved_path(r.input).string() + separator + options::find_edit_key("non_manifold")->print(r.edit) +
            separator + sorted_join(r.edit.handle) + separator + sorted_join(r.edit.fixed) + separator +
-           sorted_join(r.edit.roi) + separator + options::option_flags(r.options);
+           sorted_join(r.edit.roi) + separator + (r.edit.sel.empty() ? "" : resolved_path(r.edit.sel).string()) +
+           separator + options::option_flags(r.options);
 }
 
 // Every output there and written after the input was (last) changed.
@@ -157,24 +170,6 @@ EditResult result_of(const EditRequest& r)
     return result;
 }
 
-Deformer new_session(const MeshFile& file, const EditRequest& r)
-{
-    try
-    {
-        return Deformer(file.mesh, r.options);
-    }
-    catch (const InvalidOption& e)
-    {
-        throw options::option_error(e, options::Naming::Key, printable(r.input.string()) + ": ");
-    }
-    catch (const InvalidInput& e)
-    {
-        if (r.options.method != Method::Volumetric)
-            throw;
-        throw InvalidInput("method vgl: " + printable(r.input.string()) + ": " + e.what());
-    }
-}
-
 }  // namespace
 
 EditRequest parse_edit(std::string_view text, std::size_t line, const fs::path& folder)
@@ -205,6 +200,7 @@ EditRequest parse_edit(std::string_view text, std::size_t line, const fs::path& 
         r.input = against(folder, j["input"].get<std::string>());
         r.output = against(folder, j["output"].get<std::string>());
         read_options(j.contains("options") ? j["options"] : nlohmann::json::object(), r);
+        root_selection_files(folder, r.edit);
         r.group_key = group_key(r);
     }
     catch (const InvalidInput& e)
@@ -374,7 +370,7 @@ std::vector<EditResult> run_group(const std::vector<EditRequest>& requests)
         placed = options::resolve_edit(first.edit, file, first.options, first.input.string(), options::Naming::Key);
         load_ms = milliseconds_since(start);
         start = Clock::now();
-        deformer.emplace(new_session(file, first));
+        deformer.emplace(options::open_session(file.mesh, first.options, first.input.string(), options::Naming::Key));
         try
         {
             deformer->set_constraints(placed.handle, placed.fixed, placed.region);

@@ -579,7 +579,10 @@ void Deformer::set_constraints(const VertexIndices& handle, const VertexIndices&
             }
             catch (const TooLargeError& e)
             {
-                throw TooLargeError(e.problem(), detail::shrinking_changes(d.options));
+                // The method is named: the graph's system is the one that outgrows memory first.
+                const char* system = d.options.method == Method::Volumetric ? "the volumetric graph's system"
+                                                                            : "the surface system";
+                throw TooLargeError(std::string(system) + ": " + e.problem(), detail::shrinking_changes(d.options));
             }
             phase.finish({{"unknowns", static_cast<double>(blocks.unknown.rows())}});
         }

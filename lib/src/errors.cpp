@@ -65,7 +65,25 @@ std::string printable(std::string_view text, std::size_t max_bytes)
         else if (c < 0x80)
             piece.assign(1, static_cast<char>(c));
         else if ((used = utf8_length(text, at)) > 0)
-            piece.assign(text.substr(at, used));
+        {
+            // C1 controls (U+0080 to U+009F, NEL among them) and the line and paragraph
+            // separators break lines in some readers too: escaped by their code point.
+            const std::string_view sequence = text.substr(at, used);
+            const unsigned second = static_cast<unsigned char>(sequence[1]);
+            unsigned code = 0;
+            if (used == 2 && c == 0xc2 && second < 0xa0)
+                code = second;
+            else if (sequence == "\xE2\x80\xA8" || sequence == "\xE2\x80\xA9")
+                code = 0x2000 + static_cast<unsigned char>(sequence[2]) - 0x80;
+            if (code != 0)
+            {
+                char hex[8];
+                std::snprintf(hex, sizeof hex, "\\u%04X", code);
+                piece = hex;
+            }
+            else
+                piece.assign(sequence);
+        }
         if (piece.empty())
         {
             char hex[8];

@@ -17,7 +17,8 @@ constexpr int kMaxFrames = 10000;
 // Every subcommand that edits; those that take a transform; those that take a region.
 constexpr unsigned kSelecting = kDeform | kCompare | kBench | kView | kField | kCurve;
 constexpr unsigned kTransforming = kDeform | kCompare | kBench | kView;
-constexpr unsigned kRegion = kSelecting & ~kField & ~kView;  // the viewer moves the whole mesh
+// The field has no region; the viewer and a curve edit move the whole mesh.
+constexpr unsigned kRegion = kSelecting & ~kField & ~kView & ~kCurve;
 // The curve takes the handle's place; the viewer picks a handle in its window.
 constexpr unsigned kHandle = kSelecting & ~kCurve;
 constexpr unsigned kHandleRequired = kHandle & ~kView;

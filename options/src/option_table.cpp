@@ -637,6 +637,25 @@ Falloff parse_falloff(std::string_view option, std::string_view text)
     return f;
 }
 
+Deformer open_session(const Mesh& mesh, const DeformationOptions& options, const std::string& input,
+                      Naming naming, ProgressSink* progress)
+{
+    try
+    {
+        return Deformer(mesh, options, progress);
+    }
+    catch (const InvalidOption& e)
+    {
+        throw option_error(e, naming, printable(input) + ": ");
+    }
+    catch (const InvalidInput& e)
+    {
+        if (options.method != Method::Volumetric)
+            throw;
+        throw InvalidInput(name_of(*find_key("method"), naming) + " vgl: " + printable(input) + ": " + e.what());
+    }
+}
+
 CurveTransformOptions parse_curve_scale(std::string_view option, std::string_view text)
 {
     const auto fail = [&](const char* what) {

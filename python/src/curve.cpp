@@ -209,8 +209,11 @@ class PyCurveDeformer
         return pose_result(std::move(p), full);
     }
 
-    py::list retarget(const py::handle& frames, bool full) const
+    py::list retarget(const py::handle& frames, const std::string& match, bool full) const
     {
+        const std::optional<CurveMatch> matched = from_string<CurveMatch>(match);
+        if (!matched)
+            refuse("match " + quote(match) + ": expected " + names_of<CurveMatch>());
         if (!py::isinstance<py::sequence>(frames) || py::isinstance<py::str>(frames))
             refuse("frames: expected a list of frames, each a list of polylines (one per curve)");
         std::vector<std::vector<Polyline>> f;
@@ -221,8 +224,8 @@ class PyCurveDeformer
         try
         {
             py::gil_scoped_release release;
-            session_->retarget(f,
-                               [&poses](std::size_t, const CurvePose& p) { poses.push_back(p); });
+            session_->retarget(
+                f, [&poses](std::size_t, const CurvePose& p) { poses.push_back(p); }, *matched);
         }
         catch (const InvalidInput& e)
         {
@@ -301,7 +304,7 @@ void add_curve_bindings(py::module_& m)
         {
             const Mesh mesh = to_mesh(V, F);
             if (adjacency != "path" && adjacency != "sequence")
-                refuse("adjacency '" + adjacency + "': expected path|sequence");
+                refuse("adjacency " + quote(adjacency) + ": expected path|sequence");
             return to_numpy(curve_from_ids(mesh, to_ordered_ids(ids, "ids"),
                                            adjacency == "path" ? CurveAdjacency::Path
                                                                : CurveAdjacency::Sequence));
@@ -432,11 +435,11 @@ void add_curve_bindings(py::module_& m)
              "Solves with every curve vertex's own target, not resampled: one (n, 2) or (n, 3) "
              "array per curve, a row per curve vertex in the curve's order. Returns as pose.")
         .def("retarget", &PyCurveDeformer::retarget, py::arg("frames"), py::kw_only(),
-             py::arg("full") = false,
+             py::arg("match") = "arc-length", py::arg("full") = false,
              "Poses each frame (a list of target polylines, one per curve) in order on the one "
              "factorisation: a list of V2 (or of CurvePose with full=True), frame k as "
-             "pose(frames[k]) "
-             "gives it.")
+             "pose(frames[k]) gives it, or with match=\"vertices\" (one point per curve vertex) "
+             "as pose_points(frames[k]) does.")
         .def("set_view", &PyCurveDeformer::set_view, py::arg("view"),
              "Makes view the plane of later 2D targets; the factorisation stays.")
         .def("set_refinement", &PyCurveDeformer::set_refinement, py::arg("iterations"),

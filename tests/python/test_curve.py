@@ -116,6 +116,13 @@ def test_retarget_frame_k_is_a_single_pose_of_frame_k(creature, tail):
         assert far(session.pose(frame), single.positions) < EXACT * diagonal(V), k
     # One factorisation for the retargeting and every later pose.
     assert session.factorizations == 1 and session.poses == 2 * len(frames)
+    # match="vertices": each frame is one point per curve vertex, posed as pose_points poses it.
+    points = [[poses[k].targets] for k in range(len(frames))]
+    by_points = session.retarget(points, match="vertices")
+    for k, frame in enumerate(points):
+        assert far(by_points[k], session.pose_points(frame)) == 0.0, k
+    with pytest.raises(ValueError, match=r"match 'nearest': expected arc-length\|vertices"):
+        session.retarget(points, match="nearest")
 
 
 def test_a_target_equal_to_the_rest_curve_returns_the_rest_shape(creature, tail, session):

@@ -41,11 +41,26 @@ std::string Session::command_line(const std::string& output) const
     return c.str();
 }
 
-std::string curve_target_path(const std::string& output)
+namespace {
+
+// `output` with its stem followed by `suffix` ("out/pose.obj", "_target.txt": "out/pose_target.txt").
+std::string beside(const std::string& output, const char* suffix)
 {
     std::filesystem::path p(output);
-    p.replace_filename(p.stem().string() + "_target.txt");
+    p.replace_filename(p.stem().string() + suffix);
     return p.string();
+}
+
+}  // namespace
+
+std::string curve_target_path(const std::string& output)
+{
+    return beside(output, "_target.txt");
+}
+
+std::string curve_ids_path(const std::string& output)
+{
+    return beside(output, "_curve.txt");
 }
 
 std::string Model::command_line(const std::string& output) const
@@ -53,10 +68,8 @@ std::string Model::command_line(const std::string& output) const
     if (curve_.empty())
         return session_.command_line(output);
     std::ostringstream c;
-    c << "lapdeform curve " << session_.input << " -o " << output << " --curve path:";
-    for (std::size_t k = 0; k < curve_.size(); ++k)
-        c << (k == 0 ? "" : ",") << curve_[k];
-    c << " --target " << curve_target_path(output) << " --match vertices --view "
+    c << "lapdeform curve " << session_.input << " -o " << output << " --curve sequence:"
+      << curve_ids_path(output) << " --target " << curve_target_path(output) << " --match vertices --view "
       << format_exact(curve_view_.azimuth) << ',' << format_exact(curve_view_.elevation);
     for (const auto& f : session_.fixed)
         c << " --fixed " << f;
@@ -410,9 +423,12 @@ void Model::save(const std::string& path) const
 {
     Outputs outputs(session_.input);
     outputs.add(path, "save", true);
-    const std::string targets = curve_target_path(path);
+    const std::string targets = curve_target_path(path), ids = curve_ids_path(path);
     if (!curve_.empty())
+    {
         outputs.add(targets, "save", false);
+        outputs.add(ids, "save", false);
+    }
     Mesh result = file_.mesh;
     set_positions(result, current_);
     outputs.write(path, [&](const auto& to) { write_mesh(to, result, file_); });
@@ -420,6 +436,11 @@ void Model::save(const std::string& path) const
         outputs.write_stream(targets, [&](std::ostream& out) {
             for (Eigen::Index k = 0; k < targets_.rows(); ++k)
                 out << format_exact(targets_(k, 0)) << ' ' << format_exact(targets_(k, 1)) << '\n';
+        });
+    if (!curve_.empty())
+        outputs.write_stream(ids, [&](std::ostream& out) {
+            for (int v : curve_)
+                out << v << '\n';
         });
     outputs.commit();
 }

@@ -59,10 +59,10 @@ struct Manifest
     std::vector<EditRequest> edits;     ///< one per non-blank line
 };
 
-/// Reads one manifest line (`text`, of line `line`) into a request, relative paths resolved
-/// against `folder`. A line that cannot be an edit (not a JSON object, a missing or unknown key,
+/// Reads one manifest line (`text`, of line `line`) into a request. A line that cannot be an edit (not a JSON object, a missing or unknown key,
 /// an option or word that does not parse or validate) is not thrown: it gives a request whose
-/// `error` says why ("options.rotate 'q:15': …").
+/// `error` says why ("rotate 'q:15': …"), and relative paths in it (`input`, `output`, a `sel`
+/// file, an `ids:FILE` selection) resolved against `folder`.
 EditRequest parse_edit(std::string_view text, std::size_t line, const std::filesystem::path& folder);
 
 /// Reads a manifest from `in`, each line through `parse_edit`. Also refuses (in `error`) an edit

@@ -252,7 +252,6 @@ std::vector<Mat3> propagate_curve_transforms(const CurveField& field,
                                              const std::vector<std::vector<HandleTransform>>& local,
                                              Interpolation interpolation);
 
-/// Options of a curve edit.
 /// How a frame's targets meet their curve's vertices.
 enum class CurveMatch
 {
@@ -260,6 +259,7 @@ enum class CurveMatch
     Vertices,  ///< one point per curve vertex, in the curve's order, as it is (`pose_points`)
 };
 
+/// Options of a curve edit.
 struct CurveOptions
 {
     DeformationOptions deformation;   ///< the solve: method, weights, strength field (distance and

@@ -18,7 +18,9 @@ namespace lapdeform {
 
 /// `text` as a message shows it on one line: a newline, carriage return and tab become `\n`,
 /// `\r`, `\t`, another control byte (below 0x20, and 0x7f) or a byte that is not part of
-/// valid UTF-8 becomes `\xNN`; valid UTF-8 is kept. Text longer than `max_bytes` is cut at a
+/// valid UTF-8 becomes `\xNN`; valid UTF-8 is kept, but for the C1 controls (U+0080 to U+009F)
+/// and the line and paragraph separators (U+2028, U+2029), which become `\uNNNN` because some
+/// readers break lines there too. Text longer than `max_bytes` is cut at a
 /// character boundary and ends in "…". A backslash is kept as it is, so that a path reads as
 /// typed.
 std::string printable(std::string_view text, std::size_t max_bytes = 160);

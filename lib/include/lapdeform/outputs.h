@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The files one command writes, checked before any work and written all or none: what the
+/// The files one command writes, checked before any work and each written whole: what the
 /// driver, the batch runner and the viewer share, so that an output is either the previous file
 /// or the whole new one, and never the input.
 
@@ -26,11 +26,12 @@ std::optional<std::string> output_refusal(const std::filesystem::path& target,
                                           const std::filesystem::path& input, bool mesh,
                                           const std::string& what);
 
-/// The files one command writes, checked before any work and written all or none.
+/// The files one command writes, checked before any work and each written whole.
 ///
 /// `add` checks a target; `write` writes its content into a hidden temporary file beside it;
 /// `commit` renames every written file over its target. Files staged but not committed are
-/// removed when the object goes, so a failure half-way leaves the previous outputs as they were.
+/// removed when the object goes, so a failure while writing leaves every previous output as it
+/// was; only a rename that fails inside `commit` leaves the targets renamed before it replaced.
 class Outputs
 {
   public:
@@ -58,8 +59,9 @@ class Outputs
     void write_stream(const std::filesystem::path& target,
                       const std::function<void(std::ostream&)>& writer);
 
-    /// Renames every staged file over its target.
-    /// \throw IoError naming the target a rename fails for.
+    /// Renames every staged file over its target, in the order they were written.
+    /// \throw IoError naming the target a rename fails for (the earlier ones are replaced, it
+    ///        and the later ones are not).
     void commit();
 
   private:

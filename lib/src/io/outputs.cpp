@@ -71,11 +71,14 @@ void Outputs::write(const fs::path& target, const std::function<void(const fs::p
 {
     const fs::path temp = stage(target);
     // The user named the target; the temporary file is an implementation detail, whatever the
-    // writer refuses (a write that fails, or a value it cannot write).
+    // writer refuses (a write that fails, or a value it cannot write), as it is or as a message
+    // escapes it.
     const auto named = [&](const Error& e) {
         std::string message = e.what();
-        for (const auto& [hidden, shown] : {std::pair{temp.string(), target.string()},
-                                            std::pair{temp.filename().string(), target.filename().string()}})
+        const std::string path = temp.string(), name = temp.filename().string();
+        for (const auto& [hidden, shown] :
+             {std::pair{path, target.string()}, std::pair{printable(path), printable(target.string())},
+              std::pair{name, target.filename().string()}, std::pair{printable(name), printable(target.filename().string())}})
             for (auto at = message.find(hidden); at != std::string::npos; at = message.find(hidden, at))
             {
                 message.replace(at, hidden.size(), shown);

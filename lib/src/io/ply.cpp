@@ -411,13 +411,11 @@ struct PlyLayout
 PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
 {
     PlyLayout layout;
-    for (const auto& e : header.elements)
-    {
+    for (const auto& e : header.elements)  // the first of each
         if (e.name == "vertex" && !layout.vertex)
             layout.vertex = &e;
         else if (e.name == "face" && !layout.face)
             layout.face = &e;
-    }
     if (!layout.vertex)
         fail(name, "PLY file has no vertex element");
     if (!layout.face)
@@ -426,7 +424,7 @@ PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
         fail(name, "too many vertices (" + std::to_string(layout.vertex->count) + ")");
 
     const auto& vertex_props = layout.vertex->properties;
-    layout.axis.assign(vertex_props.size(), -1);
+    layout.axis.assign(vertex_props.size(), kKept);
     const char* axes[3] = {"x", "y", "z"};
     for (int c = 0; c < 3; ++c)
     {

@@ -85,7 +85,7 @@ EditWords edit_words_from(const EditTexts& given, std::string_view command, Nami
 /// An edit placed on its mesh.
 struct ResolvedEdit
 {
-    VertexIndices handle;  ///< sorted, never empty
+    VertexIndices handle;  ///< sorted; empty only for a command that takes no handle (view, curve)
     VertexIndices fixed;   ///< sorted, disjoint from `handle`
     VertexIndices region;  ///< sorted; empty: the whole mesh may move
     HandleTransform transform;  ///< the rotation about the pivot (over the rest positions), then
@@ -104,7 +104,7 @@ ResolvedEdit resolve_edit(const EditWords& words, const MeshFile& file, const De
                           const std::string& input, Naming naming);
 
 /// The output files of an edit of `frames` poses: `output` itself for one; for N > 1,
-/// "name_0007.ext" with as many digits as N − 1 needs (at least three).
+/// "name_007.ext" with as many digits as N − 1 needs (at least three).
 std::vector<std::filesystem::path> frame_paths(const std::filesystem::path& output, int frames);
 
 /// `TooLargeError::suggestions()` as a front end's users spell them, each field through the

@@ -125,6 +125,14 @@ std::string name_of(const OptionSpec& spec, Naming naming);
 /// The message of a refused option, with the option's name for the field: "NAME: CONTEXTREASON".
 InvalidInput option_error(const InvalidOption& error, Naming naming, const std::string& context = "");
 
+/// A session of `options` on `mesh`, read from `input`, whose refusals name the option as
+/// `naming` spells it: "NAME: INPUT: REASON" for an option the library refuses, "--method vgl:
+/// INPUT: REASON" (or "method vgl: …") when the mesh cannot carry the volumetric graph.
+/// \param progress as `Deformer`'s
+/// \throw InvalidInput as described; what the `Deformer` constructor throws otherwise.
+Deformer open_session(const Mesh& mesh, const DeformationOptions& options, const std::string& input,
+                      Naming naming, ProgressSink* progress = nullptr);
+
 /// The options as the flags that reproduce them, "--weights cotan --normalization row …": every
 /// entry whose `spelled` says so, in the table's order.
 std::string option_flags(const DeformationOptions& options);

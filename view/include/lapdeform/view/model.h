@@ -21,6 +21,10 @@ constexpr int kMaxRefinements = 1000;
 /// "_target.txt" ("out/pose.obj" gives "out/pose_target.txt").
 std::string curve_target_path(const std::string& output);
 
+/// Where `Model::save(output)` writes a curve's vertex ids, one a line in the curve's order:
+/// its stem followed by "_curve.txt".
+std::string curve_ids_path(const std::string& output);
+
 /// Everything the user can change, in the words of the `deform` command line.
 struct Session
 {
@@ -135,14 +139,15 @@ class Model
     Panel panel() const;
 
     /// The driver command that writes what the model shows to `output`: the session's
-    /// `lapdeform deform` line, or in curve mode a `lapdeform curve` line with the curve's ids,
-    /// the fixed set, the curve's view and `--match vertices --target` the file `save` writes
-    /// beside `output` (`curve_target_path`).
+    /// `lapdeform deform` line, or in curve mode a `lapdeform curve` line that reads the curve
+    /// (`--curve sequence:`) and its targets (`--match vertices --target`) from the files `save`
+    /// writes beside `output` (`curve_ids_path`, `curve_target_path`), with the fixed set and the
+    /// curve's view.
     std::string command_line(const std::string& output) const;
 
-    /// Writes the current pose to `path` (any mesh format), and in curve mode the curve's
-    /// targets (one "x y" line per curve vertex, in the curve's plane) to
-    /// `curve_target_path(path)`: all or nothing.
+    /// Writes the current pose to `path` (any mesh format), and in curve mode the curve's ids to
+    /// `curve_ids_path(path)` and its targets (one "x y" line per curve vertex, in the curve's
+    /// plane) to `curve_target_path(path)`.
     /// \throw InvalidInput or IoError naming the file, as `Outputs` does (never the input).
     void save(const std::string& path) const;
 
