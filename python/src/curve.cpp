@@ -189,24 +189,12 @@ class PyCurveDeformer
 
     py::object pose(const py::handle& targets, bool full) const
     {
-        const std::vector<Polyline> t = to_polylines(targets, "targets");
-        CurvePose p;
-        {
-            py::gil_scoped_release release;
-            p = session_->pose(t);
-        }
-        return pose_result(std::move(p), full);
+        return posed(&CurveDeformer::pose, targets, "targets", full);
     }
 
     py::object pose_points(const py::handle& points, bool full) const
     {
-        const std::vector<Polyline> t = to_polylines(points, "points");
-        CurvePose p;
-        {
-            py::gil_scoped_release release;
-            p = session_->pose_points(t);
-        }
-        return pose_result(std::move(p), full);
+        return posed(&CurveDeformer::pose_points, points, "points", full);
     }
 
     py::list retarget(const py::handle& frames, const std::string& match, bool full) const
@@ -252,6 +240,20 @@ class PyCurveDeformer
     int poses() const { return session_->statistics().poses; }
 
   private:
+    // `solve` (pose or pose_points) on the targets `given` (named `name` in refusals), with the
+    // GIL released while it runs.
+    py::object posed(CurvePose (CurveDeformer::*solve)(const std::vector<Polyline>&) const,
+                     const py::handle& given, const char* name, bool full) const
+    {
+        const std::vector<Polyline> targets = to_polylines(given, name);
+        CurvePose p;
+        {
+            py::gil_scoped_release release;
+            p = (session_.get()->*solve)(targets);
+        }
+        return pose_result(std::move(p), full);
+    }
+
     std::unique_ptr<CurveDeformer> session_;
 };
 

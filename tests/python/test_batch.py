@@ -151,9 +151,14 @@ def test_shards_partition_the_edits(client, folder):
         lapdeform.batch(folder / "m.jsonl", client, shard=(3, 3))
 
 
-def test_the_default_client_is_a_local_cluster(folder):
-    write_manifest(folder / "m.jsonl", [("bar.obj", "x.obj", {"handle": "group:right_end", "rotate": "x:5"})])
+def test_the_default_client_is_a_local_cluster(folder, driver):
+    options = {"handle": "group:right_end", "rotate": "x:5"}
+    write_manifest(folder / "m.jsonl", [("bar.obj", "x.obj", options)])
     assert [r["status"] for r in lapdeform.batch(str(folder / "m.jsonl"))] == ["ok"]
+    # What the default cluster wrote is the driver's edit, byte for byte.
+    subprocess.run([str(driver), "deform", str(folder / "bar.obj"), "-o", str(folder / "driver.obj"),
+                    "--quiet"] + flags(options), check=True)
+    assert (folder / "x.obj").read_bytes() == (folder / "driver.obj").read_bytes()
 
 
 def test_an_unreadable_manifest_raises_oserror(folder):

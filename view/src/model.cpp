@@ -433,15 +433,16 @@ void Model::save(const std::string& path) const
     set_positions(result, current_);
     outputs.write(path, [&](const auto& to) { write_mesh(to, result, file_); });
     if (!curve_.empty())
+    {
         outputs.write_stream(targets, [&](std::ostream& out) {
             for (Eigen::Index k = 0; k < targets_.rows(); ++k)
                 out << format_exact(targets_(k, 0)) << ' ' << format_exact(targets_(k, 1)) << '\n';
         });
-    if (!curve_.empty())
         outputs.write_stream(ids, [&](std::ostream& out) {
             for (int v : curve_)
                 out << v << '\n';
         });
+    }
     outputs.commit();
 }
 
