@@ -50,6 +50,10 @@ endif()
 if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON)
   add_subdirectory(batch)
 endif()
+# The records and tables of the library's results: the driver's reports and the Python dicts.
+if(LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_PYTHON)
+  add_subdirectory(report)
+endif()
 # The interactive viewer: its model and script (tests and fuzzers link them), and its window.
 if(TARGET lapdeform_render AND (LAPDEFORM_BUILD_APPS OR LAPDEFORM_BUILD_TESTS OR LAPDEFORM_BUILD_FUZZ))
   add_subdirectory(view)

@@ -1,21 +1,18 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# What the subcommands share (option values and records, the edit, all-or-nothing outputs, the
-# metrics' columns, the graph's options): one static library that the driver and the unit tests
-# link.
+# What the subcommands share (option values, the edit, all-or-nothing outputs, the graph's
+# options): one static library that the driver and the unit tests link.
 add_library(lapdeform_cli STATIC
-  arguments.cpp
   edit.cpp
   graph_options.cpp
   output.cpp
   progress_log.cpp
   edit_view.cpp
-  report.cpp
 )
 target_include_directories(lapdeform_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(lapdeform_cli
-  PUBLIC lapdeform::lapdeform lapdeform::options CLI11::CLI11 nlohmann_json::nlohmann_json
+  PUBLIC lapdeform::lapdeform lapdeform::options lapdeform::report CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE lapdeform_warnings)
 
 add_executable(lapdeform_driver
@@ -23,7 +20,6 @@ add_executable(lapdeform_driver
   deform_command.cpp
   curve_command.cpp
   compare_command.cpp
-  compare_table.cpp
   field_command.cpp
   generate_command.cpp
   check_command.cpp

@@ -5,8 +5,7 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/options/option_table.h>
-
-#include <nlohmann/json_fwd.hpp>
+#include <lapdeform/report/records.h>
 
 #include <string>
 #include <string_view>
@@ -21,10 +20,6 @@ using options::parse_number;
 using options::parse_rotation;
 using options::parse_vec3;
 using options::Rotation;
-
-/// The deformation options as the driver's JSON records name them (deform's `--report`, bench's
-/// configuration): every entry of the option table under its key, numbers and switches as JSON
-/// numbers and booleans.
-nlohmann::json options_json(const DeformationOptions& o);
+using report::options_json;  ///< the options as the driver's JSON records name them
 
 }  // namespace lapdeform::cli

@@ -2,16 +2,15 @@
 
 #include "arguments.h"
 #include "commands.h"
-#include "compare_table.h"
 #include "edit.h"
-#include "graph_options.h"
 #include "output.h"
 #include "picture.h"
-#include "report.h"
 
 #include <lapdeform/compare.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
+#include <lapdeform/report/comparison.h>
+#include <lapdeform/report/records.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -162,34 +161,35 @@ void run(const CompareArguments& a, const CLI::App& command)
     log.name_schemes(std::move(schemes));
     protocol.keep_positions = !a.json.empty() || !a.out_dir.empty() || !a.picture.empty();
     protocol.graph = graph ? &*graph : nullptr;
+    const ComparisonEdit compared{edit.handle, edit.fixed, edit.region, edit.transform};
     ComparisonTable table;
     try
     {
-        table = compare(edit.file.mesh, {edit.handle, edit.fixed, edit.region, edit.transform},
-                        rows.options, protocol);
+        table = compare(edit.file.mesh, compared, rows.options, protocol);
     }
     catch (const InvalidInput& e)
     {
         throw InvalidInput("--handle/--fixed: " + std::string(e.what()));
     }
     for (std::size_t k = 1; k < table.rounds.size(); ++k)
-        log.line("compare  handle errors differ by " + cell(table.rounds[k - 1].spread) +
-                 ": handle weight raised to " + cell(table.rounds[k].handle_weight));
+        log.line("compare  handle errors differ by " + report::cell(table.rounds[k - 1].spread) +
+                 ": handle weight raised to " + report::cell(table.rounds[k].handle_weight));
     const double weight = table.rows.front().options.handle_weight;
 
-    std::cout << comparison_table(table, rows.names, TableFormat::Markdown);
+    std::cout << report::comparison_table(table, rows.names, report::TableFormat::Markdown);
     std::cout << "\nSame handle (" << edit.handle.size() << " vertices), fixed set ("
               << edit.fixed.size() << "), strength field (" << to_string(options.strength.distance)
               << ", " << falloff_name(options.strength.falloff) << ") and soft-constraint weight ("
-              << cell(weight) << ") for every row; metrics as in lapdeform/metrics.h; "
+              << report::cell(weight) << ") for every row; metrics as in lapdeform/metrics.h; "
               << "pose_ms is the median of " << protocol.timed_poses << " solves.\n";
     if (!a.csv.empty())
         outputs.write_stream(a.csv, [&](std::ostream& out) {
-            out << comparison_table(table, rows.names, TableFormat::Csv);
+            out << report::comparison_table(table, rows.names, report::TableFormat::Csv);
         });
     if (!a.json.empty())
-        write_json(outputs, a.json, comparison_json(a.edit.input, edit, options, graph ? &*graph : nullptr,
-                                                   table, rows.names));
+        write_json(outputs, a.json,
+                   report::comparison_json(a.edit.input, edit.file.mesh, compared, options,
+                                           graph ? &*graph : nullptr, table, rows.names));
     if (!a.out_dir.empty())
     {
         Mesh result = edit.file.mesh;

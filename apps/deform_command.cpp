@@ -7,12 +7,12 @@
 #include "graph_options.h"
 #include "output.h"
 #include "picture.h"
-#include "report.h"
 
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/metrics.h>
+#include <lapdeform/report/records.h>
 
 #include <nlohmann/json.hpp>
 
@@ -170,7 +170,8 @@ void run(DeformArguments a, const CLI::App& command)
             {"fixed_count", edit.fixed.size()},
             {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
             {"options", edit_json(options, a, words, edit.transform)},
-            {"graph", deformer.graph() ? graph_json(deformer.graph()->statistics) : nlohmann::json()},
+            {"graph", deformer.graph() ? report::graph_json(deformer.graph()->statistics)
+                                       : nlohmann::json()},
             {"solver",
              {{"backend", to_string(deformer.solver().kind())},
               {"ordering", to_string(deformer.solver().ordering())},
@@ -192,8 +193,9 @@ void run(DeformArguments a, const CLI::App& command)
             {"timings_ms",
              {{"load", edit.load_ms}, {"setup", setup_ms}, {"deform_median", median_ms},
               {"deform", pose_ms}, {"write", write_ms}}},
-            {"metrics", metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
-            {"swept_volume", swept_volume_json(mesh, last, edit.handle, edit.fixed)},
+            {"metrics",
+             report::metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
+            {"swept_volume", report::swept_volume_json(mesh, last, edit.handle, edit.fixed)},
         };
         write_json(outputs, a.report, report);
     }

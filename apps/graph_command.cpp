@@ -9,6 +9,7 @@
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/options/names.h>
 #include <lapdeform/options/option_table.h>
+#include <lapdeform/report/records.h>
 #include <lapdeform/volumetric_graph.h>
 
 #include <charconv>
@@ -104,7 +105,7 @@ void run(const GraphArguments& a)
     log.line("load     " + std::to_string(file.mesh.n_vertices()) + " vertices, " +
              std::to_string(file.mesh.n_faces()) + " faces from " + printable(a.input) + " in " + format_ms(load_ms));
     const GraphStatistics& s = graph.statistics;
-    log.line("graph    " + graph_summary(s));
+    log.line("graph    " + report::graph_summary(s));
     log.line("inner    offset reached " + reached(s.inner) + "; " + std::to_string(s.undone_steps) +
              " steps undone");
     if (s.surface_intersections > 0)

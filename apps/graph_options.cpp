@@ -39,31 +39,4 @@ void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options)
     }
 }
 
-std::string graph_summary(const GraphStatistics& s)
-{
-    return std::to_string(s.surface_points) + " surface, " + std::to_string(s.inner_points) +
-           " inner-shell, " + std::to_string(s.lattice_points) + " lattice, " +
-           std::to_string(s.outer_points) + " outer-shell points; " + std::to_string(s.edges) +
-           " edges; " + std::to_string(s.components) +
-           (s.components == 1 ? " component" : " components") + "; built in " + format_ms(s.build_ms);
-}
-
-nlohmann::json graph_json(const GraphStatistics& s)
-{
-    const auto reached = [](const OffsetReached& r) {
-        return nlohmann::json{{"min", r.min}, {"mean", r.mean}, {"max", r.max}, {"target_mean", r.target_mean}};
-    };
-    return {{"surface_points", s.surface_points},
-            {"inner_points", s.inner_points},
-            {"lattice_points", s.lattice_points},
-            {"outer_points", s.outer_points},
-            {"edges", s.edges},
-            {"components", s.components},
-            {"lattice_spacing", s.lattice_spacing},
-            {"undone_steps", s.undone_steps},
-            {"inner_offset_reached", reached(s.inner)},
-            {"outer_offset_reached", reached(s.outer)},
-            {"build_ms", s.build_ms}};
-}
-
 }  // namespace lapdeform::cli

@@ -1,12 +1,9 @@
 #pragma once
-// The volumetric graph's command-line options for `lapdeform graph`, and its statistics as text.
+// The volumetric graph's command-line options for `lapdeform graph`.
 
 #include <lapdeform/volumetric_graph.h>
 
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
-#include <string>
 
 namespace lapdeform::cli {
 
@@ -14,11 +11,5 @@ namespace lapdeform::cli {
 /// graph"), setting `options`, whose values are the defaults shown in the help. Values that do
 /// not parse are parse errors naming the option; values out of range are `validate`'s to refuse.
 void add_graph_options(CLI::App& cmd, VolumetricGraphOptions& options);
-
-/// "N surface, N inner-shell, N lattice, N outer-shell points; E edges; C components; built in T".
-std::string graph_summary(const GraphStatistics& statistics);
-
-/// The statistics as a report's JSON object.
-nlohmann::json graph_json(const GraphStatistics& statistics);
 
 }  // namespace lapdeform::cli

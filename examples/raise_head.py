@@ -10,4 +10,4 @@ session = lapdeform.Deformer(V, F, weights="cotan", interp="slerp")  # factors p
 session.set_constraints(head, fixed=body)
 for degrees in (-10, -20, -30):                                      # each pose back-substitutes
     V2 = session.deform(rotate=("x", degrees), pivot="centroid")
-print(session.measure(V2, V2[session.handle])["volume_ratio"])
+print(session.measure(V2, V2[session.handle])["volume"])

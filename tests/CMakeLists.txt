@@ -38,8 +38,9 @@ add_executable(lapdeform_tests
   curve_driver_test.cpp
   sel_driver_test.cpp
   errors_test.cpp
+  report_test.cpp
 )
-target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
+target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch lapdeform::report GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 # Some units below the public headers (lib/src/detail) have tests of their own.
 target_include_directories(lapdeform_tests PRIVATE ${PROJECT_SOURCE_DIR}/lib/src)
 target_compile_definitions(lapdeform_tests PRIVATE

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 namespace lapdeform {
@@ -305,6 +306,34 @@ DeformationMetrics measure_deformation(const Mesh& rest, const Positions& deform
     if (edge_count > 0)
         m.edge_distortion_mean = edge_sum / edge_count;
     return m;
+}
+
+const std::vector<MetricColumn>& metric_columns()
+{
+    using M = const DeformationMetrics&;
+    static const std::vector<MetricColumn> columns{
+        {"handle_rms", "RMS handle error / bbox diagonal", [](M m) { return m.handle_error_rms; }},
+        {"handle_max", "max handle error / bbox diagonal", [](M m) { return m.handle_error_max; }},
+        {"detail", "detail residual (clamped-cotangent reference, rotation-aware), relative",
+         [](M m) { return m.detail_residual; }},
+        {"volume", "volume ratio V'/V (n/a: open mesh)",
+         [](M m)
+         { return m.volume_ratio ? *m.volume_ratio : std::numeric_limits<double>::quiet_NaN(); }},
+        {"edge_mean", "mean |l'/l - 1|", [](M m) { return m.edge_distortion_mean; }},
+        {"edge_max", "max |l'/l - 1|", [](M m) { return m.edge_distortion_max; }},
+        {"area_mean", "mean |log A'/A|", [](M m) { return m.area_distortion_mean; }},
+        {"area_max", "max |log A'/A|", [](M m) { return m.area_distortion_max; }},
+        {"angle_deg", "mean angle change, degrees",
+         [](M m) { return m.angle_distortion_mean_degrees; }},
+        {"arap", "ARAP energy / sum w |e|^2", [](M m) { return m.arap_energy; }},
+        {"flipped", "triangles turned over",
+         [](M m) { return static_cast<double>(m.flipped_triangles); }, true},
+        {"collapsed", "triangles of area 0 after the deformation",
+         [](M m) { return static_cast<double>(m.collapsed_triangles); }, true, false},
+        {"negative_cotangent_share", "share of the rest mesh's negative cotangent weights",
+         [](M m) { return m.negative_cotangent_share; }, false, false},
+    };
+    return columns;
 }
 
 }  // namespace lapdeform

@@ -159,22 +159,18 @@ class PyDeformer
     std::unique_ptr<Deformer> session_;
 };
 
+// The metrics under the names of the driver's JSON records (`metric_columns`): counts as int,
+// a metric that does not apply (the volume ratio of an open mesh) as None.
 py::dict metrics_dict(const DeformationMetrics& m)
 {
     py::dict d;
-    d["handle_error_max"] = m.handle_error_max;
-    d["handle_error_rms"] = m.handle_error_rms;
-    d["detail_residual"] = m.detail_residual;
-    d["volume_ratio"] = m.volume_ratio ? py::object(py::float_(*m.volume_ratio)) : py::object(py::none());
-    d["edge_distortion_mean"] = m.edge_distortion_mean;
-    d["edge_distortion_max"] = m.edge_distortion_max;
-    d["area_distortion_mean"] = m.area_distortion_mean;
-    d["area_distortion_max"] = m.area_distortion_max;
-    d["angle_distortion_mean_degrees"] = m.angle_distortion_mean_degrees;
-    d["arap_energy"] = m.arap_energy;
-    d["negative_cotangent_share"] = m.negative_cotangent_share;
-    d["flipped_triangles"] = m.flipped_triangles;
-    d["collapsed_triangles"] = m.collapsed_triangles;
+    for (const MetricColumn& c : metric_columns())
+    {
+        const double v = c.value(m);
+        d[c.name] = std::isnan(v) ? py::object(py::none())
+                    : c.count     ? py::object(py::int_(static_cast<long long>(v)))
+                                  : py::object(py::float_(v));
+    }
     return d;
 }
 

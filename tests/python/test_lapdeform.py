@@ -1,5 +1,6 @@
 """The Python module against the library's mathematics and the driver's results."""
 import ast
+import json
 import os
 import subprocess
 import sys
@@ -191,7 +192,7 @@ def test_compare_measures_every_scheme_as_the_session_does(bar):
     assert rows[1]["options"]["interp"] == "blend"
     # The protocol raises both schemes' weights alike until their handle errors agree.
     assert rows[0]["options"]["handle_weight"] == rows[1]["options"]["handle_weight"]
-    errors = [r["metrics"]["handle_error_rms"] for r in rows]
+    errors = [r["metrics"]["handle_rms"] for r in rows]
     assert abs(errors[0] - errors[1]) <= 1e-3 * diagonal(V)
     # Each row is what a session with its settled options gives.
     for row, scheme in zip(rows, schemes):
@@ -203,8 +204,8 @@ def test_compare_measures_every_scheme_as_the_session_does(bar):
         a = np.radians(30)
         R = np.array([[np.cos(a), -np.sin(a), 0], [np.sin(a), np.cos(a), 0], [0, 0, 1]])
         targets = (V[session.handle] - c) @ R.T + c
-        assert session.measure(X, targets)["handle_error_rms"] == pytest.approx(
-            row["metrics"]["handle_error_rms"], rel=1e-9, abs=EXACT * diagonal(V))
+        assert session.measure(X, targets)["handle_rms"] == pytest.approx(
+            row["metrics"]["handle_rms"], rel=1e-9, abs=EXACT * diagonal(V))
     with pytest.raises(ValueError, match="schemes"):
         lapdeform.compare(V, F, groups["right_end"], schemes=["uniform"])
 
@@ -243,3 +244,23 @@ def test_a_factor_too_large_names_the_keywords(driver, tmp_path):
     for message in refusals:
         assert message.endswith("; it shrinks with constraints='hard' or roi=SEL"), message
         assert "--" not in message, "names a driver flag: " + message
+
+
+def test_measure_names_the_metrics_as_the_driver_records_them(meshes, driver, tmp_path):
+    creature = meshes / "creature.obj"
+    report = tmp_path / "report.json"
+    subprocess.run([str(driver), "deform", str(creature), "-o", str(tmp_path / "out.obj"), "--handle",
+                    "group:head", "--fixed", "group:body", "--rotate", "x:-15", "--report", str(report),
+                    "-q"], check=True)
+    recorded = json.loads(report.read_text(encoding="utf-8"))["metrics"]
+    V, F, groups = lapdeform.read_mesh(str(creature))
+    session = lapdeform.Deformer(V, F)
+    session.set_constraints(groups["head"], fixed=groups["body"])
+    X = session.deform(rotate=("x", -15))
+    measured = session.measure(X, X[session.handle])  # the handle's own positions: no error
+    assert set(measured) == set(recorded)
+    for key, value in recorded.items():
+        assert type(measured[key]) is type(value), key  # counts are ints in both
+        if not key.startswith("handle_"):
+            assert measured[key] == pytest.approx(value, rel=1e-9, abs=1e-12), key
+    assert measured["handle_rms"] == 0.0

@@ -63,6 +63,24 @@ struct DeformationMetrics
                                   ///< deformation: left out of the area distortion and the flips
 };
 
+/// One measure of `DeformationMetrics` under the name every front end gives it: the key of the
+/// driver's JSON records and of the Python module's dicts, and the column of comparison tables.
+struct MetricColumn
+{
+    const char* name;     ///< "handle_rms", …; unique among `metric_columns()`
+    const char* meaning;  ///< its unit or normalisation, in a few words
+    double (*value)(const DeformationMetrics&);  ///< the measure; NaN where it does not apply
+                                                 ///< (the volume ratio of an open mesh)
+    bool count = false;     ///< an integer count of triangles (`value` is exact); default false
+    bool tabulated = true;  ///< a column of comparison tables (false: in records only); default
+                            ///< true
+};
+
+/// Every field of `DeformationMetrics` once: first the columns of comparison tables, in the
+/// order they show them (handle_rms, handle_max, detail, volume, edge_mean, edge_max,
+/// area_mean, area_max, angle_deg, arap, flipped), then collapsed and negative_cotangent_share.
+const std::vector<MetricColumn>& metric_columns();
+
 /// The angles of triangle (p0, p1, p2) at its corners, each as atan2(‖u × v‖, u·v) of the two
 /// sides u, v leaving the corner (accurate for angles near 0 and π, unlike acos).
 /// \return {∠p0, ∠p1, ∠p2} in radians, in [0, π]; an angle at a zero-length side is 0.

@@ -1,21 +1,31 @@
-#include "compare_table.h"
+#include <lapdeform/report/comparison.h>
 
-#include "arguments.h"
-#include "graph_options.h"
-#include "report.h"
+#include <lapdeform/report/records.h>
 
+#include <lapdeform/errors.h>
 #include <lapdeform/options/names.h>
-
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <sstream>
 
-namespace lapdeform::cli {
+namespace lapdeform::report {
+
+namespace {
+
+void check_names(const char* function, const ComparisonTable& table,
+                 const std::vector<std::string>& names)
+{
+    if (names.size() != table.rows.size())
+        throw InvalidInput(std::string(function) + ": " + std::to_string(names.size()) +
+                           " names for " + std::to_string(table.rows.size()) + " rows");
+}
+
+}  // namespace
 
 std::string comparison_table(const ComparisonTable& table, const std::vector<std::string>& names,
                              TableFormat format)
 {
+    check_names("comparison_table", table, names);
     const bool markdown = format == TableFormat::Markdown;
     const auto value = [markdown](double v) {
         if (markdown)
@@ -33,8 +43,9 @@ std::string comparison_table(const ComparisonTable& table, const std::vector<std
         return text + (markdown ? " |\n" : "\n");
     };
     std::vector<std::string> header{"scheme", "interp", "method"};
-    for (const auto& c : metric_columns())
-        header.emplace_back(c.name);
+    for (const MetricColumn& c : metric_columns())
+        if (c.tabulated)
+            header.emplace_back(c.name);
     header.insert(header.end(), {"setup_ms", "pose_ms"});
     std::string text = line(header);
     if (markdown)
@@ -49,35 +60,45 @@ std::string comparison_table(const ComparisonTable& table, const std::vector<std
         const ComparisonRow& row = table.rows[r];
         std::vector<std::string> cells{names[r], std::string(to_string(row.options.interpolation)),
                                        std::string(to_string(row.options.method))};
-        for (const auto& c : metric_columns())
-            cells.push_back(value(c.value(row.metrics)));
+        for (const MetricColumn& c : metric_columns())
+            if (c.tabulated)
+                cells.push_back(value(c.value(row.metrics)));
         cells.insert(cells.end(), {value(row.setup_ms), value(row.pose_ms)});
         text += line(cells);
     }
     return text;
 }
 
-nlohmann::json comparison_json(const std::string& input, const Edit& edit, const DeformationOptions& options,
+nlohmann::json comparison_json(const std::string& input, const Mesh& rest,
+                               const ComparisonEdit& edit, const DeformationOptions& options,
                                const VolumetricGraph* graph, const ComparisonTable& table,
                                const std::vector<std::string>& names)
 {
+    check_names("comparison_json", table, names);
+    if (table.rows.empty())
+        throw InvalidInput("comparison_json: the table has no row");
     nlohmann::json rows = nlohmann::json::array();
     for (std::size_t r = 0; r < table.rows.size(); ++r)
     {
         const ComparisonRow& row = table.rows[r];
+        if (row.positions.rows() != static_cast<Eigen::Index>(rest.n_vertices()))
+            throw InvalidInput("comparison_json: row " + std::to_string(r) +
+                               " holds no positions (ComparisonOptions::keep_positions)");
         rows.push_back({{"scheme", names[r]},
                         {"interp", to_string(row.options.interpolation)},
                         {"method", to_string(row.options.method)},
                         {"metrics", metrics_json(row.metrics)},
-                        {"swept_volume", swept_volume_json(edit.file.mesh, row.positions, edit.handle, edit.fixed)},
+                        {"swept_volume",
+                         swept_volume_json(rest, row.positions, edit.handle, edit.fixed)},
                         {"timings_ms", {{"setup", row.setup_ms}, {"pose", row.pose_ms}}}});
     }
-    nlohmann::json record = {{"input", input},
-                             {"vertices", edit.file.mesh.n_vertices()},
-                             {"handle_count", edit.handle.size()},
-                             {"fixed_count", edit.fixed.size()},
-                             {"graph", graph != nullptr ? graph_json(graph->statistics) : nlohmann::json()},
-                             {"rows", rows}};
+    nlohmann::json record = {
+        {"input", input},
+        {"vertices", rest.n_vertices()},
+        {"handle_count", edit.handle.size()},
+        {"fixed_count", edit.fixed.size()},
+        {"graph", graph != nullptr ? graph_json(graph->statistics) : nlohmann::json()},
+        {"rows", rows}};
     // The options every row shares, as `options_json` records them; the handle weight is the one
     // the rows settled on.
     DeformationOptions shared = options;
@@ -89,4 +110,4 @@ nlohmann::json comparison_json(const std::string& input, const Edit& edit, const
     return record;
 }
 
-}  // namespace lapdeform::cli
+}  // namespace lapdeform::report

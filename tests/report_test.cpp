@@ -1,0 +1,384 @@
+// lapdeform::report: the records and tables of the library's results, on hand-built values and
+// small meshes whose answers are known.
+
+#include "test_meshes.h"
+
+#include <lapdeform/errors.h>
+#include <lapdeform/metrics.h>
+#include <lapdeform/options/option_table.h>
+#include <lapdeform/report/comparison.h>
+#include <lapdeform/report/mesh_check.h>
+#include <lapdeform/report/records.h>
+#include <lapdeform/timing.h>
+#include <lapdeform/validation.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace lapdeform {
+namespace {
+
+constexpr double kExact = 1e-12;  // sums of a few products of small integers
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Metrics whose every field differs from the others, so that a column reading the wrong field
+// shows.
+DeformationMetrics distinct_metrics()
+{
+    DeformationMetrics m;
+    m.handle_error_rms = 0.125;
+    m.handle_error_max = 0.25;
+    m.detail_residual = 0.5;
+    m.volume_ratio = 0.75;
+    m.edge_distortion_mean = 1.5;
+    m.edge_distortion_max = 2.5;
+    m.area_distortion_mean = 3.5;
+    m.area_distortion_max = 4.5;
+    m.angle_distortion_mean_degrees = 5.5;
+    m.arap_energy = 6.5;
+    m.negative_cotangent_share = 0.0625;
+    m.flipped_triangles = 7;
+    m.collapsed_triangles = 8;
+    return m;
+}
+
+// The closed tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), outward-oriented: volume 1/6.
+Mesh tetrahedron()
+{
+    return test::make_mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}},
+                           {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}});
+}
+
+TEST(MetricColumns, NamesAreUniqueAndEachReadsItsOwnField)
+{
+    const DeformationMetrics m = distinct_metrics();
+    std::set<std::string> names;
+    std::set<double> values;
+    bool tabulated = true;
+    for (const MetricColumn& c : metric_columns())
+    {
+        EXPECT_TRUE(names.insert(c.name).second) << c.name;
+        EXPECT_TRUE(values.insert(c.value(m)).second) << c.name << " reads another's field";
+        EXPECT_FALSE(c.tabulated && !tabulated) << c.name << ": the table's columns come first";
+        tabulated = c.tabulated;
+        EXPECT_NE(std::string(c.meaning), "");
+    }
+    EXPECT_EQ(names.size(), 13u) << "every field of DeformationMetrics once";
+    EXPECT_EQ(metric_columns().front().value(m), m.handle_error_rms);
+}
+
+TEST(MetricColumns, VolumeOfAnOpenMeshIsNaN)
+{
+    DeformationMetrics m = distinct_metrics();
+    m.volume_ratio.reset();
+    for (const MetricColumn& c : metric_columns())
+        EXPECT_EQ(std::isnan(c.value(m)), std::string(c.name) == "volume") << c.name;
+}
+
+TEST(MetricsJson, KeysAreTheTableNamesAndValuesItsValues)
+{
+    const DeformationMetrics m = distinct_metrics();
+    const nlohmann::json j = report::metrics_json(m);
+    ASSERT_EQ(j.size(), metric_columns().size());
+    for (const MetricColumn& c : metric_columns())
+    {
+        ASSERT_TRUE(j.contains(c.name)) << c.name;
+        EXPECT_EQ(j[c.name].get<double>(), c.value(m)) << c.name;
+        EXPECT_EQ(j[c.name].is_number_integer(), c.count) << c.name;
+    }
+    EXPECT_EQ(j["flipped"], 7);
+    EXPECT_EQ(j["collapsed"], 8);
+    EXPECT_EQ(j["volume"], 0.75);
+
+    DeformationMetrics open = m;
+    open.volume_ratio.reset();
+    EXPECT_TRUE(report::metrics_json(open)["volume"].is_null());
+}
+
+TEST(Cell, FiveSignificantDigitsAndNaAsNotApplicable)
+{
+    EXPECT_EQ(report::cell(1.0 / 3.0), "0.33333");
+    EXPECT_EQ(report::cell(123456.0), "1.2346e+05");
+    EXPECT_EQ(report::cell(0.0), "0");
+    EXPECT_EQ(report::cell(kNaN), "n/a");
+}
+
+TEST(SweptVolumeJson, ScalingAboutAVertexSweepsNothingThroughItsPlane)
+{
+    // Scaling by k about the origin sweeps (k³ − 1) p₀ · (p₁ × p₂) / 6 per face: zero for every
+    // face through the origin, so the whole change (k³ − 1) V is the far face's, which is free.
+    const Mesh mesh = tetrahedron();
+    const double k = 2.0;
+    const Positions scaled = k * positions(mesh);
+    const nlohmann::json j = report::swept_volume_json(mesh, scaled, {0, 1, 2}, {3});
+    EXPECT_NEAR(j["handle"].get<double>(), 0.0, kExact);
+    EXPECT_NEAR(j["fixed"].get<double>(), 0.0, kExact);
+    EXPECT_NEAR(j["free"].get<double>(), k * k * k - 1.0, kExact);
+}
+
+TEST(SweptVolumeJson, TranslationSweepsAreaTimesNormalMotion)
+{
+    // Translating by t sweeps A_f n_f · t: the base (area ½, normal −z) sweeps −½ for t = +z,
+    // the volume V = 1/6 is unchanged, so the other faces sweep +½.
+    const Mesh mesh = tetrahedron();
+    Positions moved = positions(mesh);
+    moved.col(2).array() += 1.0;
+    const nlohmann::json j = report::swept_volume_json(mesh, moved, {0, 1, 2}, {});
+    EXPECT_NEAR(j["handle"].get<double>(), -3.0, kExact);
+    EXPECT_NEAR(j["free"].get<double>(), 3.0, kExact);
+    EXPECT_NEAR(j["fixed"].get<double>(), 0.0, kExact);
+}
+
+TEST(SweptVolumeJson, OpenMeshHasNone)
+{
+    const Mesh mesh = test::right_triangle();
+    EXPECT_TRUE(report::swept_volume_json(mesh, positions(mesh), {0}, {1}).is_null());
+}
+
+TEST(OptionsJson, RecordsEveryPrintedOptionAsTheTablePrintsIt)
+{
+    const DeformationOptions o = DeformationOptions::report();
+    const nlohmann::json j = report::options_json(o);
+    std::size_t printed = 0;
+    for (const options::OptionSpec& s : options::option_table())
+    {
+        if (!s.print)
+            continue;
+        ++printed;
+        const nlohmann::json& v = j.at(std::string(s.key));
+        const std::string text = s.print(o);
+        switch (s.kind)
+        {
+        case options::ValueKind::Switch: EXPECT_EQ(v.get<bool>(), text == "true") << s.key; break;
+        case options::ValueKind::Real:
+            EXPECT_EQ(v.get<double>(), options::parse_number(s.flag, text)) << s.key;
+            break;
+        case options::ValueKind::Integer: EXPECT_EQ(v.get<int>(), std::stoi(text)) << s.key; break;
+        default: EXPECT_EQ(v.get<std::string>(), text) << s.key;
+        }
+    }
+    EXPECT_EQ(j.size(), printed);
+    EXPECT_EQ(j.at("weights"), "uniform") << "the report's system";
+}
+
+TEST(GraphRecords, SummaryAndJsonNameTheCounts)
+{
+    GraphStatistics s;
+    s.surface_points = 10;
+    s.inner_points = 4;
+    s.lattice_points = 3;
+    s.outer_points = 2;
+    s.edges = 50;
+    s.components = 1;
+    s.lattice_spacing = 0.5;
+    s.inner = {0.1, 0.2, 0.3, 0.25};
+    s.build_ms = 12.5;
+    EXPECT_EQ(report::graph_summary(s), "10 surface, 4 inner-shell, 3 lattice, 2 outer-shell "
+                                        "points; 50 edges; 1 component; built in " +
+                                            format_ms(12.5));
+    s.components = 2;
+    EXPECT_NE(report::graph_summary(s).find("; 2 components;"), std::string::npos);
+    const nlohmann::json j = report::graph_json(s);
+    EXPECT_EQ(j["surface_points"], 10);
+    EXPECT_EQ(j["edges"], 50);
+    EXPECT_EQ(j["lattice_spacing"], 0.5);
+    EXPECT_EQ(j["inner_offset_reached"]["mean"], 0.2);
+    EXPECT_EQ(j["inner_offset_reached"]["target_mean"], 0.25);
+    EXPECT_EQ(j["build_ms"], 12.5);
+}
+
+// Two rows: the first with every metric, the second of an open mesh (no volume ratio).
+ComparisonTable two_rows()
+{
+    ComparisonTable table;
+    ComparisonRow a;
+    a.metrics = distinct_metrics();
+    a.options.interpolation = Interpolation::Slerp;
+    a.options.method = Method::Surface;
+    a.setup_ms = 2.0;
+    a.pose_ms = 0.5;
+    ComparisonRow b = a;
+    b.metrics.volume_ratio.reset();
+    b.options.interpolation = Interpolation::MatrixBlend;
+    b.options.method = Method::Volumetric;
+    b.setup_ms = 1.0 / 3.0;
+    table.rows = {a, b};
+    return table;
+}
+
+const char* const kHeader = "scheme,interp,method,handle_rms,handle_max,detail,volume,edge_mean,"
+                            "edge_max,area_mean,area_max,angle_deg,arap,flipped,setup_ms,pose_ms\n";
+
+TEST(ComparisonTable, CsvHasTenDigitsAndEmptyCellsForNa)
+{
+    const std::string csv =
+        report::comparison_table(two_rows(), {"cotan", "uniform"}, report::TableFormat::Csv);
+    EXPECT_EQ(csv, std::string(kHeader) +
+                       "cotan,slerp,surface,0.125,0.25,0.5,0.75,1.5,2.5,3.5,4.5,5.5,6.5,7,2,0.5\n"
+                       "uniform,blend,vgl,0.125,0.25,0.5,,1.5,2.5,3.5,4.5,5.5,6.5,7,"
+                       "0.3333333333,0.5\n");
+}
+
+TEST(ComparisonTable, MarkdownHasARuleAndFiveDigitCells)
+{
+    const std::string md =
+        report::comparison_table(two_rows(), {"cotan", "uniform"}, report::TableFormat::Markdown);
+    std::string header = kHeader;
+    header.pop_back();
+    for (std::size_t at; (at = header.find(',')) != std::string::npos;)
+        header.replace(at, 1, " | ");
+    std::string rule = "|---|---|---|";
+    for (int k = 0; k < 13; ++k)  // 11 metric columns and 2 timings, right-aligned
+        rule += "---:|";
+    EXPECT_EQ(md, "| " + header + " |\n" + rule + "\n" +
+                      "| cotan | slerp | surface | 0.125 | 0.25 | 0.5 | 0.75 | 1.5 | 2.5 | 3.5 | "
+                      "4.5 | 5.5 | 6.5 | 7 | 2 | 0.5 |\n"
+                      "| uniform | blend | vgl | 0.125 | 0.25 | 0.5 | n/a | 1.5 | 2.5 | 3.5 | "
+                      "4.5 | 5.5 | 6.5 | 7 | 0.33333 | 0.5 |\n");
+}
+
+TEST(ComparisonTable, RefusesNamesThatAreNotOnePerRow)
+{
+    EXPECT_THROW(report::comparison_table(two_rows(), {"cotan"}, report::TableFormat::Csv),
+                 InvalidInput);
+}
+
+TEST(ComparisonJson, RowsCarryTheirNamesMetricsSweepsAndTheSettledWeight)
+{
+    const Mesh mesh = tetrahedron();
+    ComparisonTable table = two_rows();
+    table.rows[0].options.handle_weight = 100.0;
+    for (ComparisonRow& row : table.rows)
+        row.positions = positions(mesh);  // at rest: nothing swept
+    ComparisonEdit edit;
+    edit.handle = {3};
+    edit.fixed = {0, 1};
+    const nlohmann::json j = report::comparison_json("tet.obj", mesh, edit, DeformationOptions{},
+                                                     nullptr, table, {"cotan", "uniform"});
+    EXPECT_EQ(j["input"], "tet.obj");
+    EXPECT_EQ(j["vertices"], 4);
+    EXPECT_EQ(j["handle_count"], 1);
+    EXPECT_EQ(j["fixed_count"], 2);
+    EXPECT_TRUE(j["graph"].is_null());
+    EXPECT_EQ(j["handle_weight"], 100.0) << "the first row's, which every row settled on";
+    EXPECT_EQ(j["solver"], report::options_json(DeformationOptions{})["solver"]);
+    ASSERT_EQ(j["rows"].size(), 2u);
+    EXPECT_EQ(j["rows"][1]["scheme"], "uniform");
+    EXPECT_EQ(j["rows"][1]["interp"], "blend");
+    EXPECT_EQ(j["rows"][1]["method"], "vgl");
+    EXPECT_EQ(j["rows"][0]["metrics"], report::metrics_json(table.rows[0].metrics));
+    EXPECT_TRUE(j["rows"][1]["metrics"]["volume"].is_null());
+    EXPECT_EQ(j["rows"][0]["swept_volume"]["free"], 0.0);
+    EXPECT_EQ(j["rows"][1]["timings_ms"]["pose"], 0.5);
+
+    table.rows[1].positions.resize(0, 3);  // not kept
+    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, {}, nullptr, table,
+                                         {"cotan", "uniform"}),
+                 InvalidInput);
+    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, {}, nullptr, ComparisonTable{}, {}),
+                 InvalidInput);
+}
+
+// Two triangles making the unit square, and a vertex no face uses: one isolated vertex (a
+// warning) and one boundary loop of four edges (a note).
+MeshFile square_with_isolated_vertex()
+{
+    MeshFile file;
+    file.mesh = test::make_mesh({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 2, 0}},
+                                {{0, 1, 2}, {0, 2, 3}});
+    file.file_vertices = 5;
+    file.notices = {"1 polygon triangulated"};
+    return file;
+}
+
+TEST(MeshCheck, ExampleFieldsFollowTheFindingKinds)
+{
+    EXPECT_TRUE(report::example_fields(FindingKind::EmptyMesh).empty());
+    const auto edge = report::example_fields(FindingKind::NonManifoldEdges);
+    ASSERT_EQ(edge.size(), 3u);
+    EXPECT_EQ(std::string(edge[2]), "faces");
+    EXPECT_EQ(report::example_json(FindingKind::NonManifoldEdges, {4, 9, 3}),
+              nlohmann::json({{"vertices", {4, 9}}, {"faces", 3}}));
+    EXPECT_EQ(report::example_json(FindingKind::InconsistentOrientation, {4, 9}),
+              nlohmann::json({4, 9}));
+    EXPECT_EQ(report::example_json(FindingKind::DuplicateFaces, {4, 1}),
+              nlohmann::json({{"face", 4}, {"earlier_face", 1}}));
+
+    Finding f;
+    f.kind = FindingKind::NonManifoldEdges;
+    f.count = 3;
+    f.examples = {{5, 9, 3}, {6, 7, 4}};
+    EXPECT_EQ(report::example_text(f), " — e.g. edge 5-9 (faces 3); edge 6-7 (faces 4); …");
+    f.kind = FindingKind::DuplicateFaces;
+    f.count = 1;
+    f.examples = {{4, 1}};
+    EXPECT_EQ(report::example_text(f), " — e.g. face 4 (earlier_face 1)");
+    f.examples.clear();
+    EXPECT_EQ(report::example_text(f), "");
+}
+
+TEST(MeshCheck, TextNamesCountsBoundsNoticesAndFindings)
+{
+    const MeshFile file = square_with_isolated_vertex();
+    const MeshReport found = validate_mesh(file);
+    ASSERT_EQ(found.count(FindingKind::IsolatedVertices), 1u);
+    ASSERT_EQ(found.find(FindingKind::IsolatedVertices)->severity, Severity::Warning);
+    EXPECT_EQ(report::bounds_text(found), "[0, 0, 0] to [2, 2, 0], diagonal 2.82843");
+
+    std::string expected = "mesh     square.obj: 5 vertices, 2 faces, 5 edges, 1 component(s), "
+                           "1 boundary loop(s)\n"
+                           "bounds   [0, 0, 0] to [2, 2, 0], diagonal 2.82843\n"
+                           "read     1 polygon triangulated\n";
+    for (const Finding& f : found.findings)
+    {
+        std::string severity(to_string(f.severity));
+        severity.resize(8, ' ');
+        expected += severity + " " + std::string(to_string(f.kind)) + ": " + f.message +
+                    report::example_text(f) + "\n";
+    }
+    EXPECT_NE(expected.find("isolated_vertices: "), std::string::npos) << expected;
+    EXPECT_NE(expected.find(" — e.g. vertex 4\n"), std::string::npos) << expected;
+    EXPECT_EQ(report::check_text("square.obj", file, found), expected + "result   deformable\n");
+    EXPECT_FALSE(report::check_fails(found));
+
+    const report::CheckOptions strict{true};
+    EXPECT_TRUE(report::check_fails(found, strict)) << "the isolated vertex is a warning";
+    EXPECT_EQ(report::check_text("square.obj", file, found, strict),
+              expected + "result   deformable (failed: --strict and warnings)\n");
+}
+
+TEST(MeshCheck, JsonRecordsWhatTheTextSays)
+{
+    const MeshFile file = square_with_isolated_vertex();
+    const MeshReport found = validate_mesh(file);
+    const nlohmann::json j = report::check_json("square.obj", file, found);
+    EXPECT_EQ(j["input"], "square.obj");
+    EXPECT_EQ(j["vertices"], 5);
+    EXPECT_EQ(j["faces"], 2);
+    EXPECT_EQ(j["edges"], 5);
+    EXPECT_EQ(j["boundary_loops"], 1);
+    EXPECT_EQ(j["bounding_box"]["max"], nlohmann::json({2.0, 2.0, 0.0}));
+    EXPECT_EQ(j["notices"], nlohmann::json({"1 polygon triangulated"}));
+    EXPECT_TRUE(j["deformable"].get<bool>());
+    EXPECT_TRUE(j["passed"].get<bool>());
+    EXPECT_FALSE(report::check_json("square.obj", file, found, {true})["passed"].get<bool>());
+    ASSERT_EQ(j["findings"].size(), found.findings.size());
+    bool isolated = false;
+    for (const nlohmann::json& f : j["findings"])
+        if (f["kind"] == "isolated_vertices")
+        {
+            isolated = true;
+            EXPECT_EQ(f["severity"], "warning");
+            EXPECT_EQ(f["count"], 1);
+            EXPECT_EQ(f["examples"], nlohmann::json::parse(R"([{"vertex": 4}])"));
+        }
+    EXPECT_TRUE(isolated);
+}
+
+}  // namespace
+}  // namespace lapdeform
