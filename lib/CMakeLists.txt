@@ -37,6 +37,7 @@ add_library(lapdeform
   src/curve_deformer.cpp
   src/detail/constrained_system.cpp
   src/detail/cubic.cpp
+  src/detail/quadric_collapse.cpp
   src/detail/rotation_refinement.cpp
   src/detail/shortest_paths.cpp
   src/detail/signed_volume.cpp

@@ -34,6 +34,7 @@ add_executable(lapdeform_tests
   volume_constraint_test.cpp
   graph_driver_test.cpp
   cubic_test.cpp
+  quadric_collapse_test.cpp
   curve_test.cpp
   curve_driver_test.cpp
   sel_driver_test.cpp

@@ -3,14 +3,10 @@
 // (lapdeform/volumetric_graph.h describes the construction).
 
 #include "detail/graph_shell.h"
+#include "detail/quadric_collapse.h"
 
 #include <lapdeform/errors.h>
 
-#include <OpenMesh/Tools/Decimater/DecimaterT.hh>
-#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
-#include <OpenMesh/Tools/Decimater/ModEdgeLengthT.hh>
-#include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
-#include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 
 #include <algorithm>
 #include <cmath>
@@ -72,47 +68,17 @@ VertexFaces::VertexFaces(int n, const std::vector<Triangle>& triangles) : start(
 
 SimplifiedSurface simplified_surface(const Mesh& mesh, int vertices)
 {
-    using Decimater = OpenMesh::Decimater::DecimaterT<Mesh>;
-    Mesh copy = mesh;
-    // The normal-flipping module compares face normals before and after a collapse.
-    copy.request_face_normals();
-    copy.update_face_normals();
-    Decimater decimater(copy);
-    OpenMesh::Decimater::ModQuadricT<Mesh>::Handle quadric;
-    OpenMesh::Decimater::ModNormalFlippingT<Mesh>::Handle no_flips;
-    OpenMesh::Decimater::ModAspectRatioT<Mesh>::Handle no_slivers;
-    OpenMesh::Decimater::ModEdgeLengthT<Mesh>::Handle no_long_edges;
-    decimater.add(quadric);
-    decimater.add(no_flips);
-    decimater.add(no_slivers);
-    decimater.add(no_long_edges);
-    decimater.module(quadric).unset_max_err();
-    const double mean = mean_edge_length(mesh);
+    CollapseLimits limits;
     const double ratio = static_cast<double>(mesh.n_vertices()) / std::max(vertices, 1);
-    decimater.module(no_long_edges).set_edge_length(2.0 * mean * std::sqrt(ratio));
-    decimater.initialize();
-    decimater.decimate_to(static_cast<std::size_t>(std::max(vertices, 0)));
+    limits.max_edge_length = 2.0 * mean_edge_length(mesh) * std::sqrt(ratio);
+    const Collapsed collapsed = quadric_collapse(positions(mesh), triangles_of(mesh), std::max(vertices, 0), limits);
 
-    // A fresh mesh of the remaining vertices in their original order (garbage collection would
-    // move the last vertices into the holes).
     SimplifiedSurface simplified;
-    std::vector<int> index(mesh.n_vertices(), -1);
-    for (const auto v : copy.vertices())
-        if (!copy.status(v).deleted())
-        {
-            index[v.idx()] = static_cast<int>(simplified.original.size());
-            simplified.original.push_back(v.idx());
-            simplified.mesh.add_vertex(copy.point(v));
-        }
-    std::vector<Mesh::VertexHandle> corners;
-    for (const auto f : copy.faces())
-        if (!copy.status(f).deleted())
-        {
-            corners.clear();
-            for (const auto v : copy.fv_range(f))
-                corners.emplace_back(index[v.idx()]);
-            simplified.mesh.add_face(corners);
-        }
+    simplified.original = collapsed.kept;
+    for (int v : collapsed.kept)
+        simplified.mesh.add_vertex(mesh.point(Mesh::VertexHandle(v)));
+    for (const Triangle& t : collapsed.triangles)
+        simplified.mesh.add_face(Mesh::VertexHandle(t[0]), Mesh::VertexHandle(t[1]), Mesh::VertexHandle(t[2]));
     return simplified;
 }
 

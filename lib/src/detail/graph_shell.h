@@ -48,12 +48,13 @@ struct SimplifiedSurface
 };
 
 // `mesh` simplified by halfedge collapses in the order of their quadric error (Garland & Heckbert
-// 1997; OpenMesh's Decimater) until it has at most `vertices` vertices or no collapse is
-// allowed. Refused: collapses that would flip a face, leave the worst aspect ratio of the faces
-// around worse than before and above 5 (OpenMesh's measure), or collapse an edge longer than 2·√(n / vertices) mean edge lengths (without the last two, the
-// quadric empties flat parts first, into a few long triangles). A halfedge collapse keeps the position of
-// the vertex it keeps, so the copy's vertices lie on the surface; collapses keep the topology,
-// so every connected part stays one closed part.
+// 1997; quadric_collapse.h) until it has at most `vertices` vertices or no collapse is allowed.
+// Refused: collapses that would flip a face, leave the worst aspect ratio of the faces around
+// worse than before and above 5, or collapse an edge longer than 2·√(n / vertices) mean edge
+// lengths (without the last two, the quadric empties flat parts first, into a few long
+// triangles). A halfedge collapse keeps the position of the vertex it keeps, so the copy's
+// vertices lie on the surface; collapses keep the topology, so every connected part stays one
+// closed part.
 SimplifiedSurface simplified_surface(const Mesh& mesh, int vertices);
 
 // Angle-weighted vertex normals (Thürmer & Wüthrich 1998), turned outward by each vertex's
