@@ -66,7 +66,8 @@ find_path(CHOLMOD_INCLUDE_DIR suitesparse/cholmod.h)
 find_library(CHOLMOD_LIBRARY cholmod)
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse)  # as Eigen's UmfPackSupport includes it
 find_library(UMFPACK_LIBRARY umfpack)
-if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_INCLUDE_DIR AND UMFPACK_LIBRARY)
+find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig)  # its allocator is set (cholmod_factor.cpp)
+if(CHOLMOD_INCLUDE_DIR AND CHOLMOD_LIBRARY AND UMFPACK_INCLUDE_DIR AND UMFPACK_LIBRARY AND SUITESPARSECONFIG_LIBRARY)
   set(cholmod_found ON)
 else()
   set(cholmod_found OFF)
@@ -79,7 +80,7 @@ if(LAPDEFORM_WITH_CHOLMOD)
   target_sources(lapdeform PRIVATE src/detail/cholmod_factor.cpp)
   target_include_directories(lapdeform SYSTEM PRIVATE ${CHOLMOD_INCLUDE_DIR} ${UMFPACK_INCLUDE_DIR})
   # Full paths, so the installed package links them too (the static library needs them).
-  target_link_libraries(lapdeform PRIVATE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY})
+  target_link_libraries(lapdeform PRIVATE ${UMFPACK_LIBRARY} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY})
   # libgomp, the OpenMP runtime CHOLMOD runs on, whatever the compiler's own: its loops are kept
   # on the calling thread through it (src/detail/cholmod_factor.cpp).
   find_library(GOMP_LIBRARY NAMES libgomp.so.1)  # not "gomp": LLVM ships a libgomp.so that is its libomp

@@ -6,11 +6,16 @@
 
 #include <suitesparse/cholmod.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <string>
@@ -173,6 +178,75 @@ class SerialOpenMP
 constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
 constexpr int kReserveOrder = 256;  // small: any supernodal factorisation calls the BLAS
 
+// SuiteSparse's allocations of this size or more (a large factor's values, its update
+// matrices) are backed by transparent huge pages where the kernel gives them on request (its
+// `madvise` mode): the supernodal factorisation's dense kernels sweep these blocks, and on
+// 4 KiB pages their TLB misses cost a large share of it (docs/vgl.md measures it). The advice
+// changes no value and no size; where the kernel has no huge pages it is ignored.
+constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
+constexpr std::size_t kAdvisedBytes = 16 * kHugePage;
+
+// The allocator SuiteSparse had before ours, which ours calls.
+struct Allocator
+{
+    void* (*malloc)(std::size_t);
+    void* (*calloc)(std::size_t, std::size_t);
+    void* (*realloc)(void*, std::size_t);
+};
+Allocator previous{};
+
+void advise_huge_pages(void* block, std::size_t bytes)
+{
+#ifdef MADV_HUGEPAGE
+    if (block == nullptr || bytes < kAdvisedBytes)
+        return;
+    const auto start = reinterpret_cast<std::uintptr_t>(block);
+    const std::uintptr_t begin = (start + kHugePage - 1) & ~(kHugePage - 1);
+    const std::uintptr_t end = (start + bytes) & ~(kHugePage - 1);
+    if (end > begin)
+        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice: a refusal changes nothing
+#else
+    (void)block, (void)bytes;
+#endif
+}
+
+void* advised_malloc(std::size_t bytes)
+{
+    void* block = previous.malloc(bytes);
+    advise_huge_pages(block, bytes);
+    return block;
+}
+
+void* advised_calloc(std::size_t count, std::size_t size)
+{
+    void* block = previous.calloc(count, size);
+    if (size != 0 && count <= SIZE_MAX / size)
+        advise_huge_pages(block, count * size);
+    return block;
+}
+
+void* advised_realloc(void* old, std::size_t bytes)
+{
+    void* block = previous.realloc(old, bytes);
+    advise_huge_pages(block, bytes);
+    return block;
+}
+
+// Routes SuiteSparse's allocations through the advising ones, once per process and before the
+// library's first CHOLMOD call; an allocator installed before (by the program) stays the one
+// that allocates.
+void advise_suitesparse_allocations()
+{
+    static std::once_flag installed;
+    std::call_once(installed, [] {
+        previous = {SuiteSparse_config.malloc_func, SuiteSparse_config.calloc_func,
+                    SuiteSparse_config.realloc_func};
+        SuiteSparse_config.malloc_func = advised_malloc;
+        SuiteSparse_config.calloc_func = advised_calloc;
+        SuiteSparse_config.realloc_func = advised_realloc;
+    });
+}
+
 // The room an unpacked simplicial factor gets beyond the analysis's count, from CHOLMOD's
 // defaults (cholmod_common's grow0 = 1.2 times its columns' room, each grow1 = 1.2 times its
 // count plus grow2 = 5 entries): 1.44·nnz(L) + 6n.
@@ -201,6 +275,7 @@ void reserve_blas_buffer()
             A.insert(j + 1, j) = -1.0;
     }
     A.makeCompressed();
+    advise_suitesparse_allocations();
     cholmod_common c{};
     cholmod_start(&c);
     c.supernodal = CHOLMOD_SUPERNODAL;
@@ -312,6 +387,7 @@ struct CholmodFactor::State
   private:
     void start()
     {
+        advise_suitesparse_allocations();
         common = cholmod_common{};
         api->start(&common);
         common.supernodal = supernodal_;
