@@ -6,81 +6,27 @@
 #include "edit.h"
 #include "output.h"
 
-#include <lapdeform/deformation.h>
+#include <lapdeform/benchmark.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/options/names.h>
+#include <lapdeform/selection.h>
 
-#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
-#include <sys/resource.h>
-#include <unistd.h>
-
-#include <algorithm>
 #include <cstdio>
-#include <fstream>
-#include <iostream>
 #include <memory>
 
 namespace lapdeform::cli {
 
 namespace {
 
-// Beyond these a run is a mistake in the arguments, not a measurement.
-constexpr int kMaxPoses = 10000;
-constexpr int kMaxRepetitions = 1000;
-
 struct BenchArguments
 {
     EditArguments edit;
-    int poses = 5;
-    int repetitions = 3;
+    int poses = BenchmarkOptions{}.poses;
+    int repetitions = BenchmarkOptions{}.repetitions;
     std::string json;
 };
-
-constexpr double kKiBPerMiB = 1024.0;
-
-// The process's peak resident set so far, in MiB (Linux reports ru_maxrss in KiB).
-double peak_rss_mib()
-{
-    rusage usage{};
-    getrusage(RUSAGE_SELF, &usage);
-    return static_cast<double>(usage.ru_maxrss) / kKiBPerMiB;
-}
-
-// The process's resident set now, in MiB; the peak so far where /proc is not available.
-double current_rss_mib()
-{
-    std::ifstream statm("/proc/self/statm");
-    long long total_pages = 0, resident_pages = 0;
-    if (!(statm >> total_pages >> resident_pages))
-        return peak_rss_mib();
-    return static_cast<double>(resident_pages) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
-           (kKiBPerMiB * kKiBPerMiB);
-}
-
-struct Spread
-{
-    double median, min, max;
-};
-
-Spread spread(const std::vector<double>& values)
-{
-    const auto [lo, hi] = std::minmax_element(values.begin(), values.end());
-    return {median(values), *lo, *hi};
-}
-
-// The axis along which the mesh's bounding box is longest (the first on a tie), as slabs
-// measure it.
-char longest_axis(const Mesh& mesh)
-{
-    Eigen::AlignedBox<double, 3> box;
-    for (auto v : mesh.vertices())
-        box.extend(point(mesh, v));
-    int axis = 0;
-    box.sizes().maxCoeff(&axis);
-    return "xyz"[axis];
-}
 
 // Every option given on the command line with its words, so that a record names the
 // configuration exactly, whatever options the edit takes.
@@ -102,30 +48,13 @@ void print_figure(const char* name, std::size_t count) { print_figure(name, std:
 
 void print_figure(const char* name, double value) { print_figure(name, format_number(value)); }
 
-void run(const BenchArguments& a, const CLI::App& command)
+// Each repetition's session as deform opens it, so that a refusal reads as deform's does.
+SessionSetup driver_session(const Edit& edit, const DeformationOptions& options,
+                            const std::string& input)
 {
-    Log log(a.edit.quiet);
-    const DeformationOptions options = deformation_options(a.edit);
-    if (a.poses < 1 || a.poses > kMaxPoses)
-        throw InvalidInput("--poses: must be between 1 and " + std::to_string(kMaxPoses));
-    if (a.repetitions < 1 || a.repetitions > kMaxRepetitions)
-        throw InvalidInput("--repetitions: must be between 1 and " + std::to_string(kMaxRepetitions));
-    Outputs outputs(a.edit.input);
-    if (!a.json.empty())
-        outputs.add(a.json, "--json", false);
-
-    const Edit edit = load_edit(a.edit, log);
-    const Mesh& mesh = edit.file.mesh;
-    const double loaded_mib = current_rss_mib();
-
-    // Each repetition is a new session: construction and set_constraints are the setup, then
-    // the poses sweep the edit from its first step to the full transform, as an interactive
-    // drag does. The previous session is gone before the next is built.
-    std::vector<double> setup_ms, pose_ms;
-    for (int r = 0; r < a.repetitions; ++r)
-    {
-        auto start = Clock::now();
-        Deformer deformer = options::open_session(edit.file.mesh, options, a.edit.input, options::Naming::Flag, &log);
+    return [&edit, &options, &input](ProgressSink* progress) {
+        Deformer deformer =
+            options::open_session(edit.file.mesh, options, input, options::Naming::Flag, progress);
         try
         {
             deformer.set_constraints(edit.handle, edit.fixed, edit.region);
@@ -134,43 +63,58 @@ void run(const BenchArguments& a, const CLI::App& command)
         {
             throw InvalidInput(std::string("--handle/--fixed: ") + e.what());
         }
-        setup_ms.push_back(milliseconds_since(start));
-        deformer.set_progress(nullptr);  // the poses' times are the solves', with no line drawn
-        for (int k = 1; k <= a.poses; ++k)
-        {
-            const HandleTransform pose = partial_transform(edit.transform, double(k) / a.poses);
-            start = Clock::now();
-            const Positions x = deformer.deform(pose);
-            pose_ms.push_back(milliseconds_since(start));
-            if (!x.allFinite())
-                throw SolverError("pose " + std::to_string(k) + " is not finite");
-        }
-        log.line("bench    repetition " + std::to_string(r + 1) + "/" + std::to_string(a.repetitions) +
-                 ": setup " + format_ms(setup_ms.back()) + ", last pose " + format_ms(pose_ms.back()));
+        return deformer;
+    };
+}
+
+void run(const BenchArguments& a, const CLI::App& command)
+{
+    Log log(a.edit.quiet);
+    const DeformationOptions options = deformation_options(a.edit);
+    BenchmarkOptions protocol;
+    protocol.poses = a.poses;
+    protocol.repetitions = a.repetitions;
+    try
+    {
+        validate(protocol);
     }
-    const double peak_mib = peak_rss_mib();
-    const Spread setup = spread(setup_ms);
-    const Spread pose = spread(pose_ms);
+    catch (const InvalidOption& e)
+    {
+        throw InvalidInput("--" + e.field() + ": " + e.reason());
+    }
+    Outputs outputs(a.edit.input);
+    if (!a.json.empty())
+        outputs.add(a.json, "--json", false);
+
+    const Edit edit = load_edit(a.edit, log);
+    const Mesh& mesh = edit.file.mesh;
+    protocol.on_repetition = [&](const BenchmarkRepetition& r) {
+        log.line("bench    repetition " + std::to_string(r.index + 1) + "/" +
+                 std::to_string(a.repetitions) + ": setup " + format_ms(r.setup_ms) +
+                 ", last pose " + format_ms(r.last_pose_ms));
+    };
+    const BenchmarkResult b =
+        benchmark(driver_session(edit, options, a.edit.input), edit.transform, protocol, &log);
 
     print_figure("input", a.edit.input);
     print_figure("vertices", mesh.n_vertices());
     print_figure("faces", mesh.n_faces());
     print_figure("handle", edit.handle.size());
     print_figure("fixed", edit.fixed.size());
-    print_figure("longest_axis", std::string(1, longest_axis(mesh)));
+    print_figure("longest_axis", std::string(1, "xyz"[slab_coordinate(SlabAxis::Longest, mesh)]));
     print_figure("configuration", option_flags(options));  // the flags that reproduce it
     print_figure("repetitions", std::size_t(a.repetitions));
     print_figure("poses", std::size_t(a.poses));
     print_figure("load_ms", edit.load_ms);
-    print_figure("setup_median_ms", setup.median);
-    print_figure("setup_min_ms", setup.min);
-    print_figure("setup_max_ms", setup.max);
-    print_figure("pose_median_ms", pose.median);
-    print_figure("pose_min_ms", pose.min);
-    print_figure("pose_max_ms", pose.max);
-    print_figure("peak_rss_mib", peak_mib);
-    print_figure("loaded_rss_mib", loaded_mib);
-    print_figure("peak_above_loaded_mib", peak_mib - loaded_mib);
+    print_figure("setup_median_ms", b.setup.median_ms);
+    print_figure("setup_min_ms", b.setup.min_ms);
+    print_figure("setup_max_ms", b.setup.max_ms);
+    print_figure("pose_median_ms", b.pose.median_ms);
+    print_figure("pose_min_ms", b.pose.min_ms);
+    print_figure("pose_max_ms", b.pose.max_ms);
+    print_figure("peak_rss_mib", b.peak_rss_mib);
+    print_figure("loaded_rss_mib", b.loaded_rss_mib);
+    print_figure("peak_above_loaded_mib", b.peak_rss_mib - b.loaded_rss_mib);
 
     if (!a.json.empty())
     {
@@ -186,16 +130,18 @@ void run(const BenchArguments& a, const CLI::App& command)
             {"poses", a.poses},
             {"timings_ms",
              {{"load", edit.load_ms},
-              {"setup", setup_ms},
-              {"pose", pose_ms},
-              {"setup_median", setup.median},
-              {"setup_min", setup.min},
-              {"setup_max", setup.max},
-              {"pose_median", pose.median},
-              {"pose_min", pose.min},
-              {"pose_max", pose.max}}},
+              {"setup", b.setup_ms},
+              {"pose", b.pose_ms},
+              {"setup_median", b.setup.median_ms},
+              {"setup_min", b.setup.min_ms},
+              {"setup_max", b.setup.max_ms},
+              {"pose_median", b.pose.median_ms},
+              {"pose_min", b.pose.min_ms},
+              {"pose_max", b.pose.max_ms}}},
             {"memory_mib",
-             {{"peak_rss", peak_mib}, {"loaded_rss", loaded_mib}, {"peak_above_loaded", peak_mib - loaded_mib}}},
+             {{"peak_rss", b.peak_rss_mib},
+              {"loaded_rss", b.loaded_rss_mib},
+              {"peak_above_loaded", b.peak_rss_mib - b.loaded_rss_mib}}},
         };
         write_json(outputs, a.json, record);
     }

@@ -25,6 +25,7 @@ add_library(lapdeform
   src/deformation_options.cpp
   src/metrics.cpp
   src/compare.cpp
+  src/benchmark.cpp
   src/selection.cpp
   src/colormap.cpp
   src/validation.cpp

@@ -11,6 +11,7 @@ add_executable(lapdeform_tests
   deformation_test.cpp
   metrics_test.cpp
   compare_test.cpp
+  benchmark_test.cpp
   progress_test.cpp
   selection_test.cpp
   mesh_io_test.cpp

@@ -214,6 +214,26 @@ TEST(SelectVertices, SlabIsAFractionOfTheBoundingBox)
     EXPECT_THROW(select_vertices("slab:x,0.3,0.4", grid), InvalidInput);  // between x = 1 and x = 2
 }
 
+TEST(SlabCoordinate, TheLongestSideOfTheBoundingBox)
+{
+    EXPECT_EQ(slab_coordinate(SlabAxis::Longest, make_grid(4, 2)), 0);  // x spans 4, y 2
+    EXPECT_EQ(slab_coordinate(SlabAxis::Longest, make_grid(2, 4)), 1);
+    EXPECT_EQ(slab_coordinate(SlabAxis::Longest, make_grid(2, 2)), 0);  // a tie picks x
+    // The bar along x, its coordinates turned (x, y, z) → (y, z, x): now longest along z.
+    Mesh bar = make_bar(10.0, 1.0, 4, 2).mesh;
+    for (auto v : bar.vertices())
+    {
+        const auto p = bar.point(v);
+        bar.set_point(v, {p[1], p[2], p[0]});
+    }
+    EXPECT_EQ(slab_coordinate(SlabAxis::Longest, bar), 2);
+    // A coordinate axis is itself, whatever the mesh.
+    EXPECT_EQ(slab_coordinate(SlabAxis::X, bar), 0);
+    EXPECT_EQ(slab_coordinate(SlabAxis::Y, bar), 1);
+    EXPECT_EQ(slab_coordinate(SlabAxis::Z, Mesh()), 2);
+    EXPECT_EQ(slab_coordinate(SlabAxis::Longest, Mesh()), 0);
+}
+
 TEST(SelectVertices, SlabsAreTheBarsEnds)
 {
     // Rings every 0.25 along the 10-long x axis: the last tenth holds rings 36…40 (16 vertices

@@ -75,6 +75,14 @@ int slab_coordinate(SlabAxis axis, const Eigen::AlignedBox<double, 3>& box)
     return longest;
 }
 
+Eigen::AlignedBox<double, 3> bounding_box(const Mesh& mesh)
+{
+    Eigen::AlignedBox<double, 3> box;
+    for (auto v : mesh.vertices())
+        box.extend(point(mesh, v));
+    return box;
+}
+
 VertexIndices sorted_unique(VertexIndices v)
 {
     std::sort(v.begin(), v.end());
@@ -337,9 +345,7 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
         });
     else if (const auto* s = std::get_if<SlabSelection>(&selection))
     {
-        Eigen::AlignedBox<double, 3> box;
-        for (auto v : mesh.vertices())
-            box.extend(point(mesh, v));
+        const Eigen::AlignedBox<double, 3> box = bounding_box(mesh);
         const int c = slab_coordinate(s->axis, box);
         // (1 − t)·m + t·M is m at t = 0 and M at t = 1 exactly, so `slab:x,0,1` is every vertex.
         const double lo = (1.0 - s->lower) * box.min()[c] + s->lower * box.max()[c];
@@ -352,6 +358,13 @@ VertexIndices select_vertices(const Selection& selection, const Mesh& mesh, cons
     if (result.empty())
         throw InvalidInput("selection " + quote(describe(selection)) + " matches no vertex");
     return result;
+}
+
+int slab_coordinate(SlabAxis axis, const Mesh& mesh)
+{
+    if (axis != SlabAxis::Longest)
+        return static_cast<int>(axis);
+    return mesh.n_vertices() == 0 ? 0 : slab_coordinate(axis, bounding_box(mesh));
 }
 
 VertexIndices select_vertices(std::string_view spec, const Mesh& mesh, const FaceGroups& groups)

@@ -10,6 +10,7 @@
 #include <lapdeform/options/option_table.h>
 
 #include <lapdeform/arrays.h>
+#include <lapdeform/benchmark.h>
 #include <lapdeform/compare.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
@@ -273,6 +274,58 @@ py::list compare_schemes(const py::handle& V, const py::handle& F, const py::han
     return rows;
 }
 
+// `lapdeform::benchmark` on arrays: the figures under the keys of the driver's JSON record.
+py::dict benchmark_edit(const py::handle& V, const py::handle& F, const py::handle& handle,
+                        const py::handle& fixed, const py::handle& roi, const py::handle& rotate,
+                        const py::handle& pivot, const py::handle& translate, int poses,
+                        int repetitions, const std::optional<std::string>& preset,
+                        const py::kwargs& keywords)
+{
+    BenchmarkOptions protocol;
+    protocol.poses = poses;
+    protocol.repetitions = repetitions;
+    try
+    {
+        validate(protocol);
+    }
+    catch (const InvalidOption& e)
+    {
+        refuse(e.field() + ": " + e.reason());
+    }
+    const Mesh mesh = mesh_from_arrays(to_positions(V, "V"), to_faces(F));
+    const DeformationOptions options = to_options(preset, keywords);
+    ComparisonEdit edit;
+    edit.handle = to_indices(handle, "handle", mesh);
+    edit.fixed = to_indices(fixed, "fixed", mesh);
+    edit.region = to_indices(roi, "roi", mesh);
+    edit.transform = to_transform(rotate, pivot, translate, positions(mesh), edit.handle);
+    BenchmarkResult b;
+    {
+        py::gil_scoped_release release;
+        b = benchmark(mesh, edit, options, protocol);
+    }
+    py::dict timings;
+    timings["setup"] = b.setup_ms;
+    timings["pose"] = b.pose_ms;
+    for (const auto& [name, spread] : {std::pair{"setup", b.setup}, std::pair{"pose", b.pose}})
+    {
+        timings[py::str(std::string(name) + "_median")] = spread.median_ms;
+        timings[py::str(std::string(name) + "_min")] = spread.min_ms;
+        timings[py::str(std::string(name) + "_max")] = spread.max_ms;
+    }
+    py::dict memory;
+    memory["peak_rss"] = b.peak_rss_mib;
+    memory["loaded_rss"] = b.loaded_rss_mib;
+    memory["peak_above_loaded"] = b.peak_rss_mib - b.loaded_rss_mib;
+    py::dict result;
+    result["repetitions"] = repetitions;
+    result["poses"] = poses;
+    result["timings_ms"] = timings;
+    result["memory_mib"] = memory;
+    result["last_pose"] = to_numpy(b.last_pose);
+    return result;
+}
+
 // A batch's plan for the client: the shard's groups, each a list of (index, line, text) of its
 // edits (what a worker reads back with `batch::parse_edit`), and the refused edits' results.
 py::dict batch_plan(const std::string& path, int shard_index, int shard_count)
@@ -477,6 +530,17 @@ PYBIND11_MODULE(_lapdeform, m)
           "one dict per scheme: options (every option as the driver spells it, with the weights "
           "settled on), metrics (as lapdeform.measure), setup_ms and pose_ms (the median of "
           "timed_poses poses).");
+
+    m.def("benchmark", &benchmark_edit, py::arg("V"), py::arg("F"), py::arg("handle"),
+          py::kw_only(), py::arg("fixed") = py::none(), py::arg("roi") = py::none(),
+          py::arg("rotate") = py::none(), py::arg("pivot") = "origin", py::arg("translate") = py::none(), py::arg("poses") = 5,
+          py::arg("repetitions") = 3, py::arg("preset") = py::none(),
+          "The driver's bench (lapdeform::benchmark): repetitions sessions, each set up anew "
+          "and posed poses times towards the edit's transform (pose k of P a fraction k/P of "
+          "it). Returns a dict: repetitions, poses, timings_ms (setup, pose: every time; "
+          "setup_median, setup_min, setup_max, pose_median, pose_min, pose_max), memory_mib "
+          "(peak_rss, loaded_rss, peak_above_loaded: the process's resident memory) and "
+          "last_pose (#V, 3), the full transform's deformation. Keywords as deform's.");
 
     m.def("_batch_plan", &batch_plan, py::arg("manifest"), py::arg("shard_index") = 0, py::arg("shard_count") = 1,
           "A manifest's groups of edits (lapdeform.batch runs them).");

@@ -209,6 +209,32 @@ def test_compare_measures_every_scheme_as_the_session_does(bar):
         lapdeform.compare(V, F, groups["right_end"], schemes=["uniform"])
 
 
+def test_benchmark_counts_its_times_and_ends_on_the_full_transform(bar):
+    V, F, groups = bar
+    edit = dict(fixed=groups["left_end"], rotate=("z", 30), pivot="centroid")
+    result = lapdeform.benchmark(V, F, groups["right_end"], poses=3, repetitions=2, **edit,
+                                 weights="cotan")
+    assert (result["repetitions"], result["poses"]) == (2, 3)
+    t = result["timings_ms"]
+    assert set(t) == {"setup", "pose", "setup_median", "setup_min", "setup_max", "pose_median",
+                      "pose_min", "pose_max"}
+    assert len(t["setup"]) == 2 and len(t["pose"]) == 6
+    for name in ("setup", "pose"):
+        assert t[name + "_min"] == min(t[name]) and t[name + "_max"] == max(t[name])
+        assert t[name + "_min"] <= t[name + "_median"] <= t[name + "_max"]
+    m = result["memory_mib"]
+    assert set(m) == {"peak_rss", "loaded_rss", "peak_above_loaded"}
+    assert m["loaded_rss"] > 0 and m["peak_rss"] >= m["loaded_rss"]
+    assert m["peak_above_loaded"] == m["peak_rss"] - m["loaded_rss"]
+    # The last pose is the full transform: deform's answer, bit for bit.
+    X = lapdeform.deform(V, F, groups["right_end"], **edit, weights="cotan")
+    assert far(result["last_pose"], X) == 0.0
+    with pytest.raises(ValueError, match="^poses: must be between 1 and 10000$"):
+        lapdeform.benchmark(V, F, groups["right_end"], poses=0)
+    with pytest.raises(ValueError, match="^repetitions: must be between 1 and 1000$"):
+        lapdeform.benchmark(V, F, groups["right_end"], repetitions=1001)
+
+
 # Run in a child under an address-space limit of what it has mapped once the bar is read, and
 # argv[2] MiB more. The factor of this 65k-vertex bar needs about 110 MiB; how much address
 # space the system takes before the analysis (threads' stacks and arenas included) depends on

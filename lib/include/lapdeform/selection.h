@@ -52,6 +52,11 @@ enum class SlabAxis
     Longest  ///< the bounding box's longest side; on a tie, the first of x, y, z
 };
 
+/// The coordinate a slab along `axis` measures in `mesh`: 0, 1 or 2 for x, y or z; for
+/// `SlabAxis::Longest`, the longest side of the mesh's bounding box, the first of x, y, z on a
+/// tie (0 for a mesh without vertices).
+int slab_coordinate(SlabAxis axis, const Mesh& mesh);
+
 /// The vertices whose coordinate along `axis` lies in the fraction [lower, upper] of the mesh's
 /// bounding box along it (boundary included): with the box spanning [m, M] along the axis,
 /// (1 − lower)·m + lower·M ≤ p ≤ (1 − upper)·m + upper·M. Size-independent, so one spec serves
