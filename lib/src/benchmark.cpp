@@ -1,13 +1,13 @@
 #include <lapdeform/benchmark.h>
 
+#include "detail/address_space.h"
+
 #include <lapdeform/errors.h>
 #include <lapdeform/timing.h>
 
 #include <sys/resource.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <fstream>
 #include <optional>
 #include <string>
 
@@ -31,12 +31,10 @@ void check_count(const char* field, int value, int max)
 // The resident set now from /proc/self/statm, if it can be read.
 std::optional<double> statm_resident_mib()
 {
-    std::ifstream statm("/proc/self/statm");
-    long long total_pages = 0, resident_pages = 0;
-    if (!(statm >> total_pages >> resident_pages))
+    const std::optional<std::size_t> bytes = detail::statm_bytes(1);
+    if (!bytes)
         return std::nullopt;
-    return static_cast<double>(resident_pages) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
-           (kKiBPerMiB * kKiBPerMiB);
+    return static_cast<double>(*bytes) / (kKiBPerMiB * kKiBPerMiB);
 }
 
 TimeSpread spread(const std::vector<double>& values)

@@ -1,7 +1,7 @@
 #pragma once
 // The memory a process can use: a check, before an allocation that a library would not survive
-// failing, that the address space (RLIMIT_AS, `ulimit -v`) can hold it, and the memory left for
-// one large allocation.
+// failing, that the address space (RLIMIT_AS, `ulimit -v`) can hold it, the memory left for one
+// large allocation, and what /proc/self/statm says is mapped and resident.
 
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <new>
+#include <optional>
 
 namespace lapdeform::detail {
 
@@ -25,18 +26,26 @@ inline void require_address_space(std::size_t bytes)
     munmap(probe, bytes);
 }
 
-/// \return the bytes of the process's address space mapped now (Linux: /proc/self/statm's first
-///         field), 0 where it cannot be read.
-inline std::size_t mapped_bytes()
+/// \return field `field` of /proc/self/statm in bytes (Linux: 0 the address space mapped, 1 the
+///         resident set), or nothing where it cannot be read.
+inline std::optional<std::size_t> statm_bytes(int field)
 {
     std::FILE* statm = std::fopen("/proc/self/statm", "r");
     if (statm == nullptr)
-        return 0;
+        return std::nullopt;
     unsigned long pages = 0;
-    const bool read = std::fscanf(statm, "%lu", &pages) == 1;
+    bool read = true;
+    for (int k = 0; k <= field && read; ++k)
+        read = std::fscanf(statm, "%lu", &pages) == 1;
     std::fclose(statm);
-    return read ? static_cast<std::size_t>(pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE)) : 0;
+    if (!read)
+        return std::nullopt;
+    return static_cast<std::size_t>(pages) * static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
 }
+
+/// \return the bytes of the process's address space mapped now (`statm_bytes(0)`), 0 where it
+///         cannot be read.
+inline std::size_t mapped_bytes() { return statm_bytes(0).value_or(0); }
 
 /// \return the memory one more allocation can take: the machine's physical memory, or less
 ///         where the address-space limit (RLIMIT_AS) leaves less beside what is mapped now.
