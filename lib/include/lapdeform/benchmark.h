@@ -72,10 +72,15 @@ struct BenchmarkResult
 void validate(const BenchmarkOptions& options);
 
 /// Opens one repetition's session, ready to pose: constructs the `Deformer` with `progress` as
-/// its sink and sets its constraints. Its whole call is the repetition's setup time. A front end
-/// gives its own to word the refusals of construction and of `set_constraints` apart, in its
-/// own spelling of the options (the driver's `options::open_session`); the mesh, constraints
-/// and options it captures must outlive the `benchmark` call.
+/// its sink and sets its constraints. Its whole call is the repetition's setup time.
+///
+/// The protocol takes the session's opening as a callable, not only its options, for the
+/// refusals: the library names its own fields ("DeformationOptions::handle_weight"), and a bad
+/// option and a bad constraint set are both `InvalidInput`; only the code around each of the two
+/// calls knows which of its user's arguments a refusal concerns. A front end so words them in
+/// its own spelling: the driver opens each session with `options::open_session` and prefixes
+/// `set_constraints`' refusals with "--handle/--fixed".
+/// What it captures (the mesh, the constraints, the options) must outlive the `benchmark` call.
 using SessionSetup = std::function<Deformer(ProgressSink* progress)>;
 
 /// Runs the protocol (see the file's comment) on sessions that `setup` opens.
