@@ -102,8 +102,8 @@ void run(DeformArguments a, const CLI::App& command)
              std::to_string(deformer.unknowns()) + " unknowns in " + format_ms(setup_ms));
     const auto& lap = deformer.laplacian();
     if (deformer.strength().unreachable > 0)
-        Log::warning(std::to_string(deformer.strength().unreachable) +
-                     " vertices cannot be reached from the handle: strength 0 there");
+        log.warning(std::to_string(deformer.strength().unreachable) +
+                    " vertices cannot be reached from the handle: strength 0 there");
 
     if (!a.field_out.empty())
         outputs.write(a.field_out, [&](const auto& to) { write_field(to, mesh, deformer.strength()); });

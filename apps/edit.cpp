@@ -169,11 +169,11 @@ Edit load_edit(const EditArguments& a, const Log& log)
         log.line("note: " + notice);
     for (const Finding& f : report.findings)
         if (f.severity == Severity::Warning)
-            Log::warning(f.message);
+            log.warning(f.message);
     // A warning, not a refusal: the result is the one asked for (uniform weights are never
     // negative), and a sweep over weightings with --clamp keeps running.
     if (options.laplacian.clamp_negative && options.laplacian.weighting == Weighting::Uniform)
-        Log::warning("--clamp: uniform weights are never negative, so there is nothing to clamp");
+        log.warning("--clamp: uniform weights are never negative, so there is nothing to clamp");
     log.line("load     " + std::to_string(edit.file.mesh.n_vertices()) + " vertices, " +
              std::to_string(edit.file.mesh.n_faces()) + " faces from " + printable(a.input) + " in " +
              format_ms(edit.load_ms) + "; " + std::to_string(edit.handle.size()) + " handle, " +

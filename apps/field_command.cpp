@@ -44,8 +44,8 @@ void run(const FieldArguments& a)
     log.line("field    " + std::string(to_string(options.strength.distance)) + ", max distance " +
              std::to_string(field.max_distance) + ", in " + format_ms(milliseconds_since(start)));
     if (field.unreachable > 0)
-        Log::warning(std::to_string(field.unreachable) +
-                     " vertices cannot be reached from the handle: strength 0 there");
+        log.warning(std::to_string(field.unreachable) +
+                    " vertices cannot be reached from the handle: strength 0 there");
     outputs.write(a.output, [&](const auto& to) { write_field(to, edit.file.mesh, field); });
     outputs.commit();
     log.line("write    " + a.output + " (quality = strength; viridis colours, 0 purple to 1 yellow)");

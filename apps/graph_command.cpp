@@ -109,8 +109,8 @@ void run(const GraphArguments& a)
     log.line("inner    offset reached " + reached(s.inner) + "; " + std::to_string(s.undone_steps) +
              " steps undone");
     if (s.surface_intersections > 0)
-        Log::warning(std::to_string(s.surface_intersections) +
-                     " pairs of the mesh's triangles intersect each other: the shells keep them");
+        log.warning(std::to_string(s.surface_intersections) +
+                    " pairs of the mesh's triangles intersect each other: the shells keep them");
     if (s.outer_points > 0)
         log.line("outer    offset reached " + reached(s.outer));
     char spacing[64];

@@ -1,185 +1,22 @@
 #include "progress_log.h"
 
-#include "output.h"
-
-#include <algorithm>
-#include <cmath>
-#include <cstdio>
 #include <iostream>
-
 #include <unistd.h>
 
 namespace lapdeform::cli {
 
 namespace {
 
-// A bar appears once its phase has run this long, so that short phases do not flicker, and is
-// redrawn at most this often.
-constexpr double kBarDelaySeconds = 1.0;
-constexpr double kBarIntervalSeconds = 0.1;
-constexpr int kBarWidth = 30;
-
-double seconds_between(std::chrono::steady_clock::time_point from, std::chrono::steady_clock::time_point to)
+ProgressPrinterOptions on_stderr(bool quiet)
 {
-    return std::chrono::duration<double>(to - from).count();
-}
-
-// A line's first column: the phase's word, padded as the commands' own lines are.
-std::string label_of(Phase phase)
-{
-    switch (phase)
-    {
-    case Phase::Graph: return "graph    ";
-    case Phase::Analysis: return "analysis ";
-    case Phase::Factorization: return "factor   ";
-    case Phase::Basis: return "basis    ";
-    case Phase::Refinement: return "refine   ";
-    case Phase::Volume: return "volume   ";
-    case Phase::Comparison:
-    case Phase::Scheme: return "compare  ";
-    case Phase::Frames: return "frames   ";
-    }
-    return "phase    ";
-}
-
-std::string begin_text(Phase phase, std::int64_t size)
-{
-    const std::string n = std::to_string(size);
-    switch (phase)
-    {
-    case Phase::Graph: return "building the volumetric graph of " + n + " vertices";
-    case Phase::Analysis: return "ordering and analysing a system of " + n + " non-zeros";
-    case Phase::Factorization: return "factorising a system of " + n + " non-zeros";
-    case Phase::Basis: return "solving the pose basis over " + n + " unknowns";
-    default: return "";
-    }
-}
-
-std::string figure_value(double value)
-{
-    if (value == std::round(value) && std::abs(value) < 1e15)
-        return std::to_string(static_cast<long long>(value));
-    return format_number(value);
+    ProgressPrinterOptions o;
+    o.quiet = quiet;
+    o.terminal = isatty(STDERR_FILENO) == 1;
+    return o;
 }
 
 }  // namespace
 
-bool announced(Phase phase, std::int64_t size)
-{
-    switch (phase)
-    {
-    case Phase::Graph: return size >= kAnnouncedGraphVertices;
-    case Phase::Scheme: return true;
-    case Phase::Analysis: return size >= kAnnouncedAnalysisNonZeros;
-    case Phase::Factorization: return size >= kAnnouncedNonZeros;
-    case Phase::Basis: return size >= kAnnouncedUnknowns;
-    default: return false;
-    }
-}
-
-std::string progress_bar(std::string_view label, double fraction, double seconds, int width)
-{
-    const double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
-    const int cells = std::max(width, 0);
-    const int filled = static_cast<int>(std::floor(f * cells));
-    char tail[48];
-    std::snprintf(tail, sizeof tail, "] %3d%%  %.0f s", static_cast<int>(std::floor(f * 100.0)),
-                  std::max(seconds, 0.0));
-    return std::string(label) + "[" + std::string(filled, '#') + std::string(cells - filled, ' ') + tail;
-}
-
-std::string end_line(std::string_view label, const std::vector<Figure>& figures, double ms)
-{
-    std::string text(label);
-    for (std::size_t k = 0; k < figures.size(); ++k)
-        text += (k == 0 ? "" : ", ") + figure_value(figures[k].value) + " " + std::string(figures[k].name);
-    return text + (figures.empty() ? "done in " : " in ") + format_ms(ms);
-}
-
-Log::Log(bool quiet) : Log(quiet, std::cerr, isatty(STDERR_FILENO) == 1) {}
-
-Log::Log(bool quiet, std::ostream& out, bool terminal) : quiet_(quiet), out_(out), terminal_(terminal) {}
-
-Log::~Log() { clear_bar(); }
-
-void Log::line(const std::string& text) const
-{
-    if (quiet_)
-        return;
-    const bool redraw = bar_shown_;
-    clear_bar();
-    out_ << text << '\n' << std::flush;
-    if (redraw)
-        draw_bar();
-}
-
-void Log::warning(const std::string& text) { std::cerr << "warning: " << text << '\n'; }
-
-void Log::begin(Phase phase, std::int64_t size)
-{
-    clear_bar();
-    Open open{phase, label_of(phase), Clock::now(), announced(phase, size)};
-    if (phase == Phase::Comparison)
-        scheme_ = 0;
-    if (phase == Phase::Scheme)
-    {
-        const int k = scheme_++;
-        open.label += (k < static_cast<int>(schemes_.size()) ? schemes_[static_cast<std::size_t>(k)]
-                                                           : "scheme " + std::to_string(k + 1)) + ": ";
-    }
-    if (open.announced && !quiet_)
-    {
-        const std::string text = phase == Phase::Scheme ? "setting up and posing" : begin_text(phase, size);
-        out_ << open.label << text << '\n' << std::flush;
-    }
-    open_.push_back(std::move(open));
-}
-
-void Log::advance(double fraction)
-{
-    if (open_.empty())
-        return;
-    open_.back().fraction = fraction;
-    if (!terminal_ || quiet_)
-        return;
-    const auto now = Clock::now();
-    if (seconds_between(open_.back().start, now) < kBarDelaySeconds ||
-        (bar_shown_ && seconds_between(drawn_, now) < kBarIntervalSeconds))
-        return;
-    draw_bar();
-}
-
-void Log::end(bool completed, const std::vector<Figure>& figures)
-{
-    if (open_.empty())
-        return;
-    clear_bar();
-    const Open open = std::move(open_.back());
-    open_.pop_back();
-    // A graph's figures are printed whatever its size: they are the session's graph.
-    if (completed && (open.announced || open.phase == Phase::Graph))
-        line(end_line(open.label, figures, 1000.0 * seconds_between(open.start, Clock::now())));
-}
-
-void Log::clear_bar() const
-{
-    if (!bar_shown_)
-        return;
-    out_ << '\r' << std::string(bar_length_, ' ') << '\r' << std::flush;
-    bar_shown_ = false;
-}
-
-void Log::draw_bar() const
-{
-    if (open_.empty() || !terminal_ || quiet_)
-        return;
-    const Open& open = open_.back();
-    const auto now = Clock::now();
-    const std::string bar = progress_bar(open.label, open.fraction, seconds_between(open.start, now), kBarWidth);
-    out_ << '\r' << bar << std::flush;
-    bar_length_ = bar.size();
-    bar_shown_ = true;
-    drawn_ = now;
-}
+Log::Log(bool quiet) : ProgressPrinter(std::cerr, on_stderr(quiet)) {}
 
 }  // namespace lapdeform::cli

@@ -19,6 +19,7 @@ add_library(lapdeform
   src/transform.cpp
   src/camera.cpp
   src/progress.cpp
+  src/progress_printer.cpp
   src/timing.cpp
   src/solver.cpp
   src/deformation.cpp

@@ -13,6 +13,7 @@ add_executable(lapdeform_tests
   compare_test.cpp
   benchmark_test.cpp
   progress_test.cpp
+  progress_printer_test.cpp
   selection_test.cpp
   mesh_io_test.cpp
   write_faults_test.cpp
@@ -70,7 +71,8 @@ if(TARGET lapdeform_render)
     endif()
   endif()
 endif()
-# The driver's progress lines: their formatting is pure and tested as a unit.
+# The driver's lines on stderr and what they rest on (outputs, the view of an edit): they link
+# the driver's static library.
 if(TARGET lapdeform_cli)
   target_sources(lapdeform_tests PRIVATE progress_log_test.cpp)
   target_link_libraries(lapdeform_tests PRIVATE lapdeform_cli)

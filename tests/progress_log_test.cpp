@@ -1,111 +1,25 @@
-// The driver's progress lines: the bar and the end lines as pure functions, the log as a sink
-// on a stream that is not a terminal, and the driver's stderr under a pipe — with the other
-// lines a user acts on: the identity edit's notice, --clamp with uniform weights, degenerate
-// triangles under uniform weights, the picture's view, and errors that name the file.
+// The driver's lines on stderr (the printer itself is tested in progress_printer_test.cpp):
+// the phases among the commands' lines under a pipe, and the other lines a user acts on: the
+// identity edit's notice, --clamp with uniform weights, degenerate triangles under uniform
+// weights, the picture's view, and errors that name the file.
 
 #include "driver_helpers.h"
 #include "edit_view.h"
 #include "output.h"
-#include "progress_log.h"
 
 #include <lapdeform/errors.h>
-#include <lapdeform/progress.h>
 
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <filesystem>
-#include <limits>
-#include <sstream>
 #include <string>
 
 namespace lapdeform {
 namespace {
 
 namespace fs = std::filesystem;
-using cli::Log;
 using test::Outcome;
 using test::write_text;
-
-TEST(ProgressBar, FillsInProportionAndClampsItsFraction)
-{
-    EXPECT_EQ(cli::progress_bar("graph    ", 0.5, 3.2, 10), "graph    [#####     ]  50%  3 s");
-    EXPECT_EQ(cli::progress_bar("", 0.0, 0.0, 4), "[    ]   0%  0 s");
-    EXPECT_EQ(cli::progress_bar("", 1.0, 12.0, 4), "[####] 100%  12 s");
-    // Out of [0, 1], or not a number: clamped, never a bar longer than its width.
-    EXPECT_EQ(cli::progress_bar("", 7.0, 1.0, 4), "[####] 100%  1 s");
-    EXPECT_EQ(cli::progress_bar("", -1.0, 1.0, 4), "[    ]   0%  1 s");
-    EXPECT_EQ(cli::progress_bar("", std::numeric_limits<double>::quiet_NaN(), 1.0, 4), "[    ]   0%  1 s");
-    // A cell fills only once its whole share is done.
-    EXPECT_EQ(cli::progress_bar("", 0.249, 0.0, 4), "[    ]  24%  0 s");
-    EXPECT_EQ(cli::progress_bar("", 0.25, 0.0, 4), "[#   ]  25%  0 s");
-}
-
-TEST(ProgressBar, EndLinesListTheFigures)
-{
-    EXPECT_EQ(cli::end_line("graph    ", {{"surface points", 14.0}, {"edges", 3.0}}, 2.1),
-              "graph    14 surface points, 3 edges in 2.10 ms");
-    EXPECT_EQ(cli::end_line("refine   ", {{"last step", 0.00125}}, 1500.0), "refine   0.00125 last step in 1.500 s");
-    EXPECT_EQ(cli::end_line("basis    ", {}, 1.0), "basis    done in 1.00 ms");
-}
-
-TEST(ProgressLog, PrintsTheLongPhasesAndAGraphsFiguresWithoutCarriageReturns)
-{
-    std::ostringstream out;
-    Log log(false, out, false);
-    log.begin(Phase::Graph, cli::kAnnouncedGraphVertices);
-    log.advance(0.5);
-    log.advance(1.0);
-    log.end(true, {{"surface points", 10000.0}});
-    log.begin(Phase::Analysis, 10);  // small: quiet
-    log.advance(1.0);
-    log.end(true, {{"unknowns", 10.0}});
-    log.begin(Phase::Factorization, cli::kAnnouncedNonZeros);
-    log.end(false, {});  // failed: its begin line, no end line
-    const std::string text = out.str();
-    EXPECT_EQ(text.find('\r'), std::string::npos);
-    EXPECT_EQ(text.rfind("graph    building the volumetric graph of 10000 vertices\n"
-                         "graph    10000 surface points in ", 0), 0u) << text;
-    EXPECT_EQ(text.find("analysis"), std::string::npos) << text;
-    EXPECT_NE(text.find("factor   factorising a system of 300000 non-zeros\n"), std::string::npos) << text;
-    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 3) << text;
-
-    std::ostringstream none;
-    Log quiet(true, none, true);
-    quiet.begin(Phase::Graph, cli::kAnnouncedGraphVertices);
-    quiet.advance(1.0);
-    quiet.end(true, {{"edges", 1.0}});
-    quiet.line("load     ...");
-    EXPECT_EQ(none.str(), "");
-}
-
-TEST(ProgressLog, NamesEachSchemeOfAComparison)
-{
-    std::ostringstream out;
-    Log log(false, out, false);
-    log.name_schemes({"uniform", "cotan"});
-    for (int pass = 0; pass < 2; ++pass)
-    {
-        log.begin(Phase::Comparison, 2);
-        for (int k = 0; k < 2; ++k)
-        {
-            log.begin(Phase::Scheme, 10);  // a row of the table, however small
-            log.end(true, {{"handle RMS error", 0.5}});
-        }
-        log.end(true, {});
-    }
-    const std::string text = out.str();
-    EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 8) << text;
-    EXPECT_EQ(text.rfind("compare  uniform: setting up and posing\ncompare  uniform: 0.5 handle RMS error in ", 0), 0u)
-        << text;
-    EXPECT_NE(text.find("compare  cotan: setting up and posing\n"), std::string::npos) << text;
-    // Each pass names its schemes from the first again.
-    std::size_t runs = 0;
-    for (auto at = text.find("uniform: setting"); at != std::string::npos; at = text.find("uniform: setting", at + 1))
-        ++runs;
-    EXPECT_EQ(runs, 2u) << text;
-}
 
 TEST(ProgressOutputs, AWritersRefusalNamesTheTargetNotTheTemporaryFile)
 {
