@@ -258,6 +258,52 @@ TEST(Render, ParseView)
     EXPECT_THROW(parse_view("0,"), InvalidInput);
 }
 
+TEST(Render, ParsePictureSize)
+{
+    const PictureSize size = parse_picture_size("800,400");
+    EXPECT_EQ(size.width, 800);
+    EXPECT_EQ(size.height, 400);
+    // The bounds are those the renderer takes, both included.
+    EXPECT_EQ(parse_picture_size("16,8192").width, 16);
+    EXPECT_EQ(parse_picture_size("16,8192").height, 8192);
+    for (const char* bad : {"15,100", "100,8193", "-100,100", "800", "800,", ",400", "800,400,1",
+                            "800, 400", "+800,400", "800x400", "1e3,400", ""})
+        EXPECT_THROW(parse_picture_size(bad), InvalidInput) << bad;
+    try
+    {
+        parse_picture_size("10,10");
+        ADD_FAILURE() << "a picture of 10 x 10 pixels was accepted";
+    }
+    catch (const InvalidInput& e)
+    {
+        EXPECT_STREQ(e.what(), "size '10,10': expected W,H in pixels, each in [16, 8192]");
+    }
+}
+
+TEST(Render, DefaultPictureSizeGivesEachPanelItsSquareAndTheLegendItsStrip)
+{
+    const Mesh sphere = make_icosphere(1);
+    Scene scene;
+    scene.panels = {panel_of(sphere), panel_of(sphere)};
+    PictureSize size = default_picture_size(scene);
+    EXPECT_EQ(size.width, 2 * kDefaultPanelPixels);
+    EXPECT_EQ(size.height, kDefaultPanelPixels);
+    // The framing agrees: each column is the panel's square.
+    RenderOptions o;
+    o.width = size.width;
+    o.height = size.height;
+    EXPECT_DOUBLE_EQ(framing(scene, o).column_width, kDefaultPanelPixels);
+    // A scalar on one panel brings the legend, whose strip is added, not taken from the panels.
+    scene.panels[1].scalar.assign(static_cast<std::size_t>(sphere.n_vertices()), 0.5);
+    size = default_picture_size(scene);
+    o.width = size.width;
+    EXPECT_GT(size.width, 2 * kDefaultPanelPixels);
+    EXPECT_EQ(size.height, kDefaultPanelPixels);
+    const Framing f = framing(scene, o);
+    EXPECT_DOUBLE_EQ(f.column_width, kDefaultPanelPixels);
+    EXPECT_EQ(f.plot_width, 2 * kDefaultPanelPixels);
+}
+
 TEST(Render, InvalidScenesAreRefused)
 {
     Scene scene;

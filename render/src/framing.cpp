@@ -1,9 +1,11 @@
-// Where a picture's meshes go: the camera of a view, the checks of a scene, and the framing that
-// fits one orthographic camera to every panel.
+// Where a picture's meshes go: the camera of a view, the checks of a scene, the picture's size
+// (given as W,H or from its panels), and the framing that fits one orthographic camera to every
+// panel.
 
 #include "detail/framing.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -55,16 +57,50 @@ void validate(const Scene& scene, const RenderOptions& options)
         throw InvalidInput("the framing points have a non-finite coordinate");
 }
 
+// `text` as a number of pixels, or -1 when it is not a whole integer (a negative one is out of
+// range as well).
+int parse_pixels(std::string_view text)
+{
+    int value = 0;
+    const char* end = text.data() + text.size();
+    const auto [at, error] = std::from_chars(text.data(), end, value);
+    return error == std::errc() && at == end ? value : -1;
+}
+
+// The legend is drawn when any panel has a scalar.
+bool has_legend(const Scene& scene)
+{
+    return std::any_of(scene.panels.begin(), scene.panels.end(),
+                       [](const Panel& p) { return !p.scalar.empty(); });
+}
+
 } // namespace
+
+PictureSize default_picture_size(const Scene& scene)
+{
+    return {kDefaultPanelPixels * static_cast<int>(scene.panels.size()) +
+                (has_legend(scene) ? detail::kLegendWidth : 0),
+            kDefaultPanelPixels};
+}
+
+PictureSize parse_picture_size(std::string_view text)
+{
+    const std::size_t comma = text.find(',');
+    PictureSize size{-1, -1};
+    if (comma != std::string_view::npos)
+        size = {parse_pixels(text.substr(0, comma)), parse_pixels(text.substr(comma + 1))};
+    if (size.width < kMinSize || size.height < kMinSize || size.width > kMaxSize ||
+        size.height > kMaxSize)
+        throw InvalidInput("size " + quote(text) + ": expected W,H in pixels, each in [16, 8192]");
+    return size;
+}
 
 Framing framing(const Scene& scene, const RenderOptions& options)
 {
     validate(scene, options);
-    const bool has_legend = std::any_of(scene.panels.begin(), scene.panels.end(),
-                                        [](const Panel& p) { return !p.scalar.empty(); });
     const int columns = static_cast<int>(scene.panels.size());
     Framing f;
-    f.plot_width = options.width - (has_legend ? detail::kLegendWidth : 0);
+    f.plot_width = options.width - (has_legend(scene) ? detail::kLegendWidth : 0);
     if (f.plot_width < columns * kMinSize)
         throw InvalidInput(std::to_string(options.width) +
                            " pixels are too narrow for " + std::to_string(columns) + " panels");

@@ -97,6 +97,27 @@ struct RenderOptions
     std::filesystem::path font;
 };
 
+/// A picture's size in pixels, as `RenderOptions::width` and `height` take it.
+struct PictureSize
+{
+    int width = 0;   ///< pixels
+    int height = 0;  ///< pixels
+};
+
+/// Pixels of a panel's side in a picture whose size is not given (`default_picture_size`).
+inline constexpr int kDefaultPanelPixels = 400;
+
+/// \return the size of a picture of `scene` when none is given: a square of
+///         `kDefaultPanelPixels` a side for each panel, side by side, widened by the legend's
+///         strip (110 pixels) when the legend is drawn (when any panel has a scalar).
+PictureSize default_picture_size(const Scene& scene);
+
+/// Parses a picture's size "W,H": two decimal integers (no sign, no space), each within
+/// [16, 8192] as `Renderer::render` takes them; e.g. "800,400" is 800 wide, 400 high.
+/// \throw InvalidInput naming `text` ("size '10,10': expected W,H in pixels, each in
+///        [16, 8192]") on anything else.
+PictureSize parse_picture_size(std::string_view text);
+
 /// \return the font pictures are labelled with unless `RenderOptions::font` names another: the
 ///         file the build was configured with (CMake's `LAPDEFORM_FONT`; by default DejaVu Sans
 ///         where Debian's fonts-dejavu-core installs it).
