@@ -60,7 +60,7 @@ endif()
 target_include_directories(lapdeform SYSTEM PRIVATE ${NANOFLANN_INCLUDE_DIR})
 target_link_libraries(lapdeform
   PUBLIC Eigen3::Eigen OpenMeshCore
-  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads OpenMeshTools)
+  PRIVATE $<BUILD_INTERFACE:lapdeform_warnings> Threads::Threads)
 # SuiteSparse back ends of the solver module, CHOLMOD's Cholesky and UMFPACK's LU: optional.
 # CHOLMOD's supernodal module and UMFPACK are GPL: a lapdeform built with them is distributed
 # under the GPL's terms (see solver.h).
