@@ -170,19 +170,26 @@ class Simplifier
         ++stamp_[v];
         if (boundary_[v] || faces_[v].empty())
             return;
-        neighbours(v, around_);
+        // An interior vertex's neighbours are the corners that follow it in its faces, each once.
         const double longest = limits_.max_edge_length * limits_.max_edge_length;
         choices_.clear();
-        for (int w : around_)
+        for (int f : faces_[v])
+        {
+            const Triangle& t = triangles_[f];
+            const int w = t[0] == v ? t[1] : t[1] == v ? t[2] : t[0];
             if ((points_[v] - points_[w]).squaredNorm() <= longest)
-            {
-                Quadric q = quadrics_[v];
-                q += quadrics_[w];
-                choices_.emplace_back(q(points_[w]), w);
-            }
+                choices_.emplace_back(quadrics_[v](points_[w]) + quadrics_[w](points_[w]), w);
+        }
+        if (!checked)
+        {
+            const auto cheapest = std::min_element(choices_.begin(), choices_.end());
+            if (cheapest != choices_.end())
+                queue_.push({cheapest->first, v, cheapest->second, stamp_[v]});
+            return;
+        }
         std::sort(choices_.begin(), choices_.end());
         for (const auto& [cost, w] : choices_)
-            if (!checked || allowed(v, w))
+            if (allowed(v, w))
             {
                 queue_.push({cost, v, w, stamp_[v]});
                 return;
@@ -266,10 +273,9 @@ class Simplifier
         quadrics_[w] += quadrics_[v];
         ++stamp_[v];
         --alive_;
-        std::vector<int> ring;
-        neighbours(w, ring);
+        neighbours(w, ring_);
         enqueue(w, false);
-        for (int u : ring)
+        for (int u : ring_)
             enqueue(u, false);
     }
 
@@ -285,7 +291,7 @@ class Simplifier
     int alive_;
     std::priority_queue<Candidate> queue_;
     // Scratch lists, kept to spare their allocations.
-    std::vector<int> around_;
+    std::vector<int> ring_;
     std::vector<int> mark_;  // == token_: a neighbour of the collapse's vertex
     int token_ = 0;
     std::vector<std::pair<double, int>> choices_;
