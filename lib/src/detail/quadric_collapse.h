@@ -1,10 +1,10 @@
 #pragma once
 // Simplification of a triangle mesh by halfedge collapses in the order of their quadric error
-// (Garland & Heckbert 1997), on flat arrays. It replaces OpenMesh's Decimater on the volumetric
-// graph's path: that one re-evaluates every outgoing halfedge of every vertex around a collapse
-// with every module, which made the simplification of a large surface the longest part of the
-// graph's construction; here the error alone orders the candidates and only the cheapest one
-// is checked (docs/vgl.md gives the measurement). Internal to the volumetric graph.
+// (Garland & Heckbert 1997), on flat arrays. The library keeps its own rather than OpenMesh's
+// Decimater because the Decimater re-evaluates every outgoing halfedge of every vertex around a
+// collapse with every module, which on a large surface costs more than the rest of the graph;
+// here the error alone orders the candidates, and a collapse is checked when it comes first
+// (docs/vgl.md has the measurement). Internal to the volumetric graph.
 
 #include <lapdeform/predicates.h>
 #include <lapdeform/types.h>
