@@ -12,10 +12,8 @@
 #include <lapdeform/report/records.h>
 #include <lapdeform/volumetric_graph.h>
 
-#include <charconv>
 #include <cstdio>
 #include <memory>
-#include <ostream>
 
 namespace lapdeform::cli {
 
@@ -28,41 +26,6 @@ struct GraphArguments
     VolumetricGraphOptions options;
     bool quiet = false;
 };
-
-void write_number(std::ostream& out, double x)
-{
-    char chars[32];
-    const auto result = std::to_chars(chars, chars + sizeof chars, x);
-    out.write(chars, result.ptr - chars);
-}
-
-// OBJ: one `v` per point in graph order, one `l` per edge (1-based), the kinds' ranges in comments.
-void write_graph(std::ostream& out, const VolumetricGraph& graph)
-{
-    const GraphStatistics& s = graph.statistics;
-    out << "# lapdeform volumetric graph: " << graph.points.rows() << " points, " << graph.edges.size()
-        << " edges\n";
-    int first = 1;
-    for (const auto& [name, count] : {std::pair{"surface", s.surface_points}, std::pair{"inner shell", s.inner_points},
-                                      std::pair{"outer shell", s.outer_points}, std::pair{"lattice", s.lattice_points}})
-    {
-        if (count > 0)
-            out << "# points " << first << ".." << first + count - 1 << ": " << name << '\n';
-        first += count;
-    }
-    for (Eigen::Index i = 0; i < graph.points.rows(); ++i)
-    {
-        out << 'v';
-        for (int k = 0; k < 3; ++k)
-        {
-            out << ' ';
-            write_number(out, graph.points(i, k));
-        }
-        out << '\n';
-    }
-    for (const auto& e : graph.edges)
-        out << "l " << e[0] + 1 << ' ' << e[1] + 1 << '\n';
-}
 
 std::string reached(const OffsetReached& r)
 {
@@ -117,7 +80,8 @@ void run(const GraphArguments& a)
     std::snprintf(spacing, sizeof spacing, "%.4g", s.lattice_spacing);
     log.line("lattice  BCC spacing " + std::string(spacing) + ", " + std::string(to_string(a.options.weighting)) +
              " weights");
-    outputs.write_stream(a.output, [&](std::ostream& out) { write_graph(out, graph); });
+    outputs.write_stream(a.output,
+                         [&](std::ostream& out) { write_graph_obj(out, graph, a.output); });
     outputs.commit();
     log.line("write    " + a.output);
 }

@@ -5,6 +5,7 @@ add_library(lapdeform
   src/arrays.cpp
   src/io/atomic_file.cpp
   src/io/faces.cpp
+  src/io/graph_obj.cpp
   src/io/mesh_io.cpp
   src/io/obj.cpp
   src/io/off.cpp

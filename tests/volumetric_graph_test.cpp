@@ -15,6 +15,7 @@
 #include <cmath>
 #include <numeric>
 #include <set>
+#include <sstream>
 
 namespace lapdeform {
 namespace {
@@ -313,6 +314,29 @@ TEST(VolumetricGraph, SphereShellsLatticeAndEdges)
         EXPECT_NEAR(U.coeff(i, j), -1.0 / degree[i], tight);
         EXPECT_NEAR(W.coeff(j, i), -1.0 / (graph.points.row(i) - graph.points.row(j)).norm() / inverse_sum[j], tight);
     }
+}
+
+TEST(VolumetricGraph, ObjWriterGivesEachKindsRangePointsAndOneBasedLines)
+{
+    // Two surface points, no inner shell, one outer-shell point, one lattice point.
+    VolumetricGraph graph;
+    graph.points.resize(4, 3);
+    graph.points << 0, 0, 0, 1, 0, 0, 0.5, 0.25, -2, 0.1, 1e-7, 3;
+    graph.edges = {{0, 1}, {0, 3}, {2, 3}};
+    graph.statistics.surface_points = 2;
+    graph.statistics.outer_points = 1;
+    graph.statistics.lattice_points = 1;
+    std::ostringstream out;
+    write_graph_obj(out, graph, "graph.obj");
+    EXPECT_EQ(out.str(), "# lapdeform volumetric graph: 4 points, 3 edges\n"
+                         "# points 1..2: surface\n"
+                         "# points 3..3: outer shell\n"
+                         "# points 4..4: lattice\n"
+                         "v 0 0 0\nv 1 0 0\nv 0.5 0.25 -2\nv 0.1 1e-07 3\n"
+                         "l 1 2\nl 1 4\nl 3 4\n");
+    std::ostringstream failed;
+    failed.setstate(std::ios::badbit);
+    EXPECT_THROW(write_graph_obj(failed, graph, "graph.obj"), IoError);
 }
 
 TEST(VolumetricGraph, EdgeDifferencesSquareToTheWeightedGraphLaplacian)

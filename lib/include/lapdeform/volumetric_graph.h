@@ -54,6 +54,8 @@
 
 #include <array>
 #include <cstdint>
+#include <ostream>
+#include <string>
 #include <vector>
 
 namespace lapdeform {
@@ -201,5 +203,13 @@ Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphW
 /// The weights are 1/|e| divided by their mean (InverseLength; scale-free, edges shorter than
 /// 10⁻⁶ of the mean length count as that long, as in `graph_laplacian`) or 1 (Uniform).
 Eigen::SparseMatrix<double> graph_edge_differences(const VolumetricGraph& graph, GraphWeighting weighting);
+
+/// Writes `graph` as OBJ points and lines: a comment with the point and edge counts, a comment
+/// per kind of point that has any with its 1-based range (surface, inner shell, outer shell,
+/// lattice, in graph order), one `v` per point in graph order (coordinates in shortest
+/// round-trip form), one `l` per edge (1-based).
+/// \param name  the file's name, for the error
+/// \throw IoError "NAME: cannot write: …" when the stream fails.
+void write_graph_obj(std::ostream& out, const VolumetricGraph& graph, const std::string& name);
 
 }  // namespace lapdeform
