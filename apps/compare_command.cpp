@@ -174,14 +174,8 @@ void run(const CompareArguments& a, const CLI::App& command)
     for (std::size_t k = 1; k < table.rounds.size(); ++k)
         log.line("compare  handle errors differ by " + report::cell(table.rounds[k - 1].spread) +
                  ": handle weight raised to " + report::cell(table.rounds[k].handle_weight));
-    const double weight = table.rows.front().options.handle_weight;
-
     std::cout << report::comparison_table(table, rows.names, report::TableFormat::Markdown);
-    std::cout << "\nSame handle (" << edit.handle.size() << " vertices), fixed set ("
-              << edit.fixed.size() << "), strength field (" << to_string(options.strength.distance)
-              << ", " << falloff_name(options.strength.falloff) << ") and soft-constraint weight ("
-              << report::cell(weight) << ") for every row; metrics as in lapdeform/metrics.h; "
-              << "pose_ms is the median of " << protocol.timed_poses << " solves.\n";
+    std::cout << '\n' << report::comparison_legend(table, compared, protocol);
     if (!a.csv.empty())
         outputs.write_stream(a.csv, [&](std::ostream& out) {
             out << report::comparison_table(table, rows.names, report::TableFormat::Csv);

@@ -9,8 +9,7 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
 #include <lapdeform/options/names.h>
-
-#include <nlohmann/json.hpp>
+#include <lapdeform/report/run_records.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -140,8 +139,12 @@ void run(const CurveArguments& a)
     log.line("setup    curve of " + std::to_string(curve.size()) + " vertices, " +
              std::to_string(deformer.unknowns()) + " unknowns factored in " + format_ms(setup_ms));
 
-    nlohmann::json records = nlohmann::json::array();
-    std::vector<double> pose_ms;
+    report::CurveRun run{a.edit.input,
+                         {a.curve, a.view, a.scale, a.match, a.edit.edit_words().fixed,
+                          a.stroke_radius, a.stroke_pick},
+                         {},
+                         {edit.load_ms, setup_ms, {}, 0.0}};
+    std::vector<double>& pose_ms = run.timings.pose_ms;
     Mesh result = mesh;
     std::vector<std::vector<Polyline>> per_frame;
     for (const Polyline& target : targets)
@@ -151,9 +154,8 @@ void run(const CurveArguments& a)
     const auto each = [&](std::size_t k, const CurvePose& pose) {
         pose_ms.push_back(milliseconds_since(start));
         write_frame(outputs, frames[k], result, pose.positions, edit.file);
-        records.push_back({{"target", files[k].string()}, {"output", frames[k].string()},
-                           {"pose_ms", pose_ms.back()}, {"max_error", pose.max_error},
-                           {"rms_error", pose.rms_error}});
+        run.frames.push_back(
+            {files[k].string(), frames[k].string(), pose.max_error, pose.rms_error});
         log.line("pose     " + std::to_string(k + 1) + "/" + std::to_string(targets.size()) +
                  " in " + format_ms(pose_ms.back()) + ", curve off its target by max " +
                  format_number(pose.max_error) + ", rms " + format_number(pose.rms_error) +
@@ -172,22 +174,7 @@ void run(const CurveArguments& a)
         throw InvalidInput("--target " + quote(files[done].string()) + ": " + e.what());
     }
     if (!a.report.empty())
-    {
-        nlohmann::json o = options_json(options.deformation);
-        o.update({{"curve", a.curve}, {"view", a.view}, {"scale", a.scale}, {"match", a.match},
-                  {"fixed", a.edit.edit_words().fixed}, {"stroke_radius", a.stroke_radius},
-                  {"stroke_pick", a.stroke_pick}});
-        const nlohmann::json solver = {{"backend", to_string(deformer.solver().kind())},
-                                       {"unknowns", deformer.unknowns()},
-                                       {"factorizations", session->statistics().factorizations}};
-        const nlohmann::json timings = {{"load", edit.load_ms}, {"setup", setup_ms},
-                                        {"pose_median", median(pose_ms)}, {"pose", pose_ms}};
-        write_json(outputs, a.report, {{"input", a.edit.input}, {"vertices", mesh.n_vertices()},
-                                      {"faces", mesh.n_faces()}, {"curve", curve},
-                                      {"fixed_count", fixed.size()}, {"options", o},
-                                      {"solver", solver}, {"timings_ms", timings},
-                                      {"frames", records}});
-    }
+        write_json(outputs, a.report, report::curve_json(*session, run));
     commit(outputs, a.report, log);
 }
 

@@ -11,10 +11,7 @@
 #include <lapdeform/deformation.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/mesh_io.h>
-#include <lapdeform/metrics.h>
-#include <lapdeform/report/records.h>
-
-#include <nlohmann/json.hpp>
+#include <lapdeform/report/run_records.h>
 
 #include <memory>
 
@@ -31,27 +28,6 @@ struct DeformArguments
     std::string picture;
     PictureArguments picture_arguments;
 };
-
-// The report's "options": the deformation options and the edit's own (selections, transform).
-nlohmann::json edit_json(const DeformationOptions& o, const DeformArguments& a, const options::EditWords& w,
-                         const HandleTransform& t)
-{
-    const Vec3 axis = t.rotation.axis();
-    nlohmann::json j = options_json(o);
-    j.update({
-        {"preset", a.edit.text("preset").empty() ? "none" : a.edit.text("preset")},
-        {"roi", w.roi},
-        {"handle", w.handle},
-        {"fixed", w.fixed},
-        {"rotate_axis", {axis.x(), axis.y(), axis.z()}},
-        {"rotate_degrees", t.rotation.angle() * 180.0 / EIGEN_PI},
-        {"pivot", {t.pivot.x(), t.pivot.y(), t.pivot.z()}},
-        {"translate", {t.translation.x(), t.translation.y(), t.translation.z()}},
-        {"non_manifold", options::find_edit_key("non_manifold")->print(w)},
-        {"frames", w.frames},
-    });
-    return j;
-}
 
 void run(DeformArguments a, const CLI::App& command)
 {
@@ -100,7 +76,6 @@ void run(DeformArguments a, const CLI::App& command)
              falloff_name(options.strength.falloff) + " strength, " +
              std::string(to_string(deformer.solver().kind())) + " factorisation of " +
              std::to_string(deformer.unknowns()) + " unknowns in " + format_ms(setup_ms));
-    const auto& lap = deformer.laplacian();
     if (deformer.strength().unreachable > 0)
         Log::warning(std::to_string(deformer.strength().unreachable) +
                      " vertices cannot be reached from the handle: strength 0 there");
@@ -154,50 +129,12 @@ void run(DeformArguments a, const CLI::App& command)
 
     if (!a.report.empty())
     {
-        std::vector<std::string> names;
+        report::DeformationRun run{a.edit.input, {}, a.edit.text("preset"), words, edit.region,
+                                   edit.transform, std::move(last), statistics,
+                                   {edit.load_ms, setup_ms, pose_ms, write_ms}};
         for (const auto& f : frames)
-            names.push_back(f.string());
-        Positions targets(edit.handle.size(), 3);
-        for (std::size_t k = 0; k < edit.handle.size(); ++k)
-            targets.row(k) =
-                edit.transform.apply(point(mesh, Mesh::VertexHandle(edit.handle[k]))).transpose();
-        const nlohmann::json report = {
-            {"input", a.edit.input},
-            {"outputs", names},
-            {"vertices", mesh.n_vertices()},
-            {"faces", mesh.n_faces()},
-            {"handle_count", edit.handle.size()},
-            {"fixed_count", edit.fixed.size()},
-            {"region_count", edit.region.empty() ? mesh.n_vertices() : edit.region.size()},
-            {"options", edit_json(options, a, words, edit.transform)},
-            {"graph", deformer.graph() ? report::graph_json(deformer.graph()->statistics)
-                                       : nlohmann::json()},
-            {"solver",
-             {{"backend", to_string(deformer.solver().kind())},
-              {"ordering", to_string(deformer.solver().ordering())},
-              {"unknowns", deformer.unknowns()},
-              {"factor_nonzeros", deformer.solver().factor_nonzeros()}}},
-            {"laplacian",
-             {{"degenerate_triangles", lap.degenerate_triangles},
-              {"negative_cotangent_weights", lap.negative_weights},
-              {"zero_rows", lap.zero_rows.size()}}},
-            {"refinement",
-             options.rotation_iterations > 0
-                 ? nlohmann::json{{"iterations", statistics.iterations}, {"last_step", statistics.last_step}}
-                 : nlohmann::json()},
-            {"volume_solves", options.preserve_volume ? nlohmann::json(statistics.volume_solves)
-                                                      : nlohmann::json()},
-            {"strength",
-             {{"max_distance", deformer.strength().max_distance},
-              {"unreachable", deformer.strength().unreachable}}},
-            {"timings_ms",
-             {{"load", edit.load_ms}, {"setup", setup_ms}, {"deform_median", median_ms},
-              {"deform", pose_ms}, {"write", write_ms}}},
-            {"metrics",
-             report::metrics_json(measure_deformation(mesh, last, edit.handle, targets))},
-            {"swept_volume", report::swept_volume_json(mesh, last, edit.handle, edit.fixed)},
-        };
-        write_json(outputs, a.report, report);
+            run.outputs.push_back(f.string());
+        write_json(outputs, a.report, report::deformation_json(deformer, run));
     }
     commit(outputs, a.report, log);
 }

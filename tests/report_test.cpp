@@ -5,10 +5,13 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/metrics.h>
+#include <lapdeform/options/names.h>
 #include <lapdeform/options/option_table.h>
 #include <lapdeform/report/comparison.h>
 #include <lapdeform/report/mesh_check.h>
 #include <lapdeform/report/records.h>
+#include <lapdeform/report/run_records.h>
+#include <lapdeform/shapes.h>
 #include <lapdeform/timing.h>
 #include <lapdeform/validation.h>
 
@@ -24,6 +27,7 @@ namespace lapdeform {
 namespace {
 
 constexpr double kExact = 1e-12;  // sums of a few products of small integers
+constexpr double kRoundoff = 1e-9;  // sums over a few hundred faces of rotated coordinates
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Metrics whose every field differs from the others, so that a column reading the wrong field
@@ -248,6 +252,24 @@ TEST(ComparisonTable, RefusesNamesThatAreNotOnePerRow)
                  InvalidInput);
 }
 
+TEST(ComparisonLegend, NamesTheSharedSetsFieldWeightAndTimedPoses)
+{
+    ComparisonTable table = two_rows();
+    table.rows[0].options.handle_weight = 1000.0 / 3.0;  // the settled weight, as `cell` prints it
+    table.rows[0].options.strength.distance = DistanceKind::Hops;
+    table.rows[0].options.strength.falloff = Falloff{FalloffKind::Linear};
+    ComparisonEdit edit;
+    edit.handle = {0, 1, 2};
+    edit.fixed = {3, 4};
+    ComparisonOptions protocol;
+    protocol.timed_poses = 7;
+    EXPECT_EQ(report::comparison_legend(table, edit, protocol),
+              "Same handle (3 vertices), fixed set (2), strength field (hops, linear) and "
+              "soft-constraint weight (333.33) for every row; metrics as in lapdeform/metrics.h; "
+              "pose_ms is the median of 7 solves.\n");
+    EXPECT_THROW(report::comparison_legend(ComparisonTable{}, edit, protocol), InvalidInput);
+}
+
 TEST(ComparisonJson, RowsCarryTheirNamesMetricsSweepsAndTheSettledWeight)
 {
     const Mesh mesh = tetrahedron();
@@ -294,6 +316,155 @@ MeshFile square_with_isolated_vertex()
     file.file_vertices = 5;
     file.notices = {"1 polygon triangulated"};
     return file;
+}
+
+// A deformer of `options` on the unit icosphere, its handle the cap z > 0.8, its fixed set the
+// cap z < −0.8.
+Deformer capped_sphere(const Mesh& sphere, const DeformationOptions& options)
+{
+    Deformer deformer(sphere, options);
+    const auto cap = [&](double sign) {
+        return test::vertices_where(sphere, [sign](const Vec3& p) { return sign * p.z() > 0.8; });
+    };
+    deformer.set_constraints(cap(1.0), cap(-1.0));
+    return deformer;
+}
+
+TEST(DeformationJson, RecordsTheSessionTheEditAndARigidMotionsMetrics)
+{
+    const Mesh sphere = make_icosphere(2);
+    const Deformer deformer = capped_sphere(sphere, {});
+    const VertexIndices& handle = deformer.handle();
+    report::DeformationRun run;
+    run.input = "sphere.obj";
+    run.outputs = {"out.obj"};
+    run.words.handle = {"sphere:0,0,1,0.6"};
+    run.words.fixed = {"sphere:0,0,-1,0.6"};
+    run.transform =
+        HandleTransform::rotation_about(Vec3::UnitX(), 30.0, Vec3::Zero(), Vec3(0, 0, 2));
+    // The rigid image of the whole mesh: every vertex's error is 0 and the volume unchanged.
+    run.last = test::rigid_motion(sphere, handle, deformer.fixed(), run.transform).expected;
+    run.statistics.iterations = 3;  // not recorded: the options ask for no refinement
+    run.timings = {4.0, 5.0, {1.0, 3.0, 2.0}, 6.0};
+    const nlohmann::json j = report::deformation_json(deformer, run);
+
+    std::set<std::string> keys;
+    for (const auto& item : j.items())
+        keys.insert(item.key());
+    EXPECT_EQ(keys, (std::set<std::string>{"input", "outputs", "vertices", "faces", "handle_count",
+                                           "fixed_count", "region_count", "options", "graph",
+                                           "solver", "laplacian", "refinement", "volume_solves",
+                                           "strength", "timings_ms", "metrics", "swept_volume"}));
+    EXPECT_EQ(j["input"], "sphere.obj");
+    EXPECT_EQ(j["outputs"], nlohmann::json({"out.obj"}));
+    EXPECT_EQ(j["vertices"], sphere.n_vertices());
+    EXPECT_EQ(j["faces"], sphere.n_faces());
+    EXPECT_EQ(j["handle_count"], handle.size());
+    EXPECT_GT(handle.size(), 0u);
+    EXPECT_EQ(j["fixed_count"], deformer.fixed().size());
+    EXPECT_EQ(j["region_count"], sphere.n_vertices());  // no region: every vertex may move
+
+    const nlohmann::json& o = j["options"];
+    EXPECT_EQ(o["weights"], report::options_json({})["weights"]);
+    EXPECT_EQ(o["preset"], "none");
+    EXPECT_EQ(o["handle"], nlohmann::json({"sphere:0,0,1,0.6"}));
+    EXPECT_EQ(o["roi"], nlohmann::json::array());
+    EXPECT_EQ(o["frames"], 1);
+    EXPECT_NEAR(o["rotate_degrees"].get<double>(), 30.0, kExact);
+    EXPECT_EQ(o["rotate_axis"], nlohmann::json({1.0, 0.0, 0.0}));
+    EXPECT_EQ(o["translate"], nlohmann::json({0.0, 0.0, 2.0}));
+    EXPECT_EQ(o["pivot"], nlohmann::json({0.0, 0.0, 0.0}));
+
+    EXPECT_TRUE(j["graph"].is_null());  // the surface method builds none
+    EXPECT_TRUE(j["refinement"].is_null());
+    EXPECT_TRUE(j["volume_solves"].is_null());
+    EXPECT_EQ(j["solver"]["unknowns"], deformer.unknowns());
+    EXPECT_EQ(j["solver"]["backend"], std::string(to_string(deformer.solver().kind())));
+    EXPECT_EQ(j["laplacian"]["zero_rows"], 0);  // a closed manifold mesh has none
+    EXPECT_EQ(j["strength"]["unreachable"], 0);
+    EXPECT_EQ(j["timings_ms"]["deform_median"], 2.0);
+    EXPECT_EQ(j["timings_ms"]["deform"], nlohmann::json({1.0, 3.0, 2.0}));
+    EXPECT_EQ(j["timings_ms"]["load"], 4.0);
+    EXPECT_EQ(j["timings_ms"]["setup"], 5.0);
+    EXPECT_EQ(j["timings_ms"]["write"], 6.0);
+
+    // A rigid motion keeps the volume (V'/V = 1), reaches the handle's targets and sweeps a
+    // total of V'/V − 1 = 0.
+    EXPECT_NEAR(j["metrics"]["volume"].get<double>(), 1.0, kRoundoff);
+    EXPECT_NEAR(j["metrics"]["handle_max"].get<double>(), 0.0, kRoundoff);
+    const nlohmann::json& swept = j["swept_volume"];
+    EXPECT_NEAR(swept["handle"].get<double>() + swept["fixed"].get<double>() +
+                    swept["free"].get<double>(), 0.0, kRoundoff);
+}
+
+TEST(DeformationJson, GraphRecordExactlyForTheVolumetricMethodAndOptionalBlocksWhenAsked)
+{
+    const Mesh sphere = make_icosphere(2);
+    DeformationOptions vgl;
+    vgl.method = Method::Volumetric;
+    vgl.rotation_iterations = 2;
+    vgl.preserve_volume = true;
+    const Deformer deformer = capped_sphere(sphere, vgl);
+    report::DeformationRun run;
+    run.preset = "report";
+    run.region = {0, 1, 2};
+    run.last = positions(sphere);
+    run.statistics = {2, 0.25, 7};
+    const nlohmann::json j = report::deformation_json(deformer, run);
+    ASSERT_NE(deformer.graph(), nullptr);
+    EXPECT_EQ(j["graph"], report::graph_json(deformer.graph()->statistics));
+    EXPECT_EQ(j["graph"]["surface_points"], sphere.n_vertices());
+    EXPECT_EQ(j["options"]["method"], "vgl");
+    EXPECT_EQ(j["options"]["preset"], "report");
+    EXPECT_EQ(j["region_count"], 3);
+    EXPECT_EQ(j["refinement"], nlohmann::json({{"iterations", 2}, {"last_step", 0.25}}));
+    EXPECT_EQ(j["volume_solves"], 7);
+    // The rest pose: the volume kept, nothing swept.
+    EXPECT_NEAR(j["metrics"]["volume"].get<double>(), 1.0, kExact);
+    EXPECT_NEAR(j["swept_volume"]["free"].get<double>(), 0.0, kExact);
+    EXPECT_EQ(j["timings_ms"]["deform_median"], 0.0);  // no pose timed
+}
+
+TEST(DeformationJson, RefusesALastPoseOfAnotherMesh)
+{
+    const Mesh sphere = make_icosphere(1);
+    const Deformer deformer = capped_sphere(sphere, {});
+    report::DeformationRun run;
+    run.last = Positions::Zero(3, 3);
+    EXPECT_THROW(report::deformation_json(deformer, run), InvalidInput);
+}
+
+TEST(CurveJson, RecordsTheCurveTheSessionsFixedSetAndEachFrame)
+{
+    const Mesh grid = make_grid(4, 4);  // vertex (i, j) is j·5 + i
+    CurveDeformer session(grid, {});
+    session.set_curves({{0, 1, 2, 3, 4}}, {4, 20, 21, 22, 23, 24});  // vertex 4 is on the curve
+    report::CurveRun run;
+    run.input = "grid.obj";
+    run.words = {"ids:row.txt", "front", "on", "arc-length", {"slab:y,0.9,1"}, 0.5, "walk"};
+    run.frames = {{"a.txt", "out_000.obj", 0.5, 0.25}, {"b.txt", "out_001.obj", 1.5, 0.75}};
+    run.timings = {4.0, 5.0, {1.0, 3.0}, 0.0};
+    const nlohmann::json j = report::curve_json(session, run);
+    EXPECT_EQ(j["input"], "grid.obj");
+    EXPECT_EQ(j["vertices"], 25);
+    EXPECT_EQ(j["faces"], grid.n_faces());
+    EXPECT_EQ(j["curve"], nlohmann::json({0, 1, 2, 3, 4}));
+    EXPECT_EQ(j["fixed_count"], 5);  // the curve's vertex follows the curve
+    EXPECT_EQ(j["solver"]["factorizations"], 1);
+    EXPECT_EQ(j["solver"]["unknowns"], session.deformer().unknowns());
+    const nlohmann::json& o = j["options"];
+    EXPECT_EQ(o["weights"], report::options_json({})["weights"]);
+    EXPECT_EQ(o["curve"], "ids:row.txt");
+    EXPECT_EQ(o["fixed"], nlohmann::json({"slab:y,0.9,1"}));
+    EXPECT_EQ(o["stroke_radius"], 0.5);
+    EXPECT_EQ(o["stroke_pick"], "walk");
+    EXPECT_EQ(j["timings_ms"]["pose_median"], 2.0);
+    EXPECT_EQ(j["timings_ms"]["pose"], nlohmann::json({1.0, 3.0}));
+    EXPECT_EQ(j["frames"][1], nlohmann::json({{"target", "b.txt"}, {"output", "out_001.obj"},
+                                              {"pose_ms", 3.0}, {"max_error", 1.5},
+                                              {"rms_error", 0.75}}));
+    run.timings.pose_ms.pop_back();
+    EXPECT_THROW(report::curve_json(session, run), InvalidInput);
 }
 
 TEST(MeshCheck, ExampleFieldsFollowTheFindingKinds)

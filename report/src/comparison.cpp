@@ -4,6 +4,7 @@
 
 #include <lapdeform/errors.h>
 #include <lapdeform/options/names.h>
+#include <lapdeform/options/option_table.h>
 
 #include <cmath>
 #include <sstream>
@@ -67,6 +68,20 @@ std::string comparison_table(const ComparisonTable& table, const std::vector<std
         text += line(cells);
     }
     return text;
+}
+
+std::string comparison_legend(const ComparisonTable& table, const ComparisonEdit& edit,
+                              const ComparisonOptions& protocol)
+{
+    if (table.rows.empty())
+        throw InvalidInput("comparison_legend: the table has no row");
+    const DeformationOptions& shared = table.rows.front().options;
+    return "Same handle (" + std::to_string(edit.handle.size()) + " vertices), fixed set (" +
+           std::to_string(edit.fixed.size()) + "), strength field (" +
+           std::string(to_string(shared.strength.distance)) + ", " +
+           options::falloff_name(shared.strength.falloff) + ") and soft-constraint weight (" +
+           cell(shared.handle_weight) + ") for every row; metrics as in lapdeform/metrics.h; " +
+           "pose_ms is the median of " + std::to_string(protocol.timed_poses) + " solves.\n";
 }
 
 nlohmann::json comparison_json(const std::string& input, const Mesh& rest,

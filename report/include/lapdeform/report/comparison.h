@@ -29,6 +29,15 @@ enum class TableFormat
 std::string comparison_table(const ComparisonTable& table, const std::vector<std::string>& names,
                              TableFormat format);
 
+/// The line that says what every row of `table` shares, after the table: "Same handle (|H|
+/// vertices), fixed set (|F|), strength field (DISTANCE, FALLOFF) and soft-constraint weight (W)
+/// for every row; metrics as in lapdeform/metrics.h; pose_ms is the median of N solves.", ending
+/// in '\n'; the field and the weight are the first row's (every row's), W as `cell` gives it, N
+/// the protocol's `timed_poses`.
+/// \throw InvalidInput naming `comparison_legend` when the table has no row.
+std::string comparison_legend(const ComparisonTable& table, const ComparisonEdit& edit,
+                              const ComparisonOptions& protocol);
+
 /// The JSON record of a comparison: the input's name, the edit's sizes, the options every row
 /// shares (`options_json`'s distance, falloff, solver, handle_weight (the one the rows settled
 /// on), rotation_iterations, rotation_tolerance and preserve_volume), the graph's statistics
