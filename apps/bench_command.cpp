@@ -9,7 +9,7 @@
 #include <lapdeform/benchmark.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/options/names.h>
-#include <lapdeform/selection.h>
+#include <lapdeform/report/run_records.h>
 
 #include <nlohmann/json.hpp>
 
@@ -38,15 +38,6 @@ nlohmann::json arguments_json(const CLI::App& command)
             given[option->get_name()] = option->results();
     return given;
 }
-
-void print_figure(const char* name, const std::string& value)
-{
-    std::printf("%-22s %s\n", name, value.c_str());
-}
-
-void print_figure(const char* name, std::size_t count) { print_figure(name, std::to_string(count)); }
-
-void print_figure(const char* name, double value) { print_figure(name, format_number(value)); }
 
 // Each repetition's session as deform opens it, so that a refusal reads as deform's does.
 SessionSetup driver_session(const Edit& edit, const DeformationOptions& options,
@@ -96,55 +87,11 @@ void run(const BenchArguments& a, const CLI::App& command)
     const BenchmarkResult b =
         benchmark(driver_session(edit, options, a.edit.input), edit.transform, protocol, &log);
 
-    print_figure("input", a.edit.input);
-    print_figure("vertices", mesh.n_vertices());
-    print_figure("faces", mesh.n_faces());
-    print_figure("handle", edit.handle.size());
-    print_figure("fixed", edit.fixed.size());
-    print_figure("longest_axis", std::string(1, "xyz"[slab_coordinate(SlabAxis::Longest, mesh)]));
-    print_figure("configuration", option_flags(options));  // the flags that reproduce it
-    print_figure("repetitions", std::size_t(a.repetitions));
-    print_figure("poses", std::size_t(a.poses));
-    print_figure("load_ms", edit.load_ms);
-    print_figure("setup_median_ms", b.setup.median_ms);
-    print_figure("setup_min_ms", b.setup.min_ms);
-    print_figure("setup_max_ms", b.setup.max_ms);
-    print_figure("pose_median_ms", b.pose.median_ms);
-    print_figure("pose_min_ms", b.pose.min_ms);
-    print_figure("pose_max_ms", b.pose.max_ms);
-    print_figure("peak_rss_mib", b.peak_rss_mib);
-    print_figure("loaded_rss_mib", b.loaded_rss_mib);
-    print_figure("peak_above_loaded_mib", b.peak_rss_mib - b.loaded_rss_mib);
-
+    const report::BenchmarkRun run{a.edit.input, edit.handle.size(), edit.fixed.size(), options,
+                                   protocol,     edit.load_ms,       arguments_json(command)};
+    std::fputs(report::benchmark_figures(mesh, run, b).c_str(), stdout);
     if (!a.json.empty())
-    {
-        const nlohmann::json record = {
-            {"input", a.edit.input},
-            {"vertices", mesh.n_vertices()},
-            {"faces", mesh.n_faces()},
-            {"handle_count", edit.handle.size()},
-            {"fixed_count", edit.fixed.size()},
-            {"configuration", options_json(options)},
-            {"arguments", arguments_json(command)},
-            {"repetitions", a.repetitions},
-            {"poses", a.poses},
-            {"timings_ms",
-             {{"load", edit.load_ms},
-              {"setup", b.setup_ms},
-              {"pose", b.pose_ms},
-              {"setup_median", b.setup.median_ms},
-              {"setup_min", b.setup.min_ms},
-              {"setup_max", b.setup.max_ms},
-              {"pose_median", b.pose.median_ms},
-              {"pose_min", b.pose.min_ms},
-              {"pose_max", b.pose.max_ms}}},
-            {"memory_mib",
-             {{"peak_rss", b.peak_rss_mib},
-              {"loaded_rss", b.loaded_rss_mib},
-              {"peak_above_loaded", b.peak_rss_mib - b.loaded_rss_mib}}},
-        };
-        write_json(outputs, a.json, record);
-    }
+        write_json(outputs, a.json, report::benchmark_json(mesh, run, b));
     outputs.commit();
 }
 

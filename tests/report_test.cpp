@@ -3,6 +3,7 @@
 
 #include "test_meshes.h"
 
+#include <lapdeform/benchmark.h>
 #include <lapdeform/errors.h>
 #include <lapdeform/metrics.h>
 #include <lapdeform/options/names.h>
@@ -465,6 +466,81 @@ TEST(CurveJson, RecordsTheCurveTheSessionsFixedSetAndEachFrame)
                                               {"rms_error", 0.75}}));
     run.timings.pose_ms.pop_back();
     EXPECT_THROW(report::curve_json(session, run), InvalidInput);
+}
+
+// A benchmark of 1 repetition of 2 poses on the 4 × 2 grid (longest along x), its figures
+// hand-made so that each shows where it lands.
+struct BenchmarkCase
+{
+    Mesh grid = make_grid(4, 2);
+    report::BenchmarkRun run;
+    BenchmarkResult result;
+
+    BenchmarkCase()
+    {
+        run.input = "grid.obj";
+        run.handle_count = 3;
+        run.fixed_count = 2;
+        run.protocol.poses = 2;
+        run.protocol.repetitions = 1;
+        run.load_ms = 1.5;
+        run.arguments = {{"--rotate", {"x:30"}}};
+        result.setup_ms = {10.0};
+        result.pose_ms = {1.0, 2.0};
+        result.setup = {10.0, 10.0, 10.0};
+        result.pose = {1.5, 1.0, 2.0};
+        result.loaded_rss_mib = 100.0;
+        result.peak_rss_mib = 150.5;
+    }
+};
+
+TEST(BenchmarkRecords, JsonHoldsCountsConfigurationTimesAndMemory)
+{
+    const BenchmarkCase c;
+    const nlohmann::json j = report::benchmark_json(c.grid, c.run, c.result);
+    EXPECT_EQ(j["input"], "grid.obj");
+    EXPECT_EQ(j["vertices"], 15);  // (4 + 1) × (2 + 1)
+    EXPECT_EQ(j["faces"], 16);
+    EXPECT_EQ(j["handle_count"], 3);
+    EXPECT_EQ(j["fixed_count"], 2);
+    EXPECT_EQ(j["configuration"], report::options_json({}));
+    EXPECT_EQ(j["arguments"], nlohmann::json({{"--rotate", {"x:30"}}}));
+    EXPECT_EQ(j["repetitions"], 1);
+    EXPECT_EQ(j["poses"], 2);
+    EXPECT_EQ(j["timings_ms"]["load"], 1.5);
+    EXPECT_EQ(j["timings_ms"]["setup"], nlohmann::json({10.0}));
+    EXPECT_EQ(j["timings_ms"]["pose"], nlohmann::json({1.0, 2.0}));
+    EXPECT_EQ(j["timings_ms"]["pose_median"], 1.5);
+    EXPECT_EQ(j["timings_ms"]["pose_max"], 2.0);
+    EXPECT_EQ(j["memory_mib"], nlohmann::json({{"peak_rss", 150.5},
+                                               {"loaded_rss", 100.0},
+                                               {"peak_above_loaded", 50.5}}));
+}
+
+TEST(BenchmarkRecords, FiguresAreOnePaddedLineEach)
+{
+    const BenchmarkCase c;
+    const std::string text = report::benchmark_figures(c.grid, c.run, c.result);
+    EXPECT_EQ(text.substr(0, text.find("configuration")),
+              "input                  grid.obj\n"
+              "vertices               15\n"
+              "faces                  16\n"
+              "handle                 3\n"
+              "fixed                  2\n"
+              "longest_axis           x\n");
+    EXPECT_NE(text.find("configuration          " + options::option_flags({}) + "\n"),
+              std::string::npos);
+    EXPECT_NE(text.find("\nrepetitions            1\nposes                  2\n"
+                        "load_ms                1.5\n"),
+              std::string::npos);
+    const std::string tail = "pose_median_ms         1.5\n"
+                             "pose_min_ms            1\n"
+                             "pose_max_ms            2\n"
+                             "peak_rss_mib           150.5\n"
+                             "loaded_rss_mib         100\n"
+                             "peak_above_loaded_mib  50.5\n";
+    ASSERT_GE(text.size(), tail.size());
+    EXPECT_EQ(text.substr(text.size() - tail.size()), tail);
 }
 
 TEST(MeshCheck, ExampleFieldsFollowTheFindingKinds)

@@ -1,9 +1,13 @@
 #include <lapdeform/errors.h>
 #include <lapdeform/metrics.h>
 #include <lapdeform/options/names.h>
+#include <lapdeform/options/option_table.h>
 #include <lapdeform/report/records.h>
+#include <lapdeform/selection.h>
 #include <lapdeform/report/run_records.h>
 #include <lapdeform/timing.h>
+
+#include <cstdio>
 
 namespace lapdeform::report
 {
@@ -37,7 +41,7 @@ nlohmann::json edit_json(const DeformationOptions& o, const DeformationRun& run)
     return j;
 }
 
-} // namespace
+}  // namespace
 
 nlohmann::json deformation_json(const Deformer& deformer, const DeformationRun& run)
 {
@@ -141,4 +145,71 @@ nlohmann::json curve_json(const CurveDeformer& session, const CurveRun& run)
             {"frames", frames}};
 }
 
-} // namespace lapdeform::report
+nlohmann::json benchmark_json(const Mesh& mesh, const BenchmarkRun& run,
+                              const BenchmarkResult& result)
+{
+    const BenchmarkResult& b = result;
+    return {
+        {"input", run.input},
+        {"vertices", mesh.n_vertices()},
+        {"faces", mesh.n_faces()},
+        {"handle_count", run.handle_count},
+        {"fixed_count", run.fixed_count},
+        {"configuration", options_json(run.options)},
+        {"arguments", run.arguments},
+        {"repetitions", run.protocol.repetitions},
+        {"poses", run.protocol.poses},
+        {"timings_ms",
+         {{"load", run.load_ms},
+          {"setup", b.setup_ms},
+          {"pose", b.pose_ms},
+          {"setup_median", b.setup.median_ms},
+          {"setup_min", b.setup.min_ms},
+          {"setup_max", b.setup.max_ms},
+          {"pose_median", b.pose.median_ms},
+          {"pose_min", b.pose.min_ms},
+          {"pose_max", b.pose.max_ms}}},
+        {"memory_mib",
+         {{"peak_rss", b.peak_rss_mib},
+          {"loaded_rss", b.loaded_rss_mib},
+          {"peak_above_loaded", b.peak_rss_mib - b.loaded_rss_mib}}},
+    };
+}
+
+std::string benchmark_figures(const Mesh& mesh, const BenchmarkRun& run,
+                              const BenchmarkResult& result)
+{
+    std::string text;
+    const auto figure = [&text](const char* name, const std::string& value) {
+        char padded[32];
+        std::snprintf(padded, sizeof padded, "%-22s ", name);
+        text += padded + value + '\n';
+    };
+    const auto count = [&](const char* name, std::size_t n) { figure(name, std::to_string(n)); };
+    const auto number = [&](const char* name, double x) {
+        figure(name, options::format_number(x));
+    };
+    const BenchmarkResult& b = result;
+    figure("input", run.input);
+    count("vertices", mesh.n_vertices());
+    count("faces", mesh.n_faces());
+    count("handle", run.handle_count);
+    count("fixed", run.fixed_count);
+    figure("longest_axis", std::string(1, "xyz"[slab_coordinate(SlabAxis::Longest, mesh)]));
+    figure("configuration", options::option_flags(run.options));
+    count("repetitions", static_cast<std::size_t>(run.protocol.repetitions));
+    count("poses", static_cast<std::size_t>(run.protocol.poses));
+    number("load_ms", run.load_ms);
+    number("setup_median_ms", b.setup.median_ms);
+    number("setup_min_ms", b.setup.min_ms);
+    number("setup_max_ms", b.setup.max_ms);
+    number("pose_median_ms", b.pose.median_ms);
+    number("pose_min_ms", b.pose.min_ms);
+    number("pose_max_ms", b.pose.max_ms);
+    number("peak_rss_mib", b.peak_rss_mib);
+    number("loaded_rss_mib", b.loaded_rss_mib);
+    number("peak_above_loaded_mib", b.peak_rss_mib - b.loaded_rss_mib);
+    return text;
+}
+
+}  // namespace lapdeform::report

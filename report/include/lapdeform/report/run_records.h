@@ -1,9 +1,11 @@
 #pragma once
 /// \file run_records.h
 /// The records of an editing run as the front ends write them (`deform --report`, `curve
-/// --report`): what the session set up, what the edit asked for, what the poses measured and how
-/// long each step took, as one JSON object. Keys as `records.h` names them.
+/// --report`, `bench --json`): what the session set up, what the edit asked for, what the poses
+/// measured and how long each step took, as one JSON object (keys as `records.h` names them);
+/// and bench's figures as text.
 
+#include <lapdeform/benchmark.h>
 #include <lapdeform/curve.h>
 #include <lapdeform/deformation.h>
 #include <lapdeform/options/edit_table.h>
@@ -100,4 +102,33 @@ struct CurveRun
 ///        per frame.
 nlohmann::json curve_json(const CurveDeformer& session, const CurveRun& run);
 
-} // namespace lapdeform::report
+/// A benchmarked edit as `benchmark_json` and `benchmark_figures` record it, beside the mesh
+/// and what `benchmark` measured.
+struct BenchmarkRun
+{
+    std::string input;             ///< the mesh file, as given
+    std::size_t handle_count = 0;  ///< |H|; default 0
+    std::size_t fixed_count = 0;   ///< |F|; default 0
+    DeformationOptions options;    ///< the sessions' options; default as `DeformationOptions`
+    BenchmarkOptions protocol;     ///< the counts the protocol ran with (its callback unused)
+    double load_ms = 0.0;          ///< reading the mesh; default 0
+    nlohmann::json arguments = nlohmann::json::object();  ///< the front end's own words for the
+                                                          ///< configuration, recorded as given
+};
+
+/// The record of a benchmark: "input", "vertices", "faces", "handle_count", "fixed_count",
+/// "configuration" (`options_json`), "arguments" (`run.arguments`), "repetitions", "poses",
+/// "timings_ms" {load, setup (each), pose (each), setup_median, setup_min, setup_max,
+/// pose_median, pose_min, pose_max} and "memory_mib" {peak_rss, loaded_rss, peak_above_loaded}.
+nlohmann::json benchmark_json(const Mesh& mesh, const BenchmarkRun& run,
+                              const BenchmarkResult& result);
+
+/// The same figures as lines "NAME VALUE" (the name padded to 22 columns), one per figure:
+/// input, vertices, faces, handle, fixed, longest_axis (x, y or z), configuration (the flags
+/// that reproduce it, `options::option_flags`), repetitions, poses, load_ms, the setup's and the
+/// pose's median, min and max (`*_ms`), peak_rss_mib, loaded_rss_mib and
+/// peak_above_loaded_mib; numbers in six significant digits (`options::format_number`).
+std::string benchmark_figures(const Mesh& mesh, const BenchmarkRun& run,
+                              const BenchmarkResult& result);
+
+}  // namespace lapdeform::report
