@@ -56,4 +56,4 @@ void write_graph_obj(std::ostream& out, const VolumetricGraph& graph, const std:
     o.drain();
 }
 
-} // namespace lapdeform
+}  // namespace lapdeform
