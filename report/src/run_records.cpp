@@ -1,24 +1,20 @@
+#include <lapdeform/report/run_records.h>
+
 #include <lapdeform/errors.h>
 #include <lapdeform/metrics.h>
 #include <lapdeform/options/names.h>
 #include <lapdeform/options/option_table.h>
 #include <lapdeform/report/records.h>
 #include <lapdeform/selection.h>
-#include <lapdeform/report/run_records.h>
 #include <lapdeform/timing.h>
 
 #include <cstdio>
 
-namespace lapdeform::report
-{
+namespace lapdeform::report {
 
-namespace
-{
+namespace {
 
-nlohmann::json vector_json(const Vec3& v)
-{
-    return {v.x(), v.y(), v.z()};
-}
+nlohmann::json vector_json(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 
 // The record's "options": the deformation options and the edit's own (selections, transform).
 nlohmann::json edit_json(const DeformationOptions& o, const DeformationRun& run)

@@ -6,8 +6,7 @@
 
 #include <utility>
 
-namespace lapdeform
-{
+namespace lapdeform {
 
 void write_graph_obj(std::ostream& out, const VolumetricGraph& graph, const std::string& name)
 {

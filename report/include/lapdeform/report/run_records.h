@@ -16,29 +16,29 @@
 #include <string>
 #include <vector>
 
-namespace lapdeform::report
-{
+namespace lapdeform::report {
 
 /// How long the steps of a run took, in milliseconds.
 struct RunTimings
 {
-    double load_ms = 0.0;        ///< reading the mesh; default 0
-    double setup_ms = 0.0;       ///< the session's construction and constraints; default 0
-    std::vector<double> pose_ms; ///< each pose's solve, in pose order; default none
-    double write_ms = 0.0;       ///< writing the poses' files; default 0
+    double load_ms = 0.0;         ///< reading the mesh; default 0
+    double setup_ms = 0.0;        ///< the session's construction and constraints; default 0
+    std::vector<double> pose_ms;  ///< each pose's solve, in pose order; default none
+    double write_ms = 0.0;        ///< writing the poses' files; default 0
 };
 
 /// A deformation run as `deformation_json` records it, beside the session that made it.
 struct DeformationRun
 {
-    std::string input;                ///< the mesh file, as given
-    std::vector<std::string> outputs; ///< the poses' files, in pose order
-    std::string preset;               ///< the preset the options started from; "" for none
-    options::EditWords words;         ///< the edit's words (selections, frames, policy), as given
-    VertexIndices region;      ///< the region given to `set_constraints`; empty: every vertex
-    HandleTransform transform; ///< the handle's motion of the last pose
-    Positions last;            ///< the last pose, #V × 3
-    PoseStatistics statistics; ///< the last pose's refinement and volume solves
+    std::string input;                 ///< the mesh file, as given
+    std::vector<std::string> outputs;  ///< the poses' files, in pose order
+    std::string preset;                ///< the preset the options started from; "" for none
+    options::EditWords words;          ///< the edit's words (selections, frames, policy), as given
+    VertexIndices region;              ///< the region given to `set_constraints`; empty: every
+                                       ///< vertex
+    HandleTransform transform;         ///< the handle's motion of the last pose
+    Positions last;                    ///< the last pose, #V × 3
+    PoseStatistics statistics;         ///< the last pose's refinement and volume solves
     RunTimings timings;
 };
 
@@ -64,31 +64,31 @@ nlohmann::json deformation_json(const Deformer& deformer, const DeformationRun& 
 /// A curve run's words as given, which its record's "options" repeats.
 struct CurveWords
 {
-    std::string curve;              ///< the control curve ("path:I,J,K", "ids:FILE", …)
-    std::string view;               ///< the plane of 2D targets ("front", "AZ,EL")
-    std::string scale;              ///< the local transforms' scaling ("on", "clamped:MIN,MAX")
-    std::string match;              ///< how a target's points meet the curve (a `CurveMatch`)
-    std::vector<std::string> fixed; ///< the fixed set's selections
-    double stroke_radius = 0.0;     ///< a stroke's screen distance, mesh units; default 0
-    std::string stroke_pick;        ///< a stroke's vertices (a `StrokePick`)
+    std::string curve;               ///< the control curve ("path:I,J,K", "ids:FILE", …)
+    std::string view;                ///< the plane of 2D targets ("front", "AZ,EL")
+    std::string scale;               ///< the local transforms' scaling ("on", "clamped:MIN,MAX")
+    std::string match;               ///< how a target's points meet the curve (a `CurveMatch`)
+    std::vector<std::string> fixed;  ///< the fixed set's selections
+    double stroke_radius = 0.0;      ///< a stroke's screen distance, mesh units; default 0
+    std::string stroke_pick;         ///< a stroke's vertices (a `StrokePick`)
 };
 
 /// One posed frame of a curve run.
 struct CurveFrame
 {
-    std::string target;     ///< the target polyline's file
-    std::string output;     ///< the frame's mesh file
-    double max_error = 0.0; ///< `CurvePose::max_error`, mesh units; default 0
-    double rms_error = 0.0; ///< `CurvePose::rms_error`, mesh units; default 0
+    std::string target;      ///< the target polyline's file
+    std::string output;      ///< the frame's mesh file
+    double max_error = 0.0;  ///< `CurvePose::max_error`, mesh units; default 0
+    double rms_error = 0.0;  ///< `CurvePose::rms_error`, mesh units; default 0
 };
 
 /// A curve run as `curve_json` records it, beside the session that made it.
 struct CurveRun
 {
-    std::string input; ///< the mesh file, as given
+    std::string input;               ///< the mesh file, as given
     CurveWords words;
-    std::vector<CurveFrame> frames; ///< in pose order
-    RunTimings timings;             ///< `pose_ms` one per frame; `write_ms` not recorded
+    std::vector<CurveFrame> frames;  ///< in pose order
+    RunTimings timings;              ///< `pose_ms` one per frame; `write_ms` not recorded
 };
 
 /// The record of `session`'s run `run`: "input", "vertices", "faces", "curve" (the session's
@@ -112,8 +112,8 @@ struct BenchmarkRun
     DeformationOptions options;    ///< the sessions' options; default as `DeformationOptions`
     BenchmarkOptions protocol;     ///< the counts the protocol ran with (its callback unused)
     double load_ms = 0.0;          ///< reading the mesh; default 0
-    nlohmann::json arguments = nlohmann::json::object();  ///< the front end's own words for the
-                                                          ///< configuration, recorded as given
+    /// The front end's own words for the configuration, recorded as given; default {}.
+    nlohmann::json arguments = nlohmann::json::object();
 };
 
 /// The record of a benchmark: "input", "vertices", "faces", "handle_count", "fixed_count",
