@@ -182,7 +182,7 @@ void run(const CompareArguments& a, const CLI::App& command)
         });
     if (!a.json.empty())
         write_json(outputs, a.json,
-                   report::comparison_json(a.edit.input, edit.file.mesh, compared, options,
+                   report::comparison_json(a.edit.input, edit.file.mesh, compared,
                                            graph ? &*graph : nullptr, table, rows.names));
     if (!a.out_dir.empty())
     {

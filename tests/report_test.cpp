@@ -275,21 +275,27 @@ TEST(ComparisonJson, RowsCarryTheirNamesMetricsSweepsAndTheSettledWeight)
 {
     const Mesh mesh = tetrahedron();
     ComparisonTable table = two_rows();
-    table.rows[0].options.handle_weight = 100.0;
     for (ComparisonRow& row : table.rows)
-        row.positions = positions(mesh);  // at rest: nothing swept
+    {
+        row.options.handle_weight = 100.0;  // as the rows settled on it
+        row.positions = positions(mesh);    // at rest: nothing swept
+    }
     ComparisonEdit edit;
     edit.handle = {3};
     edit.fixed = {0, 1};
-    const nlohmann::json j = report::comparison_json("tet.obj", mesh, edit, DeformationOptions{},
-                                                     nullptr, table, {"cotan", "uniform"});
+    const nlohmann::json j =
+        report::comparison_json("tet.obj", mesh, edit, nullptr, table, {"cotan", "uniform"});
     EXPECT_EQ(j["input"], "tet.obj");
     EXPECT_EQ(j["vertices"], 4);
     EXPECT_EQ(j["handle_count"], 1);
     EXPECT_EQ(j["fixed_count"], 2);
     EXPECT_TRUE(j["graph"].is_null());
-    EXPECT_EQ(j["handle_weight"], 100.0) << "the first row's, which every row settled on";
+    // The options the rows share are recorded once; those they differ in only per row.
+    EXPECT_EQ(j["handle_weight"], 100.0);
     EXPECT_EQ(j["solver"], report::options_json(DeformationOptions{})["solver"]);
+    EXPECT_EQ(j["fixed_weight"], 1.0);
+    EXPECT_FALSE(j.contains("interp"));
+    EXPECT_FALSE(j.contains("method"));
     ASSERT_EQ(j["rows"].size(), 2u);
     EXPECT_EQ(j["rows"][1]["scheme"], "uniform");
     EXPECT_EQ(j["rows"][1]["interp"], "blend");
@@ -300,10 +306,9 @@ TEST(ComparisonJson, RowsCarryTheirNamesMetricsSweepsAndTheSettledWeight)
     EXPECT_EQ(j["rows"][1]["timings_ms"]["pose"], 0.5);
 
     table.rows[1].positions.resize(0, 3);  // not kept
-    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, {}, nullptr, table,
-                                         {"cotan", "uniform"}),
+    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, nullptr, table, {"cotan", "uniform"}),
                  InvalidInput);
-    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, {}, nullptr, ComparisonTable{}, {}),
+    EXPECT_THROW(report::comparison_json("tet.obj", mesh, edit, nullptr, ComparisonTable{}, {}),
                  InvalidInput);
 }
 

@@ -7,6 +7,7 @@
 #include <lapdeform/options/option_table.h>
 
 #include <cmath>
+#include <iterator>
 #include <sstream>
 
 namespace lapdeform::report {
@@ -85,8 +86,8 @@ std::string comparison_legend(const ComparisonTable& table, const ComparisonEdit
 }
 
 nlohmann::json comparison_json(const std::string& input, const Mesh& rest,
-                               const ComparisonEdit& edit, const DeformationOptions& options,
-                               const VolumetricGraph* graph, const ComparisonTable& table,
+                               const ComparisonEdit& edit, const VolumetricGraph* graph,
+                               const ComparisonTable& table,
                                const std::vector<std::string>& names)
 {
     check_names("comparison_json", table, names);
@@ -114,14 +115,17 @@ nlohmann::json comparison_json(const std::string& input, const Mesh& rest,
         {"fixed_count", edit.fixed.size()},
         {"graph", graph != nullptr ? graph_json(graph->statistics) : nlohmann::json()},
         {"rows", rows}};
-    // The options every row shares, as `options_json` records them; the handle weight is the one
-    // the rows settled on.
-    DeformationOptions shared = options;
-    shared.handle_weight = table.rows.front().options.handle_weight;
-    const nlohmann::json recorded = options_json(shared);
-    for (const char* key : {"distance", "falloff", "solver", "handle_weight", "rotation_iterations",
-                            "rotation_tolerance", "preserve_volume"})
-        record[key] = recorded.at(key);
+    // The options every row shares: each entry of `options_json` on which the rows agree (the
+    // handle weight among them, the one they settled on), beside the record's own entries.
+    nlohmann::json shared = options_json(table.rows.front().options);
+    for (const ComparisonRow& row : table.rows)
+    {
+        const nlohmann::json own = options_json(row.options);
+        for (auto entry = shared.begin(); entry != shared.end();)
+            entry = own.at(entry.key()) == entry.value() ? std::next(entry) : shared.erase(entry);
+    }
+    for (const auto& entry : shared.items())
+        record.emplace(entry.key(), entry.value());
     return record;
 }
 

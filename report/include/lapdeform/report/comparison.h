@@ -39,9 +39,9 @@ std::string comparison_legend(const ComparisonTable& table, const ComparisonEdit
                               const ComparisonOptions& protocol);
 
 /// The JSON record of a comparison: the input's name, the edit's sizes, the options every row
-/// shares (`options_json`'s distance, falloff, solver, handle_weight (the one the rows settled
-/// on), rotation_iterations, rotation_tolerance and preserve_volume), the graph's statistics
-/// (null without one), and per row its names, its metrics, its swept volume and its timings.
+/// shares (each entry of `options_json` on which all rows agree: the strength field's, the
+/// solver's, handle_weight as the rows settled on it, …), the graph's statistics (null without
+/// one), and per row its names, its metrics, its swept volume and its timings.
 /// \param rest  the mesh every row deformed
 /// \param edit  the edit every row made (its handle and fixed set)
 /// \param graph the graph of the volumetric rows, or null
@@ -50,8 +50,7 @@ std::string comparison_legend(const ComparisonTable& table, const ComparisonEdit
 ///        have one entry per row or a row does not hold #V positions
 ///        (`ComparisonOptions::keep_positions`).
 nlohmann::json comparison_json(const std::string& input, const Mesh& rest,
-                               const ComparisonEdit& edit, const DeformationOptions& options,
-                               const VolumetricGraph* graph, const ComparisonTable& table,
-                               const std::vector<std::string>& names);
+                               const ComparisonEdit& edit, const VolumetricGraph* graph,
+                               const ComparisonTable& table, const std::vector<std::string>& names);
 
 }  // namespace lapdeform::report
