@@ -8,12 +8,13 @@
 #include <climits>
 #include <cstdint>
 #include <cmath>
+#include <iterator>
 #include <optional>
 
 namespace lapdeform::io {
 namespace {
 
-enum class Scalar
+enum class Scalar  // in the order of kScalarTypes
 {
     Int8,
     UInt8,
@@ -25,45 +26,35 @@ enum class Scalar
     Float64,
 };
 
+struct ScalarType
+{
+    std::string_view name;  // as the writer declares it
+    std::string_view alias; // the sized spelling a header may use instead
+    std::size_t size;       // bytes in a binary record
+};
+
+/// Indexed by Scalar.
+constexpr ScalarType kScalarTypes[] = {
+    {"char", "int8", 1}, {"uchar", "uint8", 1}, {"short", "int16", 2},   {"ushort", "uint16", 2},
+    {"int", "int32", 4}, {"uint", "uint32", 4}, {"float", "float32", 4}, {"double", "float64", 8},
+};
+
+const ScalarType& type_of(Scalar s)
+{
+    return kScalarTypes[static_cast<std::size_t>(s)];
+}
+
 std::optional<Scalar> scalar_named(std::string_view s)
 {
-    if (s == "char" || s == "int8")
-        return Scalar::Int8;
-    if (s == "uchar" || s == "uint8")
-        return Scalar::UInt8;
-    if (s == "short" || s == "int16")
-        return Scalar::Int16;
-    if (s == "ushort" || s == "uint16")
-        return Scalar::UInt16;
-    if (s == "int" || s == "int32")
-        return Scalar::Int32;
-    if (s == "uint" || s == "uint32")
-        return Scalar::UInt32;
-    if (s == "float" || s == "float32")
-        return Scalar::Float32;
-    if (s == "double" || s == "float64")
-        return Scalar::Float64;
+    for (std::size_t i = 0; i < std::size(kScalarTypes); ++i)
+        if (s == kScalarTypes[i].name || s == kScalarTypes[i].alias)
+            return static_cast<Scalar>(i);
     return std::nullopt;
 }
 
 std::size_t size_of(Scalar s)
 {
-    switch (s)
-    {
-    case Scalar::Int8:
-    case Scalar::UInt8:
-        return 1;
-    case Scalar::Int16:
-    case Scalar::UInt16:
-        return 2;
-    case Scalar::Int32:
-    case Scalar::UInt32:
-    case Scalar::Float32:
-        return 4;
-    case Scalar::Float64:
-        return 8;
-    }
-    return 0;
+    return type_of(s).size;
 }
 
 bool is_integer(Scalar s)
@@ -73,26 +64,7 @@ bool is_integer(Scalar s)
 
 std::string_view name_of(Scalar s)
 {
-    switch (s)
-    {
-    case Scalar::Int8:
-        return "char";
-    case Scalar::UInt8:
-        return "uchar";
-    case Scalar::Int16:
-        return "short";
-    case Scalar::UInt16:
-        return "ushort";
-    case Scalar::Int32:
-        return "int";
-    case Scalar::UInt32:
-        return "uint";
-    case Scalar::Float32:
-        return "float";
-    case Scalar::Float64:
-        return "double";
-    }
-    return "";
+    return type_of(s).name;
 }
 
 /// Whether the integer `v` is a value of the integer type `s`.
@@ -197,49 +169,63 @@ enum class PlyFormat
     BinaryBigEndian,
 };
 
-/// Reads binary PLY scalars. A read past the end yields 0 and clears ok(): the callers check
-/// once per record and then say which record was cut off.
-class ByteCursor
+[[noreturn]] void fail_truncated(const std::string& name, const PlyElement& e, std::uint64_t k)
+{
+    fail(name, "truncated: only " + std::to_string(k) + " of " + std::to_string(e.count) + " " +
+                   quote(e.name) + " elements");
+}
+
+// BinaryValues and AsciiValues serve read_ply_body, which walks the elements once for both
+// formats: each reads a coordinate, a quality, an index count and an index, copies a kept property
+// into its record, skips a dropped one, and says where a record was cut off.
+
+/// Reads binary PLY values. A read past the end yields 0 and clears ok(): end_record() checks once
+/// per record and then says which record was cut off.
+class BinaryValues
 {
   public:
-    ByteCursor(const char* begin, const char* end, bool swap) : p_(begin), end_(end), swap_(swap) {}
+    static constexpr bool binary = true;
+
+    BinaryValues(const std::string& name, const char* begin, const char* end, bool swap)
+        : name_(name), p_(begin), end_(end), swap_(swap)
+    {
+    }
 
     bool ok() const { return ok_; }
     std::size_t remaining() const { return static_cast<std::size_t>(end_ - p_); }
 
-    double real(Scalar s)
+    void begin_record(const PlyElement& e, std::uint64_t k)
     {
-        switch (s)
-        {
-        case Scalar::Float32:
-            return load<float>();
-        case Scalar::Float64:
-            return load<double>();
-        default:
-            return static_cast<double>(integer(s));
-        }
+        element_ = &e;
+        record_ = k;
+    }
+    void begin_face(RawFaces&) {}
+    void end_record() const
+    {
+        if (!ok_)
+            fail_truncated(name_, *element_, record_);
     }
 
-    std::int64_t integer(Scalar s)
+    double coordinate(const PlyProperty& p) { return real(p.type); }
+
+    double quality(const PlyProperty& p, std::string& record)
     {
-        switch (s)
-        {
-        case Scalar::Int8:
-            return load<std::int8_t>();
-        case Scalar::UInt8:
-            return load<std::uint8_t>();
-        case Scalar::Int16:
-            return load<std::int16_t>();
-        case Scalar::UInt16:
-            return load<std::uint16_t>();
-        case Scalar::Int32:
-            return load<std::int32_t>();
-        case Scalar::UInt32:
-            return load<std::uint32_t>();
-        default:
-            return 0; // the header check admits only integer types here
-        }
+        const double value = real(p.type);
+        append_value(record, p.type, value);
+        return value;
     }
+
+    std::int64_t index_count(const PlyProperty& p)
+    {
+        const std::int64_t n = integer(*p.count_type);
+        if (n < 0)
+            fail(name_, "face " + std::to_string(record_) + ": negative vertex count");
+        if (static_cast<std::uint64_t>(n) > remaining() / size_of(p.type))
+            fail_truncated(name_, *element_, record_);
+        return n;
+    }
+
+    std::int64_t index(const PlyProperty& p) { return integer(p.type); }
 
     /// Reads property `p` (a value or a list) and appends it to `record` as the writer writes it.
     void copy(const PlyProperty& p, std::string& record)
@@ -274,6 +260,40 @@ class ByteCursor
     }
 
   private:
+    double real(Scalar s)
+    {
+        switch (s)
+        {
+        case Scalar::Float32:
+            return load<float>();
+        case Scalar::Float64:
+            return load<double>();
+        default:
+            return static_cast<double>(integer(s));
+        }
+    }
+
+    std::int64_t integer(Scalar s)
+    {
+        switch (s)
+        {
+        case Scalar::Int8:
+            return load<std::int8_t>();
+        case Scalar::UInt8:
+            return load<std::uint8_t>();
+        case Scalar::Int16:
+            return load<std::int16_t>();
+        case Scalar::UInt16:
+            return load<std::uint16_t>();
+        case Scalar::Int32:
+            return load<std::int32_t>();
+        case Scalar::UInt32:
+            return load<std::uint32_t>();
+        default:
+            return 0; // the header check admits only integer types here
+        }
+    }
+
     void exhaust()
     {
         ok_ = false;
@@ -305,10 +325,13 @@ class ByteCursor
         return value;
     }
 
+    const std::string& name_;
     const char* p_;
     const char* end_;
     bool swap_;
     bool ok_ = true;
+    const PlyElement* element_ = nullptr;
+    std::uint64_t record_ = 0;
 };
 
 struct PlyHeader
@@ -470,14 +493,129 @@ PlyLayout ply_layout(const std::string& name, const PlyHeader& header)
     return layout;
 }
 
-[[noreturn]] void fail_truncated(const std::string& name, const PlyElement& e, std::uint64_t k)
+/// Reads ASCII PLY values. Every failure throws where it is found, naming the line or the record,
+/// so ok() stays true.
+class AsciiValues
 {
-    fail(name, "truncated: only " + std::to_string(k) + " of " + std::to_string(e.count) + " " +
-                   quote(e.name) + " elements");
-}
+  public:
+    static constexpr bool binary = false;
 
-void read_ply_binary(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
-                     ByteCursor in, MeshFile& file, RawFaces& raw)
+    AsciiValues(const std::string& name, TextCursor& in) : name_(name), in_(in) {}
+
+    bool ok() const { return true; }
+    std::size_t remaining() const { return in_.remaining(); }
+
+    void begin_record(const PlyElement& e, std::uint64_t k)
+    {
+        element_ = &e;
+        record_ = k;
+    }
+    void begin_face(RawFaces& raw)
+    {
+        in_.skip_blank();
+        raw.face_line.push_back(in_.line());
+    }
+    void end_record() const {}
+
+    double coordinate(const PlyProperty&)
+    {
+        const double value = real();
+        if (!std::isfinite(value))
+            fail_at(name_, in_.line(), "non-finite coordinate");
+        return value;
+    }
+
+    double quality(const PlyProperty& p, std::string& record) { return copy_value(p, p.type, record); }
+
+    std::int64_t index_count(const PlyProperty&)
+    {
+        const std::int64_t n = integer();
+        if (n < 0)
+            fail_at(name_, in_.line(), "negative face vertex count");
+        return n;
+    }
+
+    std::int64_t index(const PlyProperty&) { return integer(); }
+
+    /// Reads property `p` and appends it to `record` as the writer writes it.
+    /// \throw IoError as `copy_value`.
+    void copy(const PlyProperty& p, std::string& record)
+    {
+        const double n = p.count_type ? copy_value(p, *p.count_type, record) : 1.0;
+        for (double i = 0; i < n; ++i)
+            copy_value(p, p.type, record);
+    }
+
+    void skip(const PlyProperty& p)
+    {
+        const std::int64_t n = p.count_type ? integer() : 1;
+        for (std::int64_t i = 0; i < n; ++i)
+            if (in_.token().empty())
+                fail_truncated(name_, *element_, record_);
+    }
+
+  private:
+    double real()
+    {
+        const std::string_view token = in_.token();
+        if (token.empty())
+            fail_truncated(name_, *element_, record_);
+        double value = 0.0;
+        if (parse_double(token, value) != std::errc())
+            fail_at(name_, in_.line(), "cannot parse number " + quote(token));
+        return value;
+    }
+
+    std::int64_t integer()
+    {
+        const std::string_view token = in_.token();
+        if (token.empty())
+            fail_truncated(name_, *element_, record_);
+        std::int64_t value = 0;
+        if (!parse_integer(token, value))
+            fail_at(name_, in_.line(), "cannot parse integer " + quote(token));
+        return value;
+    }
+
+    /// Reads one value of type `type` (property `p`'s, or its list count's) and appends it to
+    /// `record` as the writer writes it. \return the value
+    /// \throw IoError when the value does not fit its type (the binary record could not hold it).
+    double copy_value(const PlyProperty& p, Scalar type, std::string& record)
+    {
+        const auto refuse = [&](const std::string& value) {
+            fail_at(name_, in_.line(),
+                    value + " does not fit property " + quote(p.name) + " (" + std::string(name_of(type)) + ")");
+        };
+        double value = 0.0;
+        if (is_integer(type))
+        {
+            const std::int64_t v = integer();
+            if (!fits(type, v))
+                refuse(std::to_string(v));
+            value = static_cast<double>(v);
+        }
+        else
+        {
+            value = real();
+            if (type == Scalar::Float32 && std::isfinite(value) && std::abs(value) > FLT_MAX)
+                refuse(detail::shown(value));
+        }
+        append_value(record, type, value);
+        return value;
+    }
+
+    const std::string& name_;
+    TextCursor& in_;
+    const PlyElement* element_ = nullptr;
+    std::uint64_t record_ = 0;
+};
+
+/// Reads the elements after the header through `in` (BinaryValues or AsciiValues): the vertices'
+/// coordinates, quality and kept records, the faces' indices and kept records; other elements are
+/// skipped.
+template <typename Values>
+void read_ply_body(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
+                   Values& in, MeshFile& file, RawFaces& raw)
 {
     for (const auto& e : header.elements)
     {
@@ -485,30 +623,32 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
         if (e.properties.empty())
             continue;
         const std::size_t plausible_count =
-            plausible(e.count, in.remaining(), e.min_record_size(true));
+            plausible(e.count, in.remaining(), e.min_record_size(Values::binary));
         if (&e == layout.vertex)
         {
             file.mesh.reserve(plausible_count, 0, 0);
             const bool keep = !layout.kept.vertex_properties.empty();
             for (std::uint64_t k = 0; k < e.count; ++k)
             {
+                in.begin_record(e, k);
                 double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
                 std::string record;
                 for (std::size_t j = 0; j < e.properties.size(); ++j)
                 {
                     const PlyProperty& p = e.properties[j];
                     const int to = layout.axis[j];
-                    if (to >= 0)
-                        xyzq[to] = in.real(p.type);
-                    if (to == kQuality)
-                        append_value(record, p.type, xyzq[to]);
+                    if (to == kNormal)
+                        in.skip(p);
                     else if (to == kKept)
                         in.copy(p, record);
-                    else if (to == kNormal)
-                        in.skip(p);
+                    else if (to == kQuality)
+                        xyzq[to] = in.quality(p, record);
+                    else
+                        xyzq[to] = in.coordinate(p);
                 }
-                if (!in.ok())
-                    fail_truncated(name, e, k);
+                in.end_record();
+                // ASCII has refused a non-finite coordinate on its line already; binary data has
+                // no lines, so its check waits for the whole record.
                 if (!std::isfinite(xyzq[0]) || !std::isfinite(xyzq[1]) || !std::isfinite(xyzq[2]))
                     fail(name, "vertex " + std::to_string(k) + ": non-finite coordinate");
                 file.mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
@@ -521,9 +661,13 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
         else if (&e == layout.face)
         {
             raw.stream.reserve(4 * plausible_count);
+            if constexpr (!Values::binary)
+                raw.face_line.reserve(plausible_count);
             const bool keep = !layout.kept.face_properties.empty();
             for (std::uint64_t k = 0; k < e.count; ++k)
             {
+                in.begin_record(e, k);
+                in.begin_face(raw);
                 raw.begin_face();
                 std::string record;
                 for (std::size_t j = 0; j < e.properties.size(); ++j)
@@ -534,16 +678,11 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
                         in.copy(p, record);
                         continue;
                     }
-                    const std::int64_t n = in.integer(*p.count_type);
-                    if (n < 0)
-                        fail(name, "face " + std::to_string(k) + ": negative vertex count");
-                    if (static_cast<std::uint64_t>(n) > in.remaining() / size_of(p.type))
-                        fail_truncated(name, e, k);
+                    const std::int64_t n = in.index_count(p);
                     for (std::int64_t i = 0; i < n; ++i)
-                        raw.add_index(in.integer(p.type));
+                        raw.add_index(in.index(p));
                 }
-                if (!in.ok())
-                    fail_truncated(name, e, k);
+                in.end_record();
                 raw.end_face();
                 if (keep)
                     raw.face_record.push_back(std::move(record));
@@ -552,161 +691,13 @@ void read_ply_binary(const std::string& name, const PlyHeader& header, const Ply
         else
         {
             for (std::uint64_t k = 0; k < e.count && in.ok(); ++k)
+            {
+                in.begin_record(e, k);
                 for (const auto& p : e.properties)
                     in.skip(p);
+            }
             if (!in.ok())
                 fail(name, "truncated: the file ends in the " + quote(e.name) + " elements");
-        }
-    }
-}
-
-/// The next ASCII PLY value as a double; `k` and `e` name the record for a truncation error.
-double ascii_real(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k)
-{
-    const std::string_view token = in.token();
-    if (token.empty())
-        fail_truncated(name, e, k);
-    double value = 0.0;
-    if (parse_double(token, value) != std::errc())
-        fail_at(name, in.line(), "cannot parse number " + quote(token));
-    return value;
-}
-
-std::int64_t ascii_integer(const std::string& name, TextCursor& in, const PlyElement& e,
-                           std::uint64_t k)
-{
-    const std::string_view token = in.token();
-    if (token.empty())
-        fail_truncated(name, e, k);
-    std::int64_t value = 0;
-    if (!parse_integer(token, value))
-        fail_at(name, in.line(), "cannot parse integer " + quote(token));
-    return value;
-}
-
-void skip_ascii(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
-                const PlyProperty& p)
-{
-    const std::int64_t n = p.count_type ? ascii_integer(name, in, e, k) : 1;
-    for (std::int64_t i = 0; i < n; ++i)
-        if (in.token().empty())
-            fail_truncated(name, e, k);
-}
-
-/// Reads one value of type `type` (property `p`'s, or its list count's) and appends it to
-/// `record` as the writer writes it. \return the value
-/// \throw IoError when the value does not fit its type (the binary record could not hold it).
-double copy_ascii_value(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
-                        const PlyProperty& p, Scalar type, std::string& record)
-{
-    const auto refuse = [&](const std::string& value) {
-        fail_at(name, in.line(),
-                value + " does not fit property " + quote(p.name) + " (" + std::string(name_of(type)) + ")");
-    };
-    double value = 0.0;
-    if (is_integer(type))
-    {
-        const std::int64_t v = ascii_integer(name, in, e, k);
-        if (!fits(type, v))
-            refuse(std::to_string(v));
-        value = static_cast<double>(v);
-    }
-    else
-    {
-        value = ascii_real(name, in, e, k);
-        if (type == Scalar::Float32 && std::isfinite(value) && std::abs(value) > FLT_MAX)
-            refuse(detail::shown(value));
-    }
-    append_value(record, type, value);
-    return value;
-}
-
-/// Reads property `p` and appends it to `record` as the writer writes it.
-/// \throw IoError as `copy_ascii_value`.
-void copy_ascii(const std::string& name, TextCursor& in, const PlyElement& e, std::uint64_t k,
-                const PlyProperty& p, std::string& record)
-{
-    const double n = p.count_type ? copy_ascii_value(name, in, e, k, p, *p.count_type, record) : 1.0;
-    for (double i = 0; i < n; ++i)
-        copy_ascii_value(name, in, e, k, p, p.type, record);
-}
-
-void read_ply_ascii(const std::string& name, const PlyHeader& header, const PlyLayout& layout,
-                    TextCursor& in, MeshFile& file, RawFaces& raw)
-{
-    for (const auto& e : header.elements)
-    {
-        if (e.properties.empty())
-            continue;
-        const std::size_t plausible_count =
-            plausible(e.count, in.remaining(), e.min_record_size(false));
-        if (&e == layout.vertex)
-        {
-            file.mesh.reserve(plausible_count, 0, 0);
-            const bool keep = !layout.kept.vertex_properties.empty();
-            for (std::uint64_t k = 0; k < e.count; ++k)
-            {
-                double xyzq[4] = {0.0, 0.0, 0.0, 0.0};
-                std::string record;
-                for (std::size_t j = 0; j < e.properties.size(); ++j)
-                {
-                    const PlyProperty& p = e.properties[j];
-                    const int to = layout.axis[j];
-                    if (to == kNormal)
-                        skip_ascii(name, in, e, k, p);
-                    else if (to == kKept)
-                        copy_ascii(name, in, e, k, p, record);
-                    else if (to == kQuality)
-                        xyzq[to] = copy_ascii_value(name, in, e, k, p, p.type, record);
-                    else
-                    {
-                        xyzq[to] = ascii_real(name, in, e, k);
-                        if (!std::isfinite(xyzq[to]))
-                            fail_at(name, in.line(), "non-finite coordinate");
-                    }
-                }
-                file.mesh.add_vertex(Mesh::Point(xyzq[0], xyzq[1], xyzq[2]));
-                if (layout.quality)
-                    file.quality.push_back(xyzq[3]);
-                if (keep)
-                    file.ply.vertex_records.push_back(std::move(record));
-            }
-        }
-        else if (&e == layout.face)
-        {
-            raw.stream.reserve(4 * plausible_count);
-            raw.face_line.reserve(plausible_count);
-            const bool keep = !layout.kept.face_properties.empty();
-            for (std::uint64_t k = 0; k < e.count; ++k)
-            {
-                in.skip_blank();
-                raw.face_line.push_back(in.line());
-                raw.begin_face();
-                std::string record;
-                for (std::size_t j = 0; j < e.properties.size(); ++j)
-                {
-                    const auto& p = e.properties[j];
-                    if (j != layout.indices)
-                    {
-                        copy_ascii(name, in, e, k, p, record);
-                        continue;
-                    }
-                    const std::int64_t n = ascii_integer(name, in, e, k);
-                    if (n < 0)
-                        fail_at(name, in.line(), "negative face vertex count");
-                    for (std::int64_t i = 0; i < n; ++i)
-                        raw.add_index(ascii_integer(name, in, e, k));
-                }
-                raw.end_face();
-                if (keep)
-                    raw.face_record.push_back(std::move(record));
-            }
-        }
-        else
-        {
-            for (std::uint64_t k = 0; k < e.count; ++k)
-                for (const auto& p : e.properties)
-                    skip_ascii(name, in, e, k, p);
         }
     }
 }
@@ -723,14 +714,16 @@ RawFaces parse_ply(const std::string& name, std::string_view text, MeshFile& fil
         file.notices.push_back(name + ": vertex normals (nx, ny, nz) dropped: a deformation invalidates them");
     RawFaces raw;
     if (header.format == PlyFormat::Ascii)
-        read_ply_ascii(name, header, layout, in, file, raw);
+    {
+        AsciiValues values(name, in);
+        read_ply_body(name, header, layout, values, file, raw);
+    }
     else
     {
         const bool file_little = header.format == PlyFormat::BinaryLittleEndian;
-        read_ply_binary(name, header, layout,
-                        ByteCursor(in.position(), text.data() + text.size(),
-                                   file_little != host_is_little_endian()),
-                        file, raw);
+        BinaryValues values(name, in.position(), text.data() + text.size(),
+                            file_little != host_is_little_endian());
+        read_ply_body(name, header, layout, values, file, raw);
     }
     return raw;
 }
