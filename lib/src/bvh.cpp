@@ -153,6 +153,48 @@ double winding_number(const Mesh& mesh, const Vec3& p) { return winding_number(p
 // ---------------------------------------------------------------------------------------------
 // TriangleBvh
 
+namespace {
+
+// The right child is opened first (the order every query but `nearest` keeps, and on which the
+// ties and first hits of the answers depend).
+constexpr auto right_first = [](const Box3&, const Box3&) { return false; };
+
+// The depth-first walk every single-tree query makes over `nodes` (a TriangleBvh's). A node is
+// opened when `enter(box)` holds; of an inner node's children the left one is opened first when
+// `left_first(left box, right box)` holds; a leaf's triangles go to `visit(t)` in `order`, which
+// returns true to end the walk. \return whether `visit` ended it.
+template <class Node, class Enter, class LeftFirst, class Visit>
+bool walk(const std::vector<Node>& nodes, const std::vector<int>& order, const Enter& enter,
+          const LeftFirst& left_first, const Visit& visit)
+{
+    if (nodes.empty())
+        return false;
+    int stack[64];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0)
+    {
+        const int index = stack[--top];
+        const Node& n = nodes[index];
+        if (!enter(n.box))
+            continue;
+        if (n.count > 0)
+        {
+            for (int k = n.first; k < n.first + n.count; ++k)
+                if (visit(order[k]))
+                    return true;
+            continue;
+        }
+        const int left = index + 1, right = n.first;
+        const bool open_left = left_first(nodes[left].box, nodes[right].box);
+        stack[top++] = open_left ? right : left;  // the last pushed is opened first
+        stack[top++] = open_left ? left : right;
+    }
+    return false;
+}
+
+}  // namespace
+
 TriangleBvh::TriangleBvh(Positions vertices, std::vector<Triangle> triangles) : triangles_(std::move(triangles))
 {
     points_.resize(vertices.rows());
@@ -238,26 +280,13 @@ Box3 TriangleBvh::refit_node(int node)
 void TriangleBvh::overlapping(const Box3& box, std::vector<int>& out) const
 {
     out.clear();
-    if (nodes_.empty())
-        return;
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const Node& n = nodes_[stack[--top]];
-        if (!n.box.intersects(box))
-            continue;
-        if (n.count > 0)
-        {
-            for (int k = n.first; k < n.first + n.count; ++k)
-                if (boxes_[order_[k]].intersects(box))
-                    out.push_back(order_[k]);
-            continue;
-        }
-        stack[top++] = static_cast<int>(&n - nodes_.data()) + 1;
-        stack[top++] = n.first;
-    }
+    walk(
+        nodes_, order_, [&](const Box3& node) { return node.intersects(box); }, right_first,
+        [&](int t) {
+            if (boxes_[t].intersects(box))
+                out.push_back(t);
+            return false;
+        });
 }
 
 void TriangleBvh::overlapping_pairs(const TriangleBvh& other, const std::vector<char>& wanted,
@@ -324,164 +353,100 @@ std::optional<RayHit> TriangleBvh::cast_ray(const Vec3& origin, const Vec3& dire
                                             int ignore_vertex) const
 {
     std::optional<RayHit> best;
-    if (nodes_.empty())
-        return best;
     double best_t = max_t;
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const int index = stack[--top];
-        const Node& n = nodes_[index];
-        if (!ray_hits_box(n.box, origin, direction, best_t))
-            continue;
-        if (n.count > 0)
-        {
-            for (int k = n.first; k < n.first + n.count; ++k)
+    walk(
+        nodes_, order_, [&](const Box3& box) { return ray_hits_box(box, origin, direction, best_t); },
+        right_first,
+        [&](int t) {
+            if (has_corner(triangles_[t], ignore_vertex))
+                return false;
+            const auto c = corners(t);
+            const auto hit = ray_triangle(origin, direction, c[0], c[1], c[2]);
+            if (hit && *hit >= 0.0 && *hit <= best_t)
             {
-                const int t = order_[k];
-                if (has_corner(triangles_[t], ignore_vertex))
-                    continue;
-                const auto c = corners(t);
-                const auto hit = ray_triangle(origin, direction, c[0], c[1], c[2]);
-                if (hit && *hit >= 0.0 && *hit <= best_t)
-                {
-                    best_t = *hit;
-                    best = RayHit{*hit, t};
-                }
+                best_t = *hit;
+                best = RayHit{*hit, t};
             }
-            continue;
-        }
-        stack[top++] = index + 1;
-        stack[top++] = n.first;
-    }
+            return false;
+        });
     return best;
 }
 
 NearestPoint TriangleBvh::nearest(const Vec3& p, double max_distance) const
 {
     NearestPoint best;
-    if (nodes_.empty())
-        return best;
     double best_d2 = max_distance * max_distance;
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const int index = stack[--top];
-        const Node& n = nodes_[index];
-        if (squared_distance(n.box, p) > best_d2)
-            continue;
-        if (n.count > 0)
-        {
-            for (int k = n.first; k < n.first + n.count; ++k)
+    // The nearer child first (the left one on a tie), so that the far one is mostly pruned.
+    walk(
+        nodes_, order_, [&](const Box3& box) { return !(squared_distance(box, p) > best_d2); },
+        [&](const Box3& left, const Box3& right)
+        { return squared_distance(left, p) <= squared_distance(right, p); },
+        [&](int t) {
+            const auto c = corners(t);
+            const Vec3 q = closest_point_on_triangle(p, c[0], c[1], c[2]);
+            const double d2 = (q - p).squaredNorm();
+            if (best.triangle < 0 ? d2 <= best_d2 : d2 < best_d2)
             {
-                const auto c = corners(order_[k]);
-                const Vec3 q = closest_point_on_triangle(p, c[0], c[1], c[2]);
-                const double d2 = (q - p).squaredNorm();
-                if (best.triangle < 0 ? d2 <= best_d2 : d2 < best_d2)
-                {
-                    best_d2 = d2;
-                    best = NearestPoint{order_[k], q, std::sqrt(d2)};
-                }
+                best_d2 = d2;
+                best = NearestPoint{t, q, std::sqrt(d2)};
             }
-            continue;
-        }
-        // Nearer child last, so it is searched first.
-        const int left = index + 1, right = n.first;
-        const bool left_nearer = squared_distance(nodes_[left].box, p) <= squared_distance(nodes_[right].box, p);
-        stack[top++] = left_nearer ? right : left;
-        stack[top++] = left_nearer ? left : right;
-    }
+            return false;
+        });
     return best;
 }
 
 bool TriangleBvh::intersects_segment(const Vec3& p, const Vec3& q, int ignore_vertex) const
 {
-    if (nodes_.empty())
-        return false;
     Box3 box(p);
     box.extend(q);
     const Vec3 direction = q - p;
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const int index = stack[--top];
-        const Node& n = nodes_[index];
-        if (!n.box.intersects(box) || !ray_hits_box(n.box, p, direction, 1.0))
-            continue;
-        if (n.count > 0)
-        {
-            for (int k = n.first; k < n.first + n.count; ++k)
-            {
-                const int t = order_[k];
-                if (has_corner(triangles_[t], ignore_vertex))
-                    continue;
-                const auto c = corners(t);
-                if (segment_intersects_triangle(p, q, c[0], c[1], c[2]))
-                    return true;
-            }
-            continue;
-        }
-        stack[top++] = index + 1;
-        stack[top++] = n.first;
-    }
-    return false;
+    return walk(
+        nodes_, order_,
+        [&](const Box3& node) { return node.intersects(box) && ray_hits_box(node, p, direction, 1.0); },
+        right_first,
+        [&](int t) {
+            if (has_corner(triangles_[t], ignore_vertex))
+                return false;
+            const auto c = corners(t);
+            return segment_intersects_triangle(p, q, c[0], c[1], c[2]);
+        });
 }
 
 std::vector<LineCrossing> TriangleBvh::x_line_crossings(double y, double z) const
 {
     std::vector<LineCrossing> crossings;
-    if (nodes_.empty())
-        return crossings;
     const Vec2 query(y, z);
-    int stack[64];
-    int top = 0;
-    stack[top++] = 0;
-    while (top > 0)
-    {
-        const int index = stack[--top];
-        const Node& n = nodes_[index];
-        if (y < n.box.min().y() || y > n.box.max().y() || z < n.box.min().z() || z > n.box.max().z())
-            continue;
-        if (n.count == 0)
+    const auto line_meets = [&](const Box3& box) {
+        return !(y < box.min().y() || y > box.max().y() || z < box.min().z() || z > box.max().z());
+    };
+    walk(nodes_, order_, line_meets, right_first, [&](int t) {
+        const auto c = corners(t);
+        std::array<Vec2, 3> q{Vec2(c[0].y(), c[0].z()), Vec2(c[1].y(), c[1].z()), Vec2(c[2].y(), c[2].z())};
+        const int area = orient2d(q[0], q[1], q[2]);
+        if (area == 0)
+            return false;  // parallel to the line
+        if (area < 0)
+            std::swap(q[1], q[2]);  // the rule below is stated for counter-clockwise triangles
+        // Inside, or on a left edge (going down) or top edge (horizontal, going left): the
+        // point perturbed by (+ε, −ε²), the same for every triangle, is strictly inside.
+        bool inside = true;
+        for (int e = 0; e < 3 && inside; ++e)
         {
-            stack[top++] = index + 1;
-            stack[top++] = n.first;
-            continue;
+            const Vec2& from = q[e];
+            const Vec2& to = q[(e + 1) % 3];
+            const int side = orient2d(from, to, query);
+            const Vec2 d = to - from;
+            const bool top_left = d.y() < 0.0 || (d.y() == 0.0 && d.x() < 0.0);
+            inside = side > 0 || (side == 0 && top_left);
         }
-        for (int k = n.first; k < n.first + n.count; ++k)
+        if (inside)
         {
-            const auto c = corners(order_[k]);
-            std::array<Vec2, 3> q{Vec2(c[0].y(), c[0].z()), Vec2(c[1].y(), c[1].z()), Vec2(c[2].y(), c[2].z())};
-            const int area = orient2d(q[0], q[1], q[2]);
-            if (area == 0)
-                continue;  // parallel to the line
-            if (area < 0)
-                std::swap(q[1], q[2]);  // the rule below is stated for counter-clockwise triangles
-            // Inside, or on a left edge (going down) or top edge (horizontal, going left): the
-            // point perturbed by (+ε, −ε²), the same for every triangle, is strictly inside.
-            bool inside = true;
-            for (int e = 0; e < 3 && inside; ++e)
-            {
-                const Vec2& from = q[e];
-                const Vec2& to = q[(e + 1) % 3];
-                const int side = orient2d(from, to, query);
-                const Vec2 d = to - from;
-                const bool top_left = d.y() < 0.0 || (d.y() == 0.0 && d.x() < 0.0);
-                inside = side > 0 || (side == 0 && top_left);
-            }
-            if (!inside)
-                continue;
             const Vec3 normal = (c[1] - c[0]).cross(c[2] - c[0]);
             const double x = c[0].x() - (normal.y() * (y - c[0].y()) + normal.z() * (z - c[0].z())) / normal.x();
             crossings.push_back({x, area});
         }
-    }
+        return false;
+    });
     std::sort(crossings.begin(), crossings.end(),
               [](const LineCrossing& a, const LineCrossing& b) { return a.x < b.x; });
     return crossings;
