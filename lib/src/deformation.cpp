@@ -464,15 +464,8 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
     }
     const SparseMatrix& K = d.K();
     // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix,
-    // without the column-major copy of Kᵀ, and faster to form. The row-major product is exactly
-    // symmetric (entry (i, j) and (j, i) add the same products in the same order), so its arrays
-    // are the column-major matrix as they stand: copied, not transposed.
-    const Eigen::SparseMatrix<double, Eigen::RowMajor> KtK = K.transpose() * K;
-    d.KtK.resize(KtK.rows(), KtK.cols());
-    d.KtK.resizeNonZeros(KtK.nonZeros());
-    std::copy_n(KtK.outerIndexPtr(), KtK.outerSize() + 1, d.KtK.outerIndexPtr());
-    std::copy_n(KtK.innerIndexPtr(), KtK.nonZeros(), d.KtK.innerIndexPtr());
-    std::copy_n(KtK.valuePtr(), KtK.nonZeros(), d.KtK.valuePtr());
+    // without the column-major copy of Kᵀ, and faster to form.
+    d.KtK = K.transpose() * K;
     d.delta = K * d.rest;
     const Positions vertices = d.rest.topRows(d.n);
     d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();
