@@ -40,6 +40,8 @@ add_library(lapdeform
   src/curve_deformer.cpp
   src/detail/constrained_system.cpp
   src/detail/cubic.cpp
+  src/detail/gram_matrix.cpp
+  src/detail/huge_pages.cpp
   src/detail/quadric_collapse.cpp
   src/detail/rotation_refinement.cpp
   src/detail/shortest_paths.cpp

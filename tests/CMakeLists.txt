@@ -42,6 +42,7 @@ add_executable(lapdeform_tests
   sel_driver_test.cpp
   errors_test.cpp
   report_test.cpp
+  sparse_storage_test.cpp
 )
 target_link_libraries(lapdeform_tests PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch lapdeform::report GTest::gtest_main nlohmann_json::nlohmann_json lapdeform_warnings)
 # Some units below the public headers (lib/src/detail) have tests of their own.

@@ -316,6 +316,39 @@ TEST(VolumetricGraph, SphereShellsLatticeAndEdges)
     }
 }
 
+TEST(VolumetricGraph, LaplacianRefusesEdgesThatAreNotSortedUniquePairs)
+{
+    VolumetricGraph graph;
+    graph.points = Positions::Zero(4, 3);  // uniform weights: the places do not matter
+    graph.edges = {{0, 1}, {0, 3}, {1, 2}};
+    const Eigen::SparseMatrix<double> L = graph_laplacian(graph, GraphWeighting::Uniform);
+    EXPECT_EQ(L.coeff(0, 3), -0.5);
+    EXPECT_EQ(L.coeff(3, 0), -1.0);
+    EXPECT_EQ(L.coeff(2, 2), 1.0);
+    const std::vector<std::vector<std::array<int, 2>>> refused{
+        {{0, 1}, {1, 0}},   // i > j
+        {{0, 3}, {0, 1}},   // descending
+        {{0, 1}, {0, 1}},   // repeated
+        {{1, 1}},           // a loop
+        {{0, 4}},           // no such point
+        {{-1, 2}}};
+    for (const auto& edges : refused)
+    {
+        graph.edges = edges;
+        try
+        {
+            graph_laplacian(graph, GraphWeighting::Uniform);
+            ADD_FAILURE() << "accepted edge {" << edges.back()[0] << ", " << edges.back()[1] << "}";
+        }
+        catch (const InvalidInput& e)
+        {
+            const std::string edge = "graph edge " + std::to_string(edges.size() - 1) + " {" +
+                                     std::to_string(edges.back()[0]) + ", " + std::to_string(edges.back()[1]) + "}";
+            EXPECT_NE(std::string(e.what()).find(edge), std::string::npos) << e.what();
+        }
+    }
+}
+
 TEST(VolumetricGraph, ObjWriterGivesEachKindsRangePointsAndOneBasedLines)
 {
     // Two surface points, no inner shell, one outer-shell point, one lattice point.

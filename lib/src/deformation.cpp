@@ -1,5 +1,7 @@
 #include "detail/constrained_system.h"
 #include "detail/deformation_options.h"
+#include "detail/gram_matrix.h"
+#include "detail/huge_pages.h"
 #include "detail/rotation_refinement.h"
 #include "detail/volume_constraint.h"
 #include "detail/progress_scope.h"
@@ -87,7 +89,10 @@ SparseMatrix stack_operators(const SparseMatrix& L, const SparseMatrix& G, doubl
 {
     const double root = std::sqrt(alpha);
     SparseMatrix K(L.rows() + G.rows(), G.cols());
-    K.reserve(L.nonZeros() + G.nonZeros());
+    const auto entries = static_cast<std::size_t>(L.nonZeros() + G.nonZeros());
+    K.reserve(static_cast<Eigen::Index>(entries));
+    detail::advise_huge_pages(K.innerIndexPtr(), entries * sizeof(int));
+    detail::advise_huge_pages(K.valuePtr(), entries * sizeof(double));
     for (Eigen::Index j = 0; j < G.cols(); ++j)
     {
         K.startVec(j);
@@ -113,7 +118,8 @@ struct Deformer::Impl
     Eigen::Index n = 0;  // output points: the mesh's vertices
     // Of the energy operator K over the points (L, or L stacked on the graph's rows √α·G): its
     // rest coordinates K·P and KᵀK, kept so that a new constraint set only restricts it and adds
-    // a diagonal. K itself serves every right-hand side (see `operator_rhs`).
+    // a diagonal. K itself serves every right-hand side (see `operator_rhs`). Eigen 3.4's
+    // SparseMatrix has no move: these take their values by swap, where an assignment copies.
     SparseMatrix stacked;  // K of the volumetric method; empty for the surface method, whose K is L
     SparseMatrix KtK;
     Positions rest;                // P: the mesh's vertices, then the graph's other points
@@ -141,7 +147,7 @@ struct Deformer::Impl
     std::optional<PoseBasis> basis;
 
     Impl(const Mesh& m, const DeformationOptions& o)
-        : mesh(m), options(o), solver(o.solver, o.ordering)
+        : mesh(m), options(o), laplacian(laplacian_matrix(m, o.laplacian)), solver(o.solver, o.ordering)
     {
     }
 
@@ -427,7 +433,6 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
 {
     Impl& d = *impl_;
     d.progress = progress;
-    d.laplacian = laplacian_matrix(mesh, options.laplacian);
     d.n = static_cast<Eigen::Index>(mesh.n_vertices());
     d.row_points.resize(static_cast<std::size_t>(d.n));
     for (int v = 0; v < static_cast<int>(d.n); ++v)
@@ -447,7 +452,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
                                      : graph_laplacian(*d.graph, options.graph.weighting);
         const double alpha = options.graph_weight * static_cast<double>(d.n) /
                              static_cast<double>(d.graph->points.rows());
-        d.stacked = stack_operators(d.laplacian.L, G, alpha);
+        stack_operators(d.laplacian.L, G, alpha).swap(d.stacked);
         d.rest = d.graph->points;
         if (edges)
             for (const auto& [i, j] : d.graph->edges)
@@ -463,9 +468,7 @@ Deformer::Deformer(const Mesh& mesh, std::optional<VolumetricGraph> graph,
         d.rest = positions(mesh);
     }
     const SparseMatrix& K = d.K();
-    // Kᵀ as an expression, which Eigen multiplies as a row-major operand: the same matrix,
-    // without the column-major copy of Kᵀ, and faster to form.
-    d.KtK = K.transpose() * K;
+    detail::gram_matrix(K).swap(d.KtK);
     d.delta = K * d.rest;
     const Positions vertices = d.rest.topRows(d.n);
     d.diagonal = (vertices.colwise().maxCoeff() - vertices.colwise().minCoeff()).norm();

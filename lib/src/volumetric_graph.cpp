@@ -2,6 +2,7 @@
 
 #include "detail/disjoint_sets.h"
 #include "detail/graph_shell.h"
+#include "detail/huge_pages.h"
 #include "detail/message.h"
 #include "detail/progress_scope.h"
 #include "detail/signed_volume.h"
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <numeric>
 #include <optional>
@@ -392,22 +394,24 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     Positions normals;
     detail::vertex_normals(base.p, base.triangles, orientation, normals);
 
-    const Shell inner = detail::offset_shell(
-        base.p, base.triangles, offset, orientation, around,
-        detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, -1,
-                               options.inner_thickness_fraction, options.inner_max_offset, options.offset_slope,
-                               base.simplified.has_value()),
-        -1, defects, options);
+    // The two shells read the same inputs and write nothing shared: the outer one is built on a
+    // second thread, and the progress told on this one.
+    const auto shell = [&](int direction, double thickness_fraction, double max_offset) {
+        return detail::offset_shell(
+            base.p, base.triangles, offset, orientation, around,
+            detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, direction,
+                                   thickness_fraction, max_offset, options.offset_slope, base.simplified.has_value()),
+            direction, defects, options);
+    };
+    std::future<Shell> outward;
+    if (has_outer)
+        outward = std::async(std::launch::async, shell, +1, options.outer_thickness_fraction, options.outer_max_offset);
+    const Shell inner = shell(-1, options.inner_thickness_fraction, options.inner_max_offset);
     stage_done();
     Shell outer;
     if (has_outer)
     {
-        outer = detail::offset_shell(
-            base.p, base.triangles, offset, orientation, around,
-            detail::target_offsets(shell_mesh, base.p, surface, base.origin, normals, base.parts, +1,
-                                   options.outer_thickness_fraction, options.outer_max_offset, options.offset_slope,
-                                   base.simplified.has_value()),
-            +1, defects, options);
+        outer = outward.get();
         stage_done();
     }
 
@@ -551,31 +555,63 @@ std::vector<double> edge_weights(const VolumetricGraph& graph, GraphWeighting we
     return weight;
 }
 
+// Checks that the edges are pairs i < j of the graph's points, sorted and unique.
+void check_edges(const VolumetricGraph& graph)
+{
+    const auto size = graph.points.rows();
+    for (std::size_t k = 0; k < graph.edges.size(); ++k)
+    {
+        const auto& [i, j] = graph.edges[k];
+        if (i < 0 || j >= size || i >= j || (k > 0 && graph.edges[k - 1] >= graph.edges[k]))
+            throw InvalidInput("graph edge " + std::to_string(k) + " {" + std::to_string(i) + ", " +
+                               std::to_string(j) + "} is not a pair i < j of the " + std::to_string(size) +
+                               " points after the edge before it (the edges must be sorted and unique)");
+    }
+}
+
 }  // namespace
 
 Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphWeighting weighting)
 {
-    const Eigen::Index size = graph.points.rows();
+    check_edges(graph);
+    const auto size = static_cast<std::size_t>(graph.points.rows());
     const std::vector<double> weight = edge_weights(graph, weighting);
     std::vector<double> total(size, 0.0);
+    std::vector<int> start(size + 1, 0);  // column starts: a point's edges, and its diagonal
     for (std::size_t k = 0; k < graph.edges.size(); ++k)
+        for (int end : graph.edges[k])
+        {
+            total[end] += weight[k];
+            ++start[end + 1];
+        }
+    for (std::size_t i = 0; i < size; ++i)
+        start[i + 1] += start[i] + (total[i] > 0.0);
+
+    // Column c's rows ascend: the points i < c whose edges (i, c) come first in the sorted edge
+    // list, then c, then the points j > c of its own edges (c, j).
+    Eigen::SparseMatrix<double> L;
+    detail::resize_advised(L, graph.points.rows(), graph.points.rows(), start[size]);
+    std::copy(start.begin(), start.end(), L.outerIndexPtr());
+    std::vector<int> next(start.begin(), start.end() - 1);
+    int* row = L.innerIndexPtr();
+    double* value = L.valuePtr();
+    std::size_t k = 0;
+    for (std::size_t c = 0; c < size; ++c)
     {
-        total[graph.edges[k][0]] += weight[k];
-        total[graph.edges[k][1]] += weight[k];
+        if (total[c] > 0.0)
+        {
+            row[next[c]] = static_cast<int>(c);
+            value[next[c]++] = 1.0;
+        }
+        for (; k < graph.edges.size() && graph.edges[k][0] == static_cast<int>(c); ++k)
+        {
+            const int i = graph.edges[k][0], j = graph.edges[k][1];
+            row[next[j]] = i;
+            value[next[j]++] = -weight[k] / total[i];
+            row[next[i]] = j;
+            value[next[i]++] = -weight[k] / total[j];
+        }
     }
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(size + 2 * graph.edges.size());
-    for (Eigen::Index i = 0; i < size; ++i)
-        if (total[i] > 0.0)
-            entries.emplace_back(i, i, 1.0);
-    for (std::size_t k = 0; k < graph.edges.size(); ++k)
-    {
-        const int i = graph.edges[k][0], j = graph.edges[k][1];
-        entries.emplace_back(i, j, -weight[k] / total[i]);
-        entries.emplace_back(j, i, -weight[k] / total[j]);
-    }
-    Eigen::SparseMatrix<double> L(size, size);
-    L.setFromTriplets(entries.begin(), entries.end());
     return L;
 }
 

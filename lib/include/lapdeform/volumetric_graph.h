@@ -195,6 +195,8 @@ void validate(const VolumetricGraphOptions& options);
 /// An edge shorter than 10⁻⁶ of the mean edge length (a shell vertex that could not move) is
 /// weighted as if it had that length, so the weights stay finite.
 /// A point without an edge gets an all-zero row.
+/// \throw InvalidInput naming the first edge that is not as `VolumetricGraph::edges` says (a
+///        pair i < j of its points, after the one before it)
 Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphWeighting weighting);
 
 /// The |E| × N edge-difference operator D of the graph: row e, for edge e = (i, j) in the order

@@ -1,6 +1,7 @@
 #include "cholmod_factor.h"
 
 #include "address_space.h"
+#include "huge_pages.h"
 
 #include <lapdeform/errors.h>
 
@@ -178,13 +179,9 @@ class SerialOpenMP
 constexpr std::size_t kOpenBlasBuffer = (std::size_t{128} << 20) + 2 * 4096;  // and malloc's header
 constexpr int kReserveOrder = 256;  // small: any supernodal factorisation calls the BLAS
 
-// SuiteSparse's allocations of this size or more (a large factor's values, its update
-// matrices) are backed by transparent huge pages where the kernel gives them on request (its
-// `madvise` mode): the supernodal factorisation's dense kernels sweep these blocks, and on
-// 4 KiB pages their TLB misses cost a large share of it (docs/vgl.md measures it). The advice
-// changes no value and no size; where the kernel has no huge pages it is ignored.
-constexpr std::uintptr_t kHugePage = std::uintptr_t{2} << 20;
-constexpr std::size_t kAdvisedBytes = 16 * kHugePage;
+// SuiteSparse's large allocations (a large factor's values, its update matrices) are advised
+// huge pages (huge_pages.h): the supernodal factorisation's dense kernels sweep these blocks, and
+// on 4 KiB pages their faults and TLB misses cost a large share of it (docs/vgl.md measures it).
 
 // The allocator SuiteSparse had before ours, which ours calls.
 struct Allocator
@@ -194,21 +191,6 @@ struct Allocator
     void* (*realloc)(void*, std::size_t);
 };
 Allocator previous{};
-
-void advise_huge_pages(void* block, std::size_t bytes)
-{
-#ifdef MADV_HUGEPAGE
-    if (block == nullptr || bytes < kAdvisedBytes)
-        return;
-    const auto start = reinterpret_cast<std::uintptr_t>(block);
-    const std::uintptr_t begin = (start + kHugePage - 1) & ~(kHugePage - 1);
-    const std::uintptr_t end = (start + bytes) & ~(kHugePage - 1);
-    if (end > begin)
-        madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // advice: a refusal changes nothing
-#else
-    (void)block, (void)bytes;
-#endif
-}
 
 void* advised_malloc(std::size_t bytes)
 {

@@ -1,6 +1,7 @@
 #include "constrained_system.h"
 
 #include "disjoint_sets.h"
+#include "huge_pages.h"
 #include "message.h"
 
 #include <lapdeform/errors.h>
@@ -35,20 +36,16 @@ Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_ind
     b.coupling.resize(u, static_cast<Eigen::Index>(held.size()));
     if (held.empty() && stores_diagonal(KtK))  // every point unknown (as with soft constraints)
     {
-        b.unknown = KtK;
+        advised_copy(KtK).swap(b.unknown);
         return b;
     }
-    b.unknown.resize(u, u);
     // Column j of a block is column columns[j] of KᵀK restricted to the unknown rows. The
     // renumbering keeps the rows' order (the unknowns ascend), so each column is written in
     // place, sorted, into compressed storage; the unknown block's diagonal is stored even
     // where KᵀK has none.
     auto fill = [&](SparseMatrix& block, const VertexIndices& columns, bool diagonal) {
-        const Eigen::Index cols = block.cols();
-        if (cols == 0)
-            return;
-        auto* outer = block.outerIndexPtr();
-        outer[0] = 0;
+        const auto cols = static_cast<Eigen::Index>(columns.size());
+        std::vector<int> outer(static_cast<std::size_t>(cols) + 1, 0);
         for (Eigen::Index j = 0; j < cols; ++j)
         {
             int c = diagonal ? 1 : 0;
@@ -56,7 +53,8 @@ Blocks split_blocks(const SparseMatrix& KtK, const std::vector<int>& unknown_ind
                 c += unknown_index[it.row()] >= 0 && it.row() != columns[j];
             outer[j + 1] = outer[j] + c;
         }
-        block.resizeNonZeros(outer[cols]);
+        resize_advised(block, u, cols, outer[cols]);
+        std::copy(outer.begin(), outer.end(), block.outerIndexPtr());
         auto* inner = block.innerIndexPtr();
         double* value = block.valuePtr();
         for (Eigen::Index j = 0; j < cols; ++j)

@@ -10,6 +10,7 @@
 #include <Eigen/Sparse>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace lapdeform::detail {
@@ -20,6 +21,16 @@ struct Blocks
 {
     Eigen::SparseMatrix<double> unknown;   ///< |U| × |U|
     Eigen::SparseMatrix<double> coupling;  ///< |U| × |H|
+
+    // Eigen 3.4's SparseMatrix has no move, so the defaults would copy both blocks; these swap.
+    Blocks() = default;
+    Blocks(Blocks&& other) noexcept { *this = std::move(other); }
+    Blocks& operator=(Blocks&& other) noexcept
+    {
+        unknown.swap(other.unknown);
+        coupling.swap(other.coupling);
+        return *this;
+    }
 };
 
 /// Splits KᵀK (#P × #P, compressed, rows ascending) into the unknowns' block and their coupling
