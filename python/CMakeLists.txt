@@ -8,7 +8,7 @@ pybind11_add_module(lapdeform_python MODULE src/module.cpp src/convert.cpp src/c
 set_target_properties(lapdeform_python PROPERTIES
   OUTPUT_NAME _lapdeform
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lapdeform)
-target_link_libraries(lapdeform_python PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch lapdeform_warnings)
+target_link_libraries(lapdeform_python PRIVATE lapdeform::lapdeform lapdeform::options lapdeform::batch lapdeform::report lapdeform_warnings)
 
 set(python_sources __init__.py _batch.py py.typed)
 foreach(file IN LISTS python_sources)

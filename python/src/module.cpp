@@ -8,6 +8,7 @@
 #include <lapdeform/batch.h>
 #include <lapdeform/options/edit_table.h>
 #include <lapdeform/options/option_table.h>
+#include <lapdeform/report/run_records.h>
 
 #include <lapdeform/arrays.h>
 #include <lapdeform/benchmark.h>
@@ -270,7 +271,7 @@ py::list compare_schemes(const py::handle& V, const py::handle& F, const py::han
     return rows;
 }
 
-// `lapdeform::benchmark` on arrays: the figures under the keys of the driver's JSON record.
+// `lapdeform::benchmark` on arrays: the driver's JSON record of it (report::benchmark_json).
 py::dict benchmark_edit(const py::handle& V, const py::handle& F, const py::handle& handle,
                         const py::handle& fixed, const py::handle& roi, const py::handle& rotate,
                         const py::handle& pivot, const py::handle& translate, int poses,
@@ -300,24 +301,17 @@ py::dict benchmark_edit(const py::handle& V, const py::handle& F, const py::hand
         py::gil_scoped_release release;
         b = benchmark(mesh, edit, options, protocol);
     }
-    py::dict timings;
-    timings["setup"] = b.setup_ms;
-    timings["pose"] = b.pose_ms;
-    for (const auto& [name, spread] : {std::pair{"setup", b.setup}, std::pair{"pose", b.pose}})
-    {
-        timings[py::str(std::string(name) + "_median")] = spread.median_ms;
-        timings[py::str(std::string(name) + "_min")] = spread.min_ms;
-        timings[py::str(std::string(name) + "_max")] = spread.max_ms;
-    }
-    py::dict memory;
-    memory["peak_rss"] = b.peak_rss_mib;
-    memory["loaded_rss"] = b.loaded_rss_mib;
-    memory["peak_above_loaded"] = b.peak_rss_mib - b.loaded_rss_mib;
-    py::dict result;
-    result["repetitions"] = repetitions;
-    result["poses"] = poses;
-    result["timings_ms"] = timings;
-    result["memory_mib"] = memory;
+    report::BenchmarkRun run;
+    run.handle_count = edit.handle.size();
+    run.fixed_count = edit.fixed.size();
+    run.options = options;
+    run.protocol = protocol;
+    nlohmann::json record = report::benchmark_json(mesh, run, b);
+    // Arrays come from no file and no command line, so the driver's words for them are left out.
+    record.erase("input");
+    record.erase("arguments");
+    record["timings_ms"].erase("load");
+    py::dict result = py::module_::import("json").attr("loads")(record.dump());
     result["last_pose"] = to_numpy(b.last_pose);
     return result;
 }
@@ -533,7 +527,9 @@ PYBIND11_MODULE(_lapdeform, m)
           py::arg("repetitions") = 3, py::arg("preset") = py::none(),
           "The driver's bench (lapdeform::benchmark): repetitions sessions, each set up anew "
           "and posed poses times towards the edit's transform (pose k of P a fraction k/P of "
-          "it). Returns a dict: repetitions, poses, timings_ms (setup, pose: every time; "
+          "it). Returns the driver's bench record without the file's and the command line's "
+          "entries: vertices, faces, handle_count, fixed_count, configuration (every option as "
+          "the driver spells it), repetitions, poses, timings_ms (setup, pose: every time; "
           "setup_median, setup_min, setup_max, pose_median, pose_min, pose_max), memory_mib "
           "(peak_rss, loaded_rss, peak_above_loaded: the process's resident memory) and "
           "last_pose (#V, 3), the full transform's deformation. Keywords as deform's.");

@@ -216,6 +216,10 @@ def test_benchmark_counts_its_times_and_ends_on_the_full_transform(bar):
     result = lapdeform.benchmark(V, F, groups["right_end"], poses=3, repetitions=2, **edit,
                                  weights="cotan")
     assert (result["repetitions"], result["poses"]) == (2, 3)
+    assert (result["vertices"], result["faces"]) == (len(V), len(F))
+    assert (result["handle_count"], result["fixed_count"]) == (len(groups["right_end"]), len(groups["left_end"]))
+    assert result["configuration"]["weights"] == "cotan"
+    assert "input" not in result and "arguments" not in result
     t = result["timings_ms"]
     assert set(t) == {"setup", "pose", "setup_median", "setup_min", "setup_max", "pose_median",
                       "pose_min", "pose_max"}
