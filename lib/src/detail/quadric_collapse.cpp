@@ -6,8 +6,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <queue>
 #include <utility>
+#include <vector>
 
 namespace lapdeform::detail {
 
@@ -52,17 +52,90 @@ double inverse_aspect(const Vec3& p0, const Vec3& p1, const Vec3& p2)
     return longest > 0.0 ? (p1 - p0).cross(p2 - p0).norm() / longest : 0.0;
 }
 
-struct Candidate
+// The vertices' queued collapses, cheapest first and, at equal cost, the lower vertex first: a
+// binary heap of vertices holding each at most once, so that queuing a vertex again moves its
+// one collapse in place instead of leaving a stale entry behind.
+class CollapseQueue
 {
-    double cost;
-    int from, to;
-    int stamp;  // the `from` vertex's stamp when the candidate was made
+  public:
+    explicit CollapseQueue(std::size_t vertices) : at_(vertices, kAbsent), cost_(vertices), to_(vertices) {}
 
-    // std::priority_queue keeps the greatest on top: the cheapest, then the lowest vertex.
-    bool operator<(const Candidate& other) const
+    bool empty() const { return heap_.empty(); }
+    int top() const { return heap_.front(); }
+    int target(int v) const { return to_[v]; }
+
+    // Queues v's collapse into `to` at `cost`, replacing the one v had.
+    void put(int v, double cost, int to)
     {
-        return cost != other.cost ? cost > other.cost : from > other.from;
+        cost_[v] = cost;
+        to_[v] = to;
+        if (at_[v] == kAbsent)
+        {
+            at_[v] = heap_.size();
+            heap_.push_back(v);
+        }
+        up(at_[v]);
+        down(at_[v]);
     }
+
+    // Takes v's collapse out of the queue, if it has one.
+    void remove(int v)
+    {
+        const std::size_t i = at_[v];
+        if (i == kAbsent)
+            return;
+        at_[v] = kAbsent;
+        const int last = heap_.back();
+        heap_.pop_back();
+        if (i == heap_.size())
+            return;
+        heap_[i] = last;
+        at_[last] = i;
+        up(i);
+        down(at_[last]);
+    }
+
+  private:
+    static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);
+
+    bool before(int a, int b) const { return cost_[a] != cost_[b] ? cost_[a] < cost_[b] : a < b; }
+
+    void place(std::size_t i, int v)
+    {
+        heap_[i] = v;
+        at_[v] = i;
+    }
+
+    void up(std::size_t i)
+    {
+        const int v = heap_[i];
+        for (; i > 0 && before(v, heap_[(i - 1) / 2]); i = (i - 1) / 2)
+            place(i, heap_[(i - 1) / 2]);
+        place(i, v);
+    }
+
+    void down(std::size_t i)
+    {
+        const int v = heap_[i];
+        for (;;)
+        {
+            std::size_t child = 2 * i + 1;
+            if (child >= heap_.size())
+                break;
+            if (child + 1 < heap_.size() && before(heap_[child + 1], heap_[child]))
+                ++child;
+            if (!before(heap_[child], v))
+                break;
+            place(i, heap_[child]);
+            i = child;
+        }
+        place(i, v);
+    }
+
+    std::vector<int> heap_;
+    std::vector<std::size_t> at_;  // each vertex's place in heap_, or kAbsent
+    std::vector<double> cost_;
+    std::vector<int> to_;
 };
 
 class Simplifier
@@ -71,8 +144,8 @@ class Simplifier
     Simplifier(const Positions& p, const std::vector<Triangle>& triangles, const CollapseLimits& limits)
         : limits_(limits), points_(static_cast<std::size_t>(p.rows())), triangles_(triangles),
           face_alive_(triangles.size(), 1), faces_(points_.size()), quadrics_(points_.size()),
-          boundary_(points_.size(), 0), removed_(points_.size(), 0), stamp_(points_.size(), 0),
-          alive_(static_cast<int>(points_.size())), mark_(points_.size(), 0)
+          boundary_(points_.size(), 0), removed_(points_.size(), 0), alive_(static_cast<int>(points_.size())),
+          queue_(points_.size()), mark_(points_.size(), 0)
     {
         for (std::size_t v = 0; v < points_.size(); ++v)
             points_[v] = p.row(static_cast<Eigen::Index>(v)).transpose();
@@ -115,16 +188,14 @@ class Simplifier
             enqueue(v, false);
         while (alive_ > vertices && !queue_.empty())
         {
-            const Candidate c = queue_.top();
-            queue_.pop();
-            if (c.stamp != stamp_[c.from] || removed_[c.from])
-                continue;  // superseded, or its vertex is gone
-            if (!allowed(c.from, c.to))
+            const int v = queue_.top(), w = queue_.target(v);
+            queue_.remove(v);
+            if (!allowed(v, w))
             {
-                enqueue(c.from, true);
+                enqueue(v, true);
                 continue;
             }
-            collapse(c.from, c.to);
+            collapse(v, w);
         }
     }
 
@@ -148,18 +219,6 @@ class Simplifier
     }
 
   private:
-    // The vertices that share a face with v, sorted.
-    void neighbours(int v, std::vector<int>& out) const
-    {
-        out.clear();
-        for (int f : faces_[v])
-            for (int u : triangles_[f])
-                if (u != v)
-                    out.push_back(u);
-        std::sort(out.begin(), out.end());
-        out.erase(std::unique(out.begin(), out.end()), out.end());
-    }
-
     // Queues v's cheapest collapse; with `checked`, its cheapest allowed one. A vertex without
     // one waits until a collapse next to it chooses again. Whether a collapse is allowed is
     // asked when it comes out of the queue (the question is the costly part), and a refused
@@ -167,7 +226,7 @@ class Simplifier
     // one, so it never comes out later than that one would.
     void enqueue(int v, bool checked)
     {
-        ++stamp_[v];
+        queue_.remove(v);
         if (boundary_[v] || faces_[v].empty())
             return;
         // An interior vertex's neighbours are the corners that follow it in its faces, each once.
@@ -184,14 +243,14 @@ class Simplifier
         {
             const auto cheapest = std::min_element(choices_.begin(), choices_.end());
             if (cheapest != choices_.end())
-                queue_.push({cheapest->first, v, cheapest->second, stamp_[v]});
+                queue_.put(v, cheapest->first, cheapest->second);
             return;
         }
         std::sort(choices_.begin(), choices_.end());
         for (const auto& [cost, w] : choices_)
             if (allowed(v, w))
             {
-                queue_.push({cost, v, w, stamp_[v]});
+                queue_.put(v, cost, w);
                 return;
             }
     }
@@ -271,12 +330,17 @@ class Simplifier
         faces_[v].shrink_to_fit();
         removed_[v] = 1;
         quadrics_[w] += quadrics_[v];
-        ++stamp_[v];
         --alive_;
-        neighbours(w, ring_);
+        // w and the vertices around it choose again (in any order: the queue's is by cost).
         enqueue(w, false);
-        for (int u : ring_)
-            enqueue(u, false);
+        ++token_;
+        for (int f : faces_[w])
+            for (int u : triangles_[f])
+                if (u != w && mark_[u] != token_)
+                {
+                    mark_[u] = token_;
+                    enqueue(u, false);
+                }
     }
 
     CollapseLimits limits_;
@@ -287,12 +351,10 @@ class Simplifier
     std::vector<Quadric> quadrics_;
     std::vector<char> boundary_;
     std::vector<char> removed_;  // collapsed into a neighbour
-    std::vector<int> stamp_;
     int alive_;
-    std::priority_queue<Candidate> queue_;
-    // Scratch lists, kept to spare their allocations.
-    std::vector<int> ring_;
-    std::vector<int> mark_;  // == token_: a neighbour of the collapse's vertex
+    CollapseQueue queue_;
+    // Scratch, kept to spare its allocations.
+    std::vector<int> mark_;  // == token_: a neighbour of the vertex at hand
     int token_ = 0;
     std::vector<std::pair<double, int>> choices_;
 };
