@@ -11,9 +11,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 
 namespace lapdeform::detail {
@@ -111,6 +113,50 @@ TEST(QuadricCollapse, FlatVerticesGoBeforeACorner)
     const Collapsed c = quadric_collapse(p, triangles_of(grid), 60, unlimited_length());
     EXPECT_EQ(c.kept.size(), 60u);
     EXPECT_TRUE(std::binary_search(c.kept.begin(), c.kept.end(), apex));
+}
+
+// Moves the points by seeded offsets of up to `amount` in each coordinate (`planar`: x and y
+// only, and the boundary's not at all), drawn from mt19937's own integers, which every standard
+// library gives alike.
+void jitter(Mesh& mesh, double amount, bool planar, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    const auto offset = [&] { return amount * (2.0 * static_cast<double>(rng()) / 4294967296.0 - 1.0); };
+    for (auto v : mesh.vertices())
+    {
+        if (planar && mesh.is_boundary(v))
+            continue;
+        const double dx = offset(), dy = offset(), dz = planar ? 0.0 : offset();
+        mesh.set_point(v, mesh.point(v) + Mesh::Point(dx, dy, dz));
+    }
+}
+
+// The kept vertices' count, sum and sum of squares, and the triangles' count.
+std::array<long, 4> fingerprint(const Collapsed& c)
+{
+    std::array<long, 4> f{static_cast<long>(c.kept.size()), 0, 0, static_cast<long>(c.triangles.size())};
+    for (int k : c.kept)
+    {
+        f[1] += k;
+        f[2] += static_cast<long>(k) * k;
+    }
+    return f;
+}
+
+TEST(QuadricCollapse, KeepsWhatTheCheapestFirstOrderKeptWithItsTiesToTheLowerVertex)
+{
+    // Known answers: the vertices that the first implementation (a lazy priority queue of
+    // candidates) kept. A jittered sphere orders by cost; a jittered flat patch, where every
+    // cost is exactly 0, by the lower vertex alone.
+    Mesh sphere = make_icosphere(4);
+    jitter(sphere, 0.01, false, 7);
+    const Collapsed s = quadric_collapse(positions(sphere), triangles_of(sphere),
+                                         static_cast<int>(sphere.n_vertices()) / 5, unlimited_length());
+    EXPECT_EQ(fingerprint(s), (std::array<long, 4>{512, 664465, 1136296133, 1020}));
+    Mesh patch = make_grid(20, 20);
+    jitter(patch, 0.03, true, 7);
+    const Collapsed p = quadric_collapse(positions(patch), triangles_of(patch), 150, unlimited_length());
+    EXPECT_EQ(fingerprint(p), (std::array<long, 4>{150, 41292, 15012504, 218}));
 }
 
 TEST(QuadricCollapse, RefusedCollapsesLeaveTheMeshAsItIs)

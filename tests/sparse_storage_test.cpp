@@ -9,6 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -17,6 +20,14 @@ namespace {
 
 using detail::gram_matrix;
 using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// The bits of a double: tells −0 from +0, which == does not.
+std::uint64_t bits(double x)
+{
+    std::uint64_t b = 0;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+}
 
 // Equal as stored: the same shape, column starts, rows and values, bit for bit.
 void expect_same_storage(const SparseMatrix& a, const SparseMatrix& b)
@@ -31,7 +42,7 @@ void expect_same_storage(const SparseMatrix& a, const SparseMatrix& b)
     for (Eigen::Index e = 0; e < a.nonZeros(); ++e)
     {
         ASSERT_EQ(a.innerIndexPtr()[e], b.innerIndexPtr()[e]) << "entry " << e;
-        ASSERT_EQ(a.valuePtr()[e], b.valuePtr()[e]) << "entry " << e;
+        ASSERT_EQ(bits(a.valuePtr()[e]), bits(b.valuePtr()[e])) << "entry " << e << ": " << a.valuePtr()[e];
     }
 }
 
@@ -73,6 +84,15 @@ TEST(GramMatrix, AgreesWithEigensProductBitForBit)
     K.setFromTriplets(entries.begin(), entries.end());
     const SparseMatrix expected = K.transpose() * K;
     expect_same_storage(gram_matrix(K), expected);
+
+    // Stored zeros of either sign: an entry whose products are all −0 is −0, as Eigen's is.
+    SparseMatrix Z(2, 3);
+    const std::vector<Eigen::Triplet<double>> zeros{{0, 0, -0.0}, {0, 1, 1.0}, {1, 1, 0.0}, {1, 2, -2.0}};
+    Z.setFromTriplets(zeros.begin(), zeros.end());
+    const SparseMatrix C = gram_matrix(Z);
+    expect_same_storage(C, SparseMatrix(Z.transpose() * Z));
+    EXPECT_TRUE(std::signbit(C.coeff(0, 1)));
+    EXPECT_TRUE(std::signbit(C.coeff(1, 2)));
 }
 
 TEST(GramMatrix, StoresEveryPairOfColumnsThatShareARowAlsoWhereItsSumIsZero)

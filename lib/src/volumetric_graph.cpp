@@ -395,7 +395,8 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     detail::vertex_normals(base.p, base.triangles, orientation, normals);
 
     // The two shells read the same inputs and write nothing shared: the outer one is built on a
-    // second thread, and the progress told on this one.
+    // second thread (or, where none can start, on this one when it is asked for), and the
+    // progress is told on this one.
     const auto shell = [&](int direction, double thickness_fraction, double max_offset) {
         return detail::offset_shell(
             base.p, base.triangles, offset, orientation, around,
@@ -405,7 +406,8 @@ VolumetricGraph volumetric_graph(const Mesh& mesh, const VolumetricGraphOptions&
     };
     std::future<Shell> outward;
     if (has_outer)
-        outward = std::async(std::launch::async, shell, +1, options.outer_thickness_fraction, options.outer_max_offset);
+        outward = std::async(std::launch::async | std::launch::deferred, shell, +1,
+                             options.outer_thickness_fraction, options.outer_max_offset);
     const Shell inner = shell(-1, options.inner_thickness_fraction, options.inner_max_offset);
     stage_done();
     Shell outer;
@@ -575,6 +577,10 @@ Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphW
 {
     check_edges(graph);
     const auto size = static_cast<std::size_t>(graph.points.rows());
+    if (size + 2 * graph.edges.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw TooLargeError("the graph Laplacian's " + std::to_string(size + 2 * graph.edges.size()) +
+                                " entries outgrow 32-bit indices",
+                            {});
     const std::vector<double> weight = edge_weights(graph, weighting);
     std::vector<double> total(size, 0.0);
     std::vector<int> start(size + 1, 0);  // column starts: a point's edges, and its diagonal
@@ -617,6 +623,7 @@ Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphW
 
 Eigen::SparseMatrix<double> graph_edge_differences(const VolumetricGraph& graph, GraphWeighting weighting)
 {
+    check_edges(graph);
     std::vector<double> weight = edge_weights(graph, weighting);
     double mean = 0.0;
     for (double w : weight)

@@ -196,7 +196,8 @@ void validate(const VolumetricGraphOptions& options);
 /// weighted as if it had that length, so the weights stay finite.
 /// A point without an edge gets an all-zero row.
 /// \throw InvalidInput naming the first edge that is not as `VolumetricGraph::edges` says (a
-///        pair i < j of its points, after the one before it)
+///        pair i < j of its points, after the one before it); TooLargeError when its N + 2|E|
+///        entries outgrow 32-bit indices
 Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphWeighting weighting);
 
 /// The |E| × N edge-difference operator D of the graph: row e, for edge e = (i, j) in the order
@@ -204,6 +205,7 @@ Eigen::SparseMatrix<double> graph_laplacian(const VolumetricGraph& graph, GraphW
 /// graph's weighted Laplacian Δ (Δ_ij = −w_ij, rows summing to zero: one ring of neighbours).
 /// The weights are 1/|e| divided by their mean (InverseLength; scale-free, edges shorter than
 /// 10⁻⁶ of the mean length count as that long, as in `graph_laplacian`) or 1 (Uniform).
+/// \throw InvalidInput as `graph_laplacian`, for the edges
 Eigen::SparseMatrix<double> graph_edge_differences(const VolumetricGraph& graph, GraphWeighting weighting);
 
 /// Writes `graph` as OBJ points and lines: a comment with the point and edge counts, a comment

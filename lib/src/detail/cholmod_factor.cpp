@@ -7,8 +7,6 @@
 
 #include <suitesparse/cholmod.h>
 
-#include <sys/mman.h>
-
 #include <algorithm>
 #include <cassert>
 #include <cmath>

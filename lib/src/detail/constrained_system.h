@@ -23,8 +23,9 @@ struct Blocks
     Eigen::SparseMatrix<double> coupling;  ///< |U| × |H|
 
     // Eigen 3.4's SparseMatrix has no move, so the defaults would copy both blocks; these swap.
+    // (The constructor is not noexcept: an empty SparseMatrix allocates its column starts.)
     Blocks() = default;
-    Blocks(Blocks&& other) noexcept { *this = std::move(other); }
+    Blocks(Blocks&& other) { *this = std::move(other); }
     Blocks& operator=(Blocks&& other) noexcept
     {
         unknown.swap(other.unknown);

@@ -80,7 +80,7 @@ Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K)
 
     // Each column: its sums accumulated in a dense vector in ascending k, its rows gathered as
     // they are met, sorted, then its sums read off in that order.
-    std::vector<double> sum(static_cast<std::size_t>(n), 0.0);
+    std::vector<double> sum(static_cast<std::size_t>(n));
     std::fill(seen.begin(), seen.end(), -1);
     for (Eigen::Index j = 0; j < n; ++j)
     {
@@ -92,20 +92,20 @@ Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K)
             for (int e = rows.start[it.row()]; e < rows.start[it.row() + 1]; ++e)
             {
                 const int l = rows.column[e];
-                if (seen[l] != j)
+                const double product = rows.value[e] * kj;
+                if (seen[l] != j)  // the first product is the sum, as Eigen's (0 + −0 would be +0)
                 {
                     seen[l] = static_cast<int>(j);
                     rows_of_j[found++] = l;
+                    sum[l] = product;
                 }
-                sum[l] += rows.value[e] * kj;
+                else
+                    sum[l] += product;
             }
         }
         std::sort(rows_of_j, rows_of_j + found);
         for (int e = 0; e < found; ++e)
-        {
             value[start[j] + e] = sum[rows_of_j[e]];
-            sum[rows_of_j[e]] = 0.0;
-        }
     }
     return C;
 }

@@ -27,7 +27,7 @@ void advise_huge_pages(void* block, std::size_t bytes)
 void resize_advised(Eigen::SparseMatrix<double>& m, Eigen::Index rows, Eigen::Index cols,
                     Eigen::Index entries)
 {
-    m = Eigen::SparseMatrix<double>(rows, cols);  // releases the old storage: nothing is copied
+    Eigen::SparseMatrix<double>(rows, cols).swap(m);  // the old storage goes with the temporary
     m.resizeNonZeros(entries);
     advise_huge_pages(m.innerIndexPtr(), static_cast<std::size_t>(entries) * sizeof(int));
     advise_huge_pages(m.valuePtr(), static_cast<std::size_t>(entries) * sizeof(double));

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <type_traits>
 
 namespace lapdeform::detail {
 
@@ -24,6 +25,7 @@ void advise_huge_pages(void* block, std::size_t bytes);
 /// An uninitialised array of `size` values of a trivial type, advised as above.
 template <class T> std::unique_ptr<T[]> advised_array(std::size_t size)
 {
+    static_assert(std::is_trivial_v<T>, "an uninitialised array holds trivial values");
     std::unique_ptr<T[]> array(new T[size]);
     advise_huge_pages(array.get(), size * sizeof(T));
     return array;
