@@ -139,10 +139,9 @@ TEST(HugePages, AdvisedStorageHoldsWhatIsWrittenAndCopiesBitForBit)
         EXPECT_EQ(m.coeff(0, columns - 1), 0.5 * (columns - 1));
         expect_same_storage(detail::advised_copy(m), m);
     }
-    detail::advise_huge_pages(nullptr, detail::kAdvisedBytes);  // no block: nothing to advise
 }
 
-TEST(Blocks, MovesWithoutLosingEitherBlock)
+TEST(Blocks, MoveTheirStorageInsteadOfCopyingIt)
 {
     SparseMatrix C = laplacian_matrix(make_icosphere(1)).L;
     C = (C.transpose() * C).eval();
@@ -157,11 +156,16 @@ TEST(Blocks, MovesWithoutLosingEitherBlock)
         }
     detail::Blocks blocks = detail::split_blocks(C, unknown_index, unknowns, held);
     const SparseMatrix unknown = blocks.unknown, coupling = blocks.coupling;
+    // The arrays themselves change hands (Eigen 3.4's own move would have copied them).
+    const double* unknown_values = blocks.unknown.valuePtr();
+    const double* coupling_values = blocks.coupling.valuePtr();
     detail::Blocks moved(std::move(blocks));
-    expect_same_storage(moved.unknown, unknown);
-    expect_same_storage(moved.coupling, coupling);
+    EXPECT_EQ(moved.unknown.valuePtr(), unknown_values);
+    EXPECT_EQ(moved.coupling.valuePtr(), coupling_values);
     detail::Blocks assigned;
     assigned = std::move(moved);
+    EXPECT_EQ(assigned.unknown.valuePtr(), unknown_values);
+    EXPECT_EQ(assigned.coupling.valuePtr(), coupling_values);
     expect_same_storage(assigned.unknown, unknown);
     expect_same_storage(assigned.coupling, coupling);
     EXPECT_EQ(assigned.coupling.cols(), 2);

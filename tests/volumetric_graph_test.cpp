@@ -346,6 +346,7 @@ TEST(VolumetricGraph, LaplacianRefusesEdgesThatAreNotSortedUniquePairs)
                                      std::to_string(edges.back()[0]) + ", " + std::to_string(edges.back()[1]) + "}";
             EXPECT_NE(std::string(e.what()).find(edge), std::string::npos) << e.what();
         }
+        EXPECT_THROW(graph_edge_differences(graph, GraphWeighting::Uniform), InvalidInput);
     }
 }
 

@@ -88,21 +88,28 @@ struct PoseBasis
 SparseMatrix stack_operators(const SparseMatrix& L, const SparseMatrix& G, double alpha)
 {
     const double root = std::sqrt(alpha);
-    SparseMatrix K(L.rows() + G.rows(), G.cols());
-    const auto entries = static_cast<std::size_t>(L.nonZeros() + G.nonZeros());
-    K.reserve(static_cast<Eigen::Index>(entries));
-    detail::advise_huge_pages(K.innerIndexPtr(), entries * sizeof(int));
-    detail::advise_huge_pages(K.valuePtr(), entries * sizeof(double));
+    SparseMatrix K;
+    detail::resize_advised(K, L.rows() + G.rows(), G.cols(), L.nonZeros() + G.nonZeros());
+    int* start = K.outerIndexPtr();
+    int* row = K.innerIndexPtr();
+    double* value = K.valuePtr();
+    int k = 0;
     for (Eigen::Index j = 0; j < G.cols(); ++j)
     {
-        K.startVec(j);
+        start[j] = k;
         if (j < L.cols())
-            for (SparseMatrix::InnerIterator it(L, j); it; ++it)
-                K.insertBack(it.row(), j) = it.value();
-        for (SparseMatrix::InnerIterator it(G, j); it; ++it)
-            K.insertBack(L.rows() + it.row(), j) = root * it.value();
+            for (SparseMatrix::InnerIterator it(L, j); it; ++it, ++k)
+            {
+                row[k] = static_cast<int>(it.row());
+                value[k] = it.value();
+            }
+        for (SparseMatrix::InnerIterator it(G, j); it; ++it, ++k)
+        {
+            row[k] = static_cast<int>(L.rows() + it.row());
+            value[k] = root * it.value();
+        }
     }
-    K.finalize();
+    start[G.cols()] = k;
     return K;
 }
 

@@ -8,48 +8,19 @@
 #include <cassert>
 #include <limits>
 #include <string>
-#include <memory>
 #include <vector>
 
 namespace lapdeform::detail {
-
-namespace {
-
-// K's rows: K in compressed row storage, each row's columns ascending.
-struct Rows
-{
-    std::vector<int> start;            // m + 1
-    std::unique_ptr<int[]> column;     // nnz(K)
-    std::unique_ptr<double[]> value;   // nnz(K)
-
-    explicit Rows(const Eigen::SparseMatrix<double>& K)
-        : start(static_cast<std::size_t>(K.rows()) + 1, 0),
-          column(advised_array<int>(static_cast<std::size_t>(K.nonZeros()))),
-          value(advised_array<double>(static_cast<std::size_t>(K.nonZeros())))
-    {
-        const int* inner = K.innerIndexPtr();
-        for (Eigen::Index e = 0; e < K.nonZeros(); ++e)
-            ++start[static_cast<std::size_t>(inner[e]) + 1];
-        for (std::size_t r = 1; r < start.size(); ++r)
-            start[r] += start[r - 1];
-        std::vector<int> next(start.begin(), start.end() - 1);
-        for (Eigen::Index j = 0; j < K.outerSize(); ++j)  // columns ascending: each row sorted
-            for (Eigen::SparseMatrix<double>::InnerIterator it(K, j); it; ++it)
-            {
-                const int at = next[static_cast<std::size_t>(it.row())]++;
-                column[at] = static_cast<int>(j);
-                value[at] = it.value();
-            }
-    }
-};
-
-}  // namespace
 
 Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K)
 {
     assert(K.isCompressed());
     const Eigen::Index n = K.cols();
-    const Rows rows(K);
+    // K's rows, each with its columns ascending: Eigen's conversion, a counting sort.
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = K;
+    const int* row_start = rows.outerIndexPtr();
+    const int* row_column = rows.innerIndexPtr();
+    const double* row_value = rows.valuePtr();
 
     // The pattern's size: column j of KᵀK holds the columns of the rows that column j of K meets.
     std::vector<int> seen(static_cast<std::size_t>(n), -1);
@@ -58,10 +29,10 @@ Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K)
     for (Eigen::Index j = 0; j < n; ++j)
     {
         for (Eigen::SparseMatrix<double>::InnerIterator it(K, j); it; ++it)
-            for (int e = rows.start[it.row()]; e < rows.start[it.row() + 1]; ++e)
-                if (seen[rows.column[e]] != j)
+            for (int e = row_start[it.row()]; e < row_start[it.row() + 1]; ++e)
+                if (seen[row_column[e]] != j)
                 {
-                    seen[rows.column[e]] = static_cast<int>(j);
+                    seen[row_column[e]] = static_cast<int>(j);
                     ++count[j];
                 }
         entries += count[j];
@@ -89,10 +60,10 @@ Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K)
         for (Eigen::SparseMatrix<double>::InnerIterator it(K, j); it; ++it)
         {
             const double kj = it.value();
-            for (int e = rows.start[it.row()]; e < rows.start[it.row() + 1]; ++e)
+            for (int e = row_start[it.row()]; e < row_start[it.row() + 1]; ++e)
             {
-                const int l = rows.column[e];
-                const double product = rows.value[e] * kj;
+                const int l = row_column[e];
+                const double product = row_value[e] * kj;
                 if (seen[l] != j)  // the first product is the sum, as Eigen's (0 + −0 would be +0)
                 {
                     seen[l] = static_cast<int>(j);

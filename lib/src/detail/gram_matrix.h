@@ -11,7 +11,7 @@ namespace lapdeform::detail {
 /// bit unless a compiler fuses the multiply-adds of one and not the other. An entry is stored
 /// wherever two columns share a row, also where its sum is 0.
 /// Its index and value arrays are advised huge pages (huge_pages.h); beyond them it allocates
-/// K's transpose and vectors of n and m entries.
+/// K's rows (a row-major copy of K) and three vectors of n entries.
 /// \throw TooLargeError when KᵀK would store more entries than 32-bit indices count
 Eigen::SparseMatrix<double> gram_matrix(const Eigen::SparseMatrix<double>& K);
 

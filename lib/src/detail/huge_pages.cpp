@@ -1,9 +1,10 @@
 #include "huge_pages.h"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cassert>
 #include <cstdint>
-#include <sys/mman.h>
 
 namespace lapdeform::detail {
 

@@ -8,8 +8,6 @@
 #include <Eigen/SparseCore>
 
 #include <cstddef>
-#include <memory>
-#include <type_traits>
 
 namespace lapdeform::detail {
 
@@ -21,15 +19,6 @@ inline constexpr std::size_t kAdvisedBytes = std::size_t{32} << 20;
 /// null block or a kernel without huge pages leaves it without effect. It pays only before the
 /// block's pages are first written.
 void advise_huge_pages(void* block, std::size_t bytes);
-
-/// An uninitialised array of `size` values of a trivial type, advised as above.
-template <class T> std::unique_ptr<T[]> advised_array(std::size_t size)
-{
-    static_assert(std::is_trivial_v<T>, "an uninitialised array holds trivial values");
-    std::unique_ptr<T[]> array(new T[size]);
-    advise_huge_pages(array.get(), size * sizeof(T));
-    return array;
-}
 
 /// Makes `m` a compressed rows × cols matrix with room for exactly `entries` non-zeros, whose
 /// row indices and values are advised and not yet written. The caller fills the column starts
